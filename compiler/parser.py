@@ -1,0 +1,525 @@
+"""Parse .spec text into the AST (`syntax`).
+
+lark's LALR parser runs with the `_ToAst` transformer inline, so the tree is built bottom-up as the
+parser reduces, with no recursion: an expression nested thousands deep cannot overflow the Python
+stack here, and the depth limit below keeps it from overflowing any later pass.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path as FsPath
+
+from lark import Lark, Token, Transformer
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+
+from . import syntax as ast
+from .diagnostics import Diagnostic, SpecError, Span
+
+MAX_EXPRESSION_DEPTH = 400
+
+KEYWORDS = frozenset(
+    "import component extends param const var pole fn init goal tear assert simulate sweep der "
+    "time if then else and or not".split()
+)
+
+_TOKEN_WORDS = {
+    "NAME": "a name",
+    "NUMBER": "a number",
+    "STRING": "a string",
+    "COMPARE": "a comparison",
+    "MULOP": "`*` or `/`",
+    "$END": "the end of the file",
+}
+
+
+class _ToAst(Transformer):
+    """Builds AST nodes as the parser reduces. `file` and `docs` are set before each parse."""
+
+    def __init__(self):
+        super().__init__()
+        self.file = ""
+        self.docs: dict[int, str] = {}
+        self.depth: dict[int, int] = {}
+        self.errors: list[Diagnostic] = []
+
+    # ---- helpers --------------------------------------------------------------------------
+
+    def span(self, first, last=None) -> Span:
+        last = first if last is None else last
+        a, b = _position(first), _position(last, end=True)
+        return Span(self.file, a[0], a[1], b[0], b[1])
+
+    def doc(self, line: int, string: Token | None = None) -> str:
+        parts = [self.docs.get(line, "")]
+        if string is not None:
+            parts.append(string[1:-1])
+        return "\n".join(p for p in parts if p)
+
+    def expression(self, node, *children):
+        depth = 1 + max((self.depth.get(id(c), 0) for c in children), default=0)
+        if depth > MAX_EXPRESSION_DEPTH:
+            raise SpecError(
+                Diagnostic(
+                    "error",
+                    f"expression is nested too deeply (more than {MAX_EXPRESSION_DEPTH} levels); "
+                    "split it with intermediate variables",
+                    node.span,
+                )
+            )
+        self.depth[id(node)] = depth
+        return node
+
+    # ---- file and component ---------------------------------------------------------------
+
+    def start(self, items):
+        imports = tuple(i for i in items if isinstance(i, ast.Import))
+        functions = tuple(i for i in items if isinstance(i, ast.FnDecl))
+        components = tuple(i for i in items if isinstance(i, ast.Component))
+        return ast.SpecFile(self.file, imports, functions, components)
+
+    def import_stmt(self, c):
+        return ast.Import(c[1][1:-1], self.span(c[0], c[1]))
+
+    def component(self, c):
+        keyword, name = c[0], c[1]
+        extends = extends_span = None
+        body = c[2:]
+        if body and isinstance(body[0], Token) and body[0].type == "EXTENDS":
+            extends, extends_span = str(body[1]), self.span(body[1])
+            body = body[2:]
+        statements = []
+        for item in body:
+            statements.extend(item if isinstance(item, list) else [item])
+        return ast.Component(
+            str(name), extends, extends_span, tuple(statements), self.doc(keyword.line),
+            self.span(name),
+        )
+
+    # ---- declarations ---------------------------------------------------------------------
+
+    def _decl_parts(self, rest):
+        default = unit = string = None
+        for item in rest:
+            if isinstance(item, ast.Unit):
+                unit = item
+            elif isinstance(item, Token) and item.type == "STRING":
+                string = item
+            else:
+                default = item
+        return default, unit, string
+
+    def param_decl(self, c):
+        default, unit, string = self._decl_parts(c[2:])
+        return ast.Param(str(c[1]), default, unit, self.doc(c[0].line, string), self.span(c[1]))
+
+    def const_decl(self, c):
+        value, unit, string = self._decl_parts(c[2:])
+        return ast.Const(str(c[1]), value, unit, self.doc(c[0].line, string), self.span(c[1]))
+
+    def var_decl(self, c):
+        line = c[0].line
+        return [
+            ast.Var(name, unit, self.doc(line) if not string else string, span)
+            for name, unit, string, span in c[1:]
+        ]
+
+    def var_item(self, c):
+        _, unit, string = self._decl_parts(c[1:])
+        return (str(c[0]), unit, string[1:-1] if string else "", self.span(c[0]))
+
+    def pole_decl(self, c):
+        return ast.Pole(str(c[1]), tuple(c[2:]), self.doc(c[0].line), self.span(c[1]))
+
+    def instance_decl(self, c):
+        type_name, name = c[0], c[1]
+        modifiers = tuple(c[2]) if len(c) > 2 else ()
+        return ast.Instance(
+            str(type_name),
+            self.span(type_name),
+            str(name),
+            modifiers,
+            self.doc(type_name.line),
+            self.span(name),
+        )
+
+    def instance_args(self, c):
+        return list(c)
+
+    def modifier(self, c):
+        return ast.Modifier(c[0], c[1], c[0].span)
+
+    def fn_decl(self, c):
+        name, params, body = c[1], c[2:-1], c[-1]
+        return ast.FnDecl(
+            str(name), tuple(str(p) for p in params), body, self.doc(c[0].line), self.span(name)
+        )
+
+    # ---- units ----------------------------------------------------------------------------
+
+    def unit(self, c):
+        expr = c[0]
+        text = _unit_text(expr)
+        return ast.Unit(expr, text, expr.span)
+
+    def unit_product(self, c):
+        node = c[0]
+        for op, right in zip(c[1::2], c[2::2]):
+            node = ast.UnitBinary(str(op), node, right, _join(node.span, right.span))
+        return node
+
+    def unit_power(self, c):
+        base, (exponent, exp_span) = c
+        return ast.UnitPower(base, exponent, _join(base.span, exp_span))
+
+    def unit_exponent(self, c):
+        text = "".join(str(t) for t in c)
+        span = self.span(c[0], c[-1])
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not value.is_integer() or abs(value) > 1000:
+            self.errors.append(
+                Diagnostic("error", f"a unit exponent must be an integer, not `{text}`", span)
+            )
+            value = 1
+        return int(value), span
+
+    def unit_name(self, c):
+        return ast.UnitName(str(c[0]), self.span(c[0]))
+
+    def unit_number(self, c):
+        return ast.UnitNumber(str(c[0]), self.span(c[0]))
+
+    # ---- behaviour ------------------------------------------------------------------------
+
+    def equation(self, c):
+        return ast.Equation(c[0], c[1], _join(c[0].span, c[1].span))
+
+    def init_stmt(self, c):
+        return ast.Init(c[1], c[2], self.span(c[0], c[2].span and c[1]))
+
+    def relation(self, c):
+        items = list(c)
+        inputs_part = items.pop(0) if not (isinstance(items[0], Token)) else []
+        arrow, outputs, function = items[0], items[1], items[2]
+        scalar_token = items[3] if len(items) > 3 else None
+        subtasks = [i for i in inputs_part if isinstance(i, ast.Subtask)]
+        inputs = [i for i in inputs_part if isinstance(i, ast.Path)]
+        first = inputs_part[0].span if inputs_part else self.span(arrow)
+        span = _join(first, outputs[-1].span)
+        seen_input = False
+        for item in inputs_part:
+            if isinstance(item, ast.Path):
+                seen_input = True
+            elif seen_input:
+                self.errors.append(
+                    Diagnostic(
+                        "error",
+                        "subtasks `[x -> y]` must come before the inputs of a relation",
+                        item.span,
+                    )
+                )
+        if scalar_token is not None and str(scalar_token) != "scalar":
+            self.errors.append(
+                Diagnostic(
+                    "error",
+                    f"unknown marker `{scalar_token}` after the host function; "
+                    "the only marker is `scalar`",
+                    self.span(scalar_token),
+                )
+            )
+        return ast.Relation(
+            tuple(subtasks),
+            tuple(inputs),
+            tuple(outputs),
+            function,
+            scalar_token is not None,
+            self.doc(first.line),
+            span,
+        )
+
+    def relation_inputs(self, c):
+        return list(c)
+
+    def subtask(self, c):
+        if isinstance(c[0], Token):
+            inputs, arrow, outputs = [], c[0], c[1]
+        else:
+            inputs, arrow, outputs = c[0], c[1], c[2]
+        first = inputs[0].span if inputs else self.span(arrow)
+        return ast.Subtask(tuple(inputs), tuple(outputs), _join(first, outputs[-1].span))
+
+    def path_list(self, c):
+        return list(c)
+
+    def assert_stmt(self, c):
+        message = c[2][1:-1] if len(c) > 2 else ""
+        return ast.Assert(c[1], message, self.span(c[0], c[-1] if len(c) > 2 else c[0]))
+
+    def goal_stmt(self, c):
+        if isinstance(c[1], Token):
+            inputs, outputs = [], c[2]
+        else:
+            inputs, outputs = c[1], c[3]
+        return ast.Goal(tuple(inputs), tuple(outputs), self.span(c[0]))
+
+    def tear_stmt(self, c):
+        return ast.Tear(tuple(c[1]), self.span(c[0]))
+
+    # ---- simulate -------------------------------------------------------------------------
+
+    def simulate_block(self, c):
+        settings = tuple(i for i in c[1:] if isinstance(i, ast.Setting))
+        sweeps = tuple(i for i in c[1:] if isinstance(i, ast.Sweep))
+        return ast.Simulate(settings, sweeps, self.span(c[0]))
+
+    def setting(self, c):
+        return ast.Setting(str(c[0]), c[1], self.span(c[0]))
+
+    def value_tuple(self, c):
+        return tuple(c)
+
+    def sweep(self, c):
+        kind, args = c[2]
+        return ast.Sweep(c[1], kind, tuple(args), c[1].span)
+
+    def sweep_list(self, c):
+        return "list", list(c)
+
+    def sweep_call(self, c):
+        return str(c[0]), list(c[1:])
+
+    # ---- expressions ----------------------------------------------------------------------
+
+    def if_expr(self, c):
+        node = ast.IfExpr(c[1], c[3], c[5], self.span(c[0], c[5].span and c[4]))
+        return self.expression(node, c[1], c[3], c[5])
+
+    def _binary_chain(self, c):
+        node = c[0]
+        for op, right in zip(c[1::2], c[2::2]):
+            node = self.expression(
+                ast.Binary(str(op), node, right, _join(node.span, right.span)), node, right
+            )
+        return node
+
+    or_expr = and_expr = sum = product = comparison = _binary_chain
+
+    def not_op(self, c):
+        return self.expression(ast.Unary("not", c[1], _join(self.span(c[0]), c[1].span)), c[1])
+
+    def negate(self, c):
+        return self.expression(ast.Unary("-", c[1], _join(self.span(c[0]), c[1].span)), c[1])
+
+    def power(self, c):
+        base, exponent = c
+        node = ast.Binary("^", base, exponent, _join(base.span, exponent.span))
+        return self.expression(node, base, exponent)
+
+    def number(self, c):
+        token = c[0]
+        value = float(token)
+        if math.isinf(value):
+            self.errors.append(
+                Diagnostic(
+                    "error",
+                    f"number `{token}` is too large for a 64-bit float (the largest is about 1.8e308)",
+                    self.span(token),
+                )
+            )
+            value = 0.0
+        return ast.Number(value, str(token), self.span(token))
+
+    def path(self, c):
+        return ast.Path(tuple(str(t) for t in c), self.span(c[0], c[-1]))
+
+    def time(self, c):
+        return ast.Time(self.span(c[0]))
+
+    def call(self, c):
+        name, args = c[0], c[1:]
+        end = args[-1].span if args else self.span(name)
+        node = ast.Call(str(name), tuple(args), _join(self.span(name), end))
+        return self.expression(node, *args)
+
+    def der(self, c):
+        return self.expression(ast.Der(c[1], _join(self.span(c[0]), c[1].span)), c[1])
+
+
+def _position(item, end=False) -> tuple[int, int]:
+    if isinstance(item, Token):
+        return (item.end_line, item.end_column) if end else (item.line, item.column)
+    span = item.span
+    return (span.end_line, span.end_column) if end else (span.line, span.column)
+
+
+def _join(first: Span, last: Span) -> Span:
+    return Span(first.file, first.line, first.column, last.end_line, last.end_column)
+
+
+def _unit_text(expr) -> str:
+    if isinstance(expr, ast.UnitName):
+        return expr.name
+    if isinstance(expr, ast.UnitNumber):
+        return expr.text
+    if isinstance(expr, ast.UnitPower):
+        return f"{_unit_text(expr.base)}^{expr.exponent}"
+    right = _unit_text(expr.right)
+    if isinstance(expr.right, ast.UnitBinary):
+        right = f"({right})"
+    return f"{_unit_text(expr.left)}{expr.op}{right}"
+
+
+def _collect_docs(text: str) -> dict[int, str]:
+    """Map the line of each declaration to the `///` lines right above it."""
+    docs: dict[int, str] = {}
+    pending: list[str] = []
+    for number, line in enumerate(text.splitlines(), start=1):
+        stripped = line.strip()
+        if stripped.startswith("///"):
+            pending.append(stripped[3:].strip())
+        elif stripped:
+            if pending:
+                docs[number] = "\n".join(pending)
+            pending = []
+        else:
+            pending = []
+    return docs
+
+
+_GRAMMAR = (FsPath(__file__).parent / "grammar.lark").read_text()
+_transformer = _ToAst()
+_lark = Lark(_GRAMMAR, parser="lalr", lexer="basic", transformer=_transformer)
+_TERMINAL_PATTERNS = {t.name: t.pattern for t in _lark.terminals}
+
+
+def parse(text: str, file: str) -> ast.SpecFile:
+    """Parse the text of one file. Raises SpecError with the place of the first syntax error."""
+    _transformer.file = file
+    _transformer.docs = _collect_docs(text)
+    _transformer.depth = {}
+    _transformer.errors = []
+    try:
+        tree = _lark.parse(text)
+    except UnexpectedInput as exc:
+        raise SpecError(_syntax_error(exc, text, file)) from None
+    finally:
+        _transformer.depth = {}
+    if _transformer.errors:
+        raise SpecError(_transformer.errors)
+    return tree
+
+
+def _describe_terminal(name: str) -> str:
+    if name in _TOKEN_WORDS:
+        return _TOKEN_WORDS[name]
+    pattern = _TERMINAL_PATTERNS.get(name)
+    if pattern is not None and pattern.type == "str":
+        return f"`{pattern.value}`"
+    return name.lower()
+
+
+def _expected_list(expected) -> str:
+    if "NUMBER" in expected and "NAME" in expected:
+        return "an expression"
+    words = sorted({_describe_terminal(name) for name in expected})
+    if len(words) == 1:
+        return words[0]
+    if len(words) <= 6:
+        return "one of " + ", ".join(words)
+    return ""
+
+
+def _syntax_error(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
+    if isinstance(exc, UnexpectedCharacters):
+        line, column = exc.line, exc.column
+        rest = text[exc.pos_in_stream :]
+        span = Span(file, line, column, line, column + 1)
+        if rest.startswith("/*"):
+            return Diagnostic("error", "unterminated block comment; close it with `*/`", span)
+        if rest.startswith('"'):
+            return Diagnostic(
+                "error", 'unterminated string; close it with `"` on the same line', span
+            )
+        char = rest[0] if rest else ""
+        shown = f"`{char}`" if char.isprintable() and char.strip() else f"U+{ord(char):04X}"
+        hint = ""
+        if char == "'":
+            hint = '; strings are written in double quotes, `"..."`'
+        elif char == "#":
+            hint = "; comments start with `//`"
+        elif not char.isascii():
+            hint = "; names are ASCII letters, digits and `_`"
+        return Diagnostic("error", f"unexpected character {shown}{hint}", span)
+
+    token = getattr(exc, "token", None)
+    expected = getattr(exc, "expected", None) or getattr(exc, "accepts", None) or set()
+    if isinstance(exc, UnexpectedEOF) or token is None or token.type == "$END":
+        lines = text.splitlines() or [""]
+        line, column = len(lines), len(lines[-1]) + 1
+        span = Span(file, line, column, line, column + 1)
+        want = _expected_list(expected)
+        return Diagnostic(
+            "error", "unexpected end of file" + (f"; expected {want}" if want else ""), span
+        )
+
+    span = Span(file, token.line, token.column, token.end_line, token.end_column)
+    value = str(token)
+    if text.startswith("/*", token.start_pos):
+        return Diagnostic("error", "unterminated block comment; close it with `*/`", span)
+    if value == "if" and "NUMBER" in expected:
+        return Diagnostic(
+            "error",
+            "an `if` expression used as an operand must be in parentheses: "
+            "`(if c then a else b)`",
+            span,
+        )
+    if value in KEYWORDS and "NAME" in expected:
+        return Diagnostic(
+            "error", f"`{value}` is a reserved keyword and cannot be used as a name", span
+        )
+    want = _expected_list(expected)
+    previous = _token_before(text, token.start_pos)
+    if "SEMICOLON" in expected and previous is not None and previous.end_line < token.line:
+        # A missing `;` is best shown where it belongs, at the end of the previous line.
+        span = Span(
+            file, previous.end_line, previous.end_column, previous.end_line, previous.end_column + 1
+        )
+        return Diagnostic("error", f"expected `;` after `{previous}`", span)
+    shown = f"keyword `{value}`" if value in KEYWORDS else f"`{value}`"
+    message = f"unexpected {shown}" + (f"; expected {want}" if want else "")
+    return Diagnostic("error", message, span)
+
+
+def _token_before(text: str, position: int) -> Token | None:
+    previous = None
+    try:
+        for tok in _lark.lex(text[:position]):
+            previous = tok
+    except UnexpectedInput:
+        return None
+    return previous
+
+
+def read_and_parse(path: str) -> tuple[str, ast.SpecFile]:
+    """Read a file as UTF-8 and parse it; an unreadable file is a SpecError without a place."""
+    from .diagnostics import SOURCES, error
+
+    try:
+        raw = FsPath(path).read_bytes()
+    except OSError as exc:
+        raise error(f"cannot read `{path}`: {exc.strerror or exc}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = raw[: exc.start]
+        line = before.count(b"\n") + 1
+        column = exc.start - (before.rfind(b"\n") + 1) + 1
+        SOURCES.add(path, raw.decode("utf-8", errors="replace"))
+        raise error(
+            "this file is not valid UTF-8 text", Span(path, line, column, line, column + 1)
+        ) from None
+    SOURCES.add(path, text)
+    return text, parse(text, path)

@@ -1,0 +1,1 @@
+"""The polesynth runtime: what generated models need, and nothing else."""
