@@ -2,10 +2,17 @@
 
 from __future__ import annotations
 
+import json
+import math
+import os
 import sys
 
-from .diagnostics import Diagnostic, SpecError, render
-from .resolve import Program, ComponentType, load_program, unset_parameters
+from ..runtime.errors import ModelError
+from . import plan_format
+from .build import DYNAMICS, choose_problem, compile_model, generate, plan_problem
+from .diagnostics import Diagnostic, SpecError, did_you_mean, error, render
+from .flatten import flatten
+from .resolve import ComponentType, Program, load_program, unset_parameters
 
 
 def report_warnings(warnings, strict: bool) -> None:
@@ -22,17 +29,228 @@ def front_end(args) -> tuple[Program, ComponentType]:
     return program, program.component(args.component)
 
 
+def model_error(exc: ModelError) -> SpecError:
+    """A failed run, as a diagnostic at its place in the spec."""
+    from .diagnostics import Span
+
+    span = Span(exc.place[0], exc.place[1], exc.place[2]) if exc.place else None
+    return SpecError(Diagnostic("error", exc.describe(), span))
+
+
+# ---- check -------------------------------------------------------------------------------------
+
+
 def check(args) -> int:
     program, ctype = front_end(args)
     warnings = [
         Diagnostic(
             "warning",
             f"parameter `{name}` has no default and no value; give it one "
-            f"(`{name} = ...` where it is instantiated, or `--set {name}=...`) before a run",
+            f"(where it is instantiated, or `--set {name}=...`) before a run",
             param.span,
         )
         for name, param in unset_parameters(program, ctype)
     ]
     report_warnings(warnings, args.strict)
     print(f"{args.file}: component `{ctype.name}` checks out")
+    return 0
+
+
+# ---- plan --------------------------------------------------------------------------------------
+
+
+def plan(args) -> int:
+    program, ctype = front_end(args)
+    problem = _plan_problem(program, ctype, args.goal)
+    system = flatten(program, ctype)
+    if args.why_not:
+        return _why_not(system, problem, args.why_not)
+    the_plan = plan_problem(system, problem)
+    report_warnings(the_plan.warnings, args.strict)
+    if args.explain:
+        return _explain(system, the_plan, args.explain)
+    if args.format == "json":
+        sys.stdout.write(plan_format.to_json(the_plan, system))
+    elif args.format == "dot":
+        sys.stdout.write(plan_format.to_dot(the_plan, system))
+    else:
+        sys.stdout.write(plan_format.text(the_plan, system))
+    return 0
+
+
+def _plan_problem(program, ctype, goal):
+    if goal is None and len(ctype.goals) == 0:
+        return DYNAMICS
+    return choose_problem(program, ctype, goal)
+
+
+def _variable(system, name: str) -> str:
+    if name not in system.index:
+        if name in system.params:
+            raise error(f"`{name}` is a parameter: it is given, not computed")
+        raise error(f"no variable named `{name}` in `{system.root.name}`"
+                    + did_you_mean(name, [v.name for v in system.variables]))
+    return name
+
+
+def _explain(system, the_plan, name: str) -> int:
+    from .planner import prune
+
+    _variable(system, name)
+    if name in the_plan.inputs:
+        print(f"`{name}` is given (an input of the problem)")
+        return 0
+    steps = prune(list(the_plan.steps), [system.index[name]], system)
+    if not steps:
+        raise error(f"`{name}` is not computed by this plan; try --why-not {name}")
+    print(f"how `{name}` is computed: {len(steps)} step{'s' if len(steps) != 1 else ''}")
+    lines = []
+    plan_format._steps(steps, lines, "", system)
+    print("\n".join(lines))
+    return 0
+
+
+def _why_not(system, problem, name: str) -> int:
+    from .planner import synthesize
+
+    _variable(system, name)
+    known = list(system.states) + list(problem.inputs) if problem.is_goal else list(system.states)
+    the_plan = plan_problem(system, problem)
+    if name in the_plan.computed():
+        print(f"`{name}` is computed by this plan: see --explain {name}")
+        return 0
+    if name in the_plan.inputs:
+        print(f"`{name}` is given (an input of the problem)")
+        return 0
+    try:
+        synthesize(system, f"-> {name}", known, [name], [], None)
+    except SpecError as exc:
+        print(f"`{name}` is not computed: " + exc.diagnostics[0].message)
+        for message, span in exc.diagnostics[0].notes:
+            print(f"  {message}" + (f" ({span})" if span else ""))
+        return 0
+    print(f"`{name}` could be computed, but no target of the problem needs it, so the plan "
+          "leaves it out")
+    return 0
+
+
+# ---- compile -----------------------------------------------------------------------------------
+
+
+def compile(args) -> int:
+    program, ctype = front_end(args)
+    source, the_plan, _ = generate(program, ctype, DYNAMICS)
+    report_warnings(the_plan.warnings, args.strict)
+    if args.output:
+        with open(args.output, "w") as f:
+            f.write(source)
+        print(f"wrote {args.output}", file=sys.stderr)
+    else:
+        sys.stdout.write(source)
+    return 0
+
+
+# ---- compute and run ---------------------------------------------------------------------------
+
+
+def parse_sets(items) -> dict[str, float]:
+    values = {}
+    for item in items:
+        name, sep, text = item.partition("=")
+        name = name.strip()
+        if not sep or not name:
+            raise error(f"--set `{item}`: write it as NAME=VALUE")
+        try:
+            value = float(text)
+        except ValueError:
+            raise error(f"--set {name}: `{text}` is not a number") from None
+        if math.isnan(value) or math.isinf(value):
+            raise error(f"--set {name}: the value must be a finite number, not `{text}`")
+        values[name] = value
+    return values
+
+
+def _check_sets(module, values: dict, goal_inputs=()):
+    settable = set(module.SETTABLE) | set(goal_inputs)
+    for name in values:
+        if name in module.CONSTANTS:
+            raise error(f"--set {name}: `{name}` is a constant, fixed when compiling; only "
+                        "parameters can be set (declare it as a `param`)")
+        if name not in settable:
+            raise error(f"--set {name}: no parameter{' or goal input' if goal_inputs else ''} "
+                        f"named `{name}` in `{module.COMPONENT}`"
+                        + did_you_mean(name, settable))
+    missing = [n for n in module.REQUIRED if n not in values]
+    if missing:
+        raise error("parameter" + ("s " if len(missing) > 1 else " ")
+                    + ", ".join(f"`{n}`" for n in missing)
+                    + " has no default and no value; give "
+                    + ("them" if len(missing) > 1 else "it") + " one with --set NAME=VALUE")
+
+
+def compute(args) -> int:
+    compiled = compile_model(args.file, args.component, "compute", args.goal)
+    report_warnings(compiled.warnings, args.strict)
+    model = compiled.module
+    values = parse_sets(args.set)
+    _check_sets(model, values, model.GOAL_INPUTS)
+    try:
+        given = {n: v for n, v in values.items() if n in model.SETTABLE}
+        p = model.parameters(given)
+        start = model.settings(p).get("start", 0.0)
+        inputs = dict(zip(model.STATES, model.initial_state(p)))
+        for name in model.GOAL_INPUTS:
+            if name in values:
+                inputs[name] = values[name]
+            elif name in p:
+                inputs[name] = p[name]
+            else:
+                raise error(f"goal input `{name}` needs a value: --set {name}=...")
+        outputs = model.bind(p)(start, inputs)
+    except ModelError as exc:
+        raise model_error(exc) from None
+    results = {}
+    for name in model.GOAL_OUTPUTS:
+        value = outputs[name] if name in outputs else p[name]
+        results[name] = float(value)
+    if args.json:
+        print(json.dumps(results, indent=2))
+    else:
+        for name, value in results.items():
+            unit = model.UNITS.get(name)
+            print(f"{name} = {format(value, '.12g')}" + (f" [{unit}]" if unit else ""))
+    for name, value in results.items():
+        if not math.isfinite(value):
+            raise error(f"`{name}` is not a finite number ({value})")
+    return 0
+
+
+def run(args) -> int:
+    from ..runtime.progress import Progress
+    from ..runtime.simulation import run as simulate
+
+    if args.out and not args.out.endswith((".csv", ".npz")):
+        raise error(f"--out {args.out}: the results file ends in .csv or .npz")
+    if args.plot and not args.plot.endswith((".png", ".svg")):
+        raise error(f"--plot {args.plot}: the plot file ends in .png or .svg")
+    compiled = compile_model(args.file, args.component, "run")
+    report_warnings(compiled.warnings, args.strict)
+    model = compiled.module
+    values = parse_sets(args.set)
+    _check_sets(model, values)
+    try:
+        with Progress(model.COMPONENT) as progress:
+            results = simulate(model, values, progress)
+        if args.out:
+            results.write(args.out)
+        if args.plot:
+            from ..runtime.plots import plot
+
+            plot(results, args.plot)
+    except ModelError as exc:
+        raise model_error(exc) from None
+    print(results.report())
+    for path in (args.out, args.plot):
+        if path:
+            print(f"wrote {path}")
     return 0

@@ -1,0 +1,375 @@
+"""The emitter: a plan becomes a standalone Python module (templates/model.py.j2).
+
+The generated code reads like a careful person wrote it: one line a step, names from the spec,
+each line with the place it came from. Loop blocks get a function that returns their residuals
+and the Jacobian, built by the chain rule along the block's explicit assignments (forward-mode
+differentiation), never by substituting them into the residuals.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import jinja2
+import sympy as sp
+
+from . import __version__
+from . import syntax as ast
+from .codeprint import ModelPrinter, Names
+from .flatten import FlatEquation, System, parameter_order, qualify, rename
+from .plan import Assign, Block, Call, Check, Plan
+from .symbolic import TIME, Source, ToSympy
+
+_TEMPLATES = jinja2.Environment(
+    loader=jinja2.FileSystemLoader(Path(__file__).parent / "templates"),
+    keep_trailing_newline=True,
+    trim_blocks=True,
+    lstrip_blocks=True,
+    undefined=jinja2.StrictUndefined,
+)
+_TEMPLATES.filters["py"] = repr
+
+
+def _used_in(pairs, text: str):
+    """The (name, identifier) pairs whose identifier occurs in `text`."""
+    words = set(re.findall(r"[A-Za-z_]\w*", text))
+    return [(name, ident) for name, ident in pairs if ident in words]
+
+
+_TEMPLATES.filters["used_in"] = _used_in
+
+
+def place_of(span) -> str:
+    return repr((span.file, span.line, span.column)) if span else "None"
+
+
+def comment_of(span) -> str:
+    return f"# {os.path.basename(span.file)}:{span.line}" if span else ""
+
+
+class _Writer:
+    def __init__(self, indent: int):
+        self.lines: list[str] = []
+        self.indent = indent
+
+    def line(self, code: str, comment: str = "") -> None:
+        pad = "    " * self.indent
+        if comment:
+            width = max(1, 60 - len(pad) - len(code))
+            self.lines.append(f"{pad}{code}{' ' * width}  {comment}")
+        else:
+            self.lines.append(f"{pad}{code}")
+
+    def text(self) -> str:
+        return "\n".join(self.lines)
+
+
+class Emitter:
+    def __init__(self, system: System, plan: Plan):
+        self.system = system
+        self.plan = plan
+        everything = list(system.params) + [v.name for v in system.variables]
+        self.names = Names(everything)
+        self.printer = ModelPrinter(self.names)
+        self.hosts: dict[tuple, str] = {}
+        self.blocks: list[str] = []  # module-level constants for the blocks
+        self.subtask_counter = 0
+
+    def code(self, expr: sp.Expr) -> str:
+        return self.printer.doprint(expr)
+
+    def ident(self, name: str) -> str:
+        return self.names[name]
+
+    # ---- steps -----------------------------------------------------------------------------
+
+    def steps(self, steps, out: _Writer, in_time: bool) -> None:
+        for step in steps:
+            if isinstance(step, Assign):
+                out.line(f"{self.ident(step.target)} = {self.code(step.expr)}",
+                         comment_of(step.span))
+            elif isinstance(step, Call):
+                self.call(step, out, in_time)
+            elif isinstance(step, Block):
+                self.block(step, out, in_time)
+            elif isinstance(step, Check):
+                a = step.assertion
+                t = "t" if in_time else "None"
+                out.line(f"rt.check({self.code(a.cond)}, {a.message!r}, {place_of(a.span)}, {t})",
+                         comment_of(a.span))
+
+    def host(self, relation) -> str:
+        t = relation.template
+        key = (t.module, t.func, t.directory)
+        if key not in self.hosts:
+            self.hosts[key] = f"host_{len(self.hosts) + 1}_{t.func}"
+        return self.hosts[key]
+
+    def call(self, step: Call, out: _Writer, in_time: bool) -> None:
+        relation = step.relation
+        fn = self.host(relation)
+        args = []
+        for sub in step.subplans:
+            self.subtask_counter += 1
+            name = f"subtask_{self.subtask_counter}"
+            params = ", ".join(self.ident(n) for n in sub.inputs)
+            out.line(f"def {name}({params}):", comment_of(relation.span))
+            inner = _Writer(out.indent + 1)
+            self.steps(sub.steps, inner, in_time)
+            results = [self.ident(n) for n in sub.targets]
+            inner.line("return " + (results[0] if len(results) == 1 else ", ".join(results)))
+            out.lines.extend(inner.lines)
+            args.append(name)
+        args += [self.ident(n) for n in relation.inputs]
+        outputs = ", ".join(self.ident(n) for n in relation.outputs)
+        place = place_of(relation.span)
+        t = "t" if in_time else "None"
+        n_out = len(relation.outputs)
+        if relation.template.scalar:
+            call = f"rt.member_by_member({fn}, {n_out}, {place}, {t}, {', '.join(args)})"
+        else:
+            call = f"rt.call_host({fn}, {n_out}, {place}, {t}, {', '.join(args)})"
+        out.line(f"{outputs} = {call}", comment_of(relation.span))
+
+    def block(self, block: Block, out: _Writer, in_time: bool) -> None:
+        n = block.number
+        fn = f"block_{n}"
+        tears = list(block.tears)
+        unknowns = list(block.tears) + [s.target for s in block.steps]
+        out.line(f"# block {n}: {len(block.equations)} equations solved together, "
+                 f"torn to {len(tears)}: {', '.join(tears)}")
+        out.line(f"def {fn}(x):")
+        body = _Writer(out.indent + 1)
+        body.line(", ".join(self.ident(v) for v in tears) + (", = x" if len(tears) == 1 else " = x"))
+        gradient: dict[str, dict[int, str]] = {v: {k: "1"} for k, v in enumerate(tears)}
+        for s in block.steps:
+            body.line(f"{self.ident(s.target)} = {self.code(s.expr)}", comment_of(s.span))
+            local_target = s.equation.template.variables[s.position]
+            terms = self._chain(s.equation, local_target, gradient)
+            if all(len(parts) == 1 and parts[0].isidentifier() for parts in terms.values()):
+                # an alias, or a copy of one gradient: reuse it instead of naming it again
+                gradient[s.target] = {k: parts[0] for k, parts in terms.items()}
+            elif terms:
+                gradient[s.target] = {}
+                for k, parts in sorted(terms.items()):
+                    g = f"d_{self.ident(s.target)}_{k}"
+                    body.line(f"{g} = {_sum(parts)}")
+                    gradient[s.target][k] = g
+        residuals, jacobian = [], []
+        for eq in block.residuals:
+            residuals.append(self.code(eq.residual()))
+            terms = self._chain(eq, None, gradient)
+            jacobian.append([_sum(terms.get(k, [])) for k in range(len(tears))])
+        body.line("residuals = (" + ", ".join(residuals) + ("," if len(residuals) == 1 else "")
+                  + ")")
+        rows = ["(" + ", ".join(row) + ("," if len(row) == 1 else "") + ")" for row in jacobian]
+        body.line("jacobian = (" + ", ".join(rows) + ("," if len(rows) == 1 else "") + ")")
+        values = ", ".join(self.ident(v) for v in unknowns)
+        body.line(f"return residuals, jacobian, ({values}{',' if len(unknowns) == 1 else ''})")
+        out.lines.extend(body.lines)
+        t = "t" if in_time else "None"
+        targets = ", ".join(self.ident(v) for v in unknowns)
+        out.line(f"{targets}{',' if len(unknowns) == 1 else ''} = "
+                 f"rt.solve_block({fn}, START_{n}, BLOCK_{n}, {t})")
+        self.blocks.append(
+            f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, {place_of(block.span)})"
+        )
+
+    def _chain(self, eq: FlatEquation, local_target: str | None, gradient) -> dict[int, list[str]]:
+        """Terms of d(expression)/d(tear k), by the chain rule through the block's variables."""
+        terms: dict[int, list[str]] = {}
+        for local in eq.template.variables:
+            if local == local_target:
+                continue
+            name = qualify(eq.prefix, local)
+            if name not in gradient:
+                continue
+            partial = eq.template.partial(local_target, local)
+            if partial == 0:
+                continue
+            code = self.code(rename(partial, eq.prefix))
+            for k, g in gradient[name].items():
+                terms.setdefault(k, []).append(_product(code, g))
+        return terms
+
+    # ---- the module ------------------------------------------------------------------------
+
+    def parameters(self) -> list[str]:
+        out = []
+        for name in parameter_order(self.system.params):
+            p = self.system.params[name]
+            ident = self.ident(name)
+            if p.value is None:
+                default = f"rt.missing({name!r}, {place_of(p.span)})"
+            else:
+                default = self.code(p.value)
+            if p.kind == "const":
+                line = f"{ident} = {default}"
+            else:
+                line = f"{ident} = given[{name!r}] if {name!r} in given else {default}"
+            out.append((line, comment_of(p.span)))
+        return out
+
+    def start_values(self, block: Block) -> str:
+        values = []
+        for v in block.tears:
+            init = self.system.inits.get(v)
+            values.append(self.code(init[0]) if init else "0.0")
+        return "[np.array([" + ", ".join(values) + "], dtype=float)]"
+
+
+def _product(partial: str, gradient: str) -> str:
+    """partial * gradient, written as a person would: no `1*`, no `(-1)*`."""
+    if gradient == "1":
+        return partial
+    if partial == "1":
+        return gradient
+    if partial == "-1":
+        return f"-{gradient}"
+    if partial.isidentifier():
+        return f"{partial}*{gradient}"
+    return f"({partial})*{gradient}"
+
+
+def _sum(terms: list[str]) -> str:
+    if not terms:
+        return "0.0"
+    out = terms[0]
+    for term in terms[1:]:
+        out += f" - {term[1:]}" if term.startswith("-") else f" + {term}"
+    return out
+
+
+def _all_blocks(steps):
+    for step in steps:
+        if isinstance(step, Block):
+            yield step
+        elif isinstance(step, Call):
+            for sub in step.subplans:
+                yield from _all_blocks(sub.steps)
+
+
+def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
+    """The source corner times whose arguments are parameters only."""
+    out = []
+    seen = set()
+
+    def visit(steps):
+        for step in steps:
+            exprs = []
+            if isinstance(step, Assign):
+                exprs = [step.expr]
+            elif isinstance(step, Block):
+                exprs = [s.expr for s in step.steps] + [e.residual() for e in step.residuals]
+            for expr in exprs:
+                for src in expr.atoms(Source):
+                    if src.args[0] != TIME or any(a.has(TIME) for a in src.args[1:]):
+                        continue
+                    if any(a.free_symbols - {sp.Symbol(n) for n in system.params}
+                           for a in src.args[1:]):
+                        continue
+                    key = str(src)
+                    if key not in seen:
+                        seen.add(key)
+                        args = ", ".join(["None"] + [emitter.code(a) for a in src.args[1:]])
+                        out.append(f"rt.corners({type(src).__name__!r}, ({args}))")
+            if isinstance(step, Call):
+                for sub in step.subplans:
+                    visit(sub.steps)
+
+    visit(plan.steps)
+    return out
+
+
+def emit_module(system: System, plan: Plan, record: list[str] | None = None,
+                simulate: ast.Simulate | None = None, goal_outputs: list[str] | None = None) -> str:
+    """The source of a standalone module for `plan` (dynamics, or a goal if goal_outputs)."""
+    e = Emitter(system, plan)
+    static_steps = [s for s in plan.steps if getattr(s, "static", False)]
+    dynamic_steps = [s for s in plan.steps if not getattr(s, "static", False)]
+    static = _Writer(1)
+    e.steps(static_steps, static, in_time=False)
+    dynamic = _Writer(2)
+    e.steps(dynamic_steps, dynamic, in_time=True)
+
+    used_params = sorted(system.params)
+    states = list(system.states)
+    init_values = []
+    for s in states:
+        init = system.inits.get(s)
+        init_values.append(e.code(init[0]) if init else "0.0")
+    record = list(record or [])
+    record_codes = [e.ident(r) for r in record]
+    blocks = list(_all_blocks(plan.steps))
+    settings, sweeps = _simulate_code(system, simulate, e)
+    units = {v.name: v.unit for v in system.variables if v.unit}
+    units.update({p.name: p.unit for p in system.params.values() if p.unit})
+    goal_inputs = [n for n in plan.inputs if n not in states] if goal_outputs is not None else []
+    return _TEMPLATES.get_template("model.py.j2").render(
+        version=__version__,
+        component=system.root.name,
+        spec=system.root.file,
+        problem=plan.problem,
+        is_goal=goal_outputs is not None,
+        goal_inputs=[(n, e.ident(n)) for n in goal_inputs],
+        goal_outputs=[(n, e.ident(n)) for n in (goal_outputs or [])],
+        parameters=e.parameters(),
+        settable=[n for n in system.params if system.params[n].kind == "param"],
+        constants=[n for n in system.params if system.params[n].kind == "const"],
+        required=[n for n, p in system.params.items() if p.value is None],
+        param_idents=[(n, e.ident(n)) for n in used_params],
+        states=[(s, e.ident(s)) for s in states],
+        derivatives=[e.ident(f"der({s})") for s in states],
+        init_values=init_values,
+        record=list(zip(record, record_codes)),
+        static_code=static.text(),
+        dynamic_code=dynamic.text(),
+        blocks=[(b.number, e.start_values(b)) for b in blocks],
+        block_infos=e.blocks,
+        hosts=[(ident, module, func, directory) for (module, func, directory), ident in
+               e.hosts.items()],
+        settings=settings,
+        sweeps=sweeps,
+        corners=_corners(plan, system, e),
+        units=units,
+        names=[(v.name, e.ident(v.name)) for v in system.variables],
+    )
+
+
+def _simulate_code(system: System, simulate: ast.Simulate | None, e: Emitter):
+    if simulate is None:
+        return [], []
+    root = system.root
+    convert = ToSympy(lambda path: None if path.dotted in ("pi", "e")
+                      and root.member(path.dotted) is None else path.dotted, root.functions)
+    settings = []
+    for s in simulate.settings:
+        if s.name in ("method", "init"):
+            settings.append((s.name, repr(s.value.dotted)))
+        elif s.name == "record":
+            continue
+        else:
+            settings.append((s.name, e.code(convert(s.value))))
+    sweeps = []
+    for sw in simulate.sweeps:
+        args = ", ".join(e.code(convert(a)) for a in sw.args)
+        sweeps.append((sw.target.dotted, sw.kind, f"({args},)" if args else "()"))
+    return settings, sweeps
+
+
+def record_list(system: System, simulate: ast.Simulate | None) -> list[str]:
+    """The recorded names: the `record` setting as written (paths or der(x)), or every state."""
+    if simulate is not None:
+        for s in simulate.settings:
+            if s.name == "record":
+                items = s.value if isinstance(s.value, tuple) else (s.value,)
+                out = []
+                for item in items:
+                    if isinstance(item, ast.Der):
+                        out.append(f"der({item.arg.dotted})")
+                    else:
+                        out.append(item.dotted)
+                return out
+    return list(system.states)

@@ -1,0 +1,103 @@
+"""The plan: what the planner found, as plain data that can be printed, diffed and emitted."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from .diagnostics import Diagnostic, Span
+from .flatten import FlatAssert, FlatEquation, FlatRelation
+
+
+@dataclass(frozen=True)
+class Assign:
+    """`target := expr`, the equation solved for one of its variables."""
+
+    target: str
+    equation: FlatEquation
+    position: int  # of the target in equation.variables
+    static: bool  # depends on parameters only: computed once per run
+
+    @property
+    def expr(self) -> sp.Expr:
+        return self.equation.solution(self.position)
+
+    @property
+    def span(self) -> Span:
+        return self.equation.span
+
+
+@dataclass(frozen=True)
+class Call:
+    """A relation: the host function computes the outputs from the inputs (and subtasks)."""
+
+    relation: FlatRelation
+    subplans: tuple["Plan", ...]
+    static: bool
+
+    @property
+    def span(self) -> Span:
+        return self.relation.span
+
+
+@dataclass(frozen=True)
+class Block:
+    """Simultaneous equations, solved by Newton iteration on the tear variables: given them,
+    `steps` compute the other unknowns explicitly and `residuals` must vanish."""
+
+    number: int
+    unknowns: tuple[str, ...]
+    tears: tuple[str, ...]
+    no_start: tuple[str, ...]  # tear variables without an `init`: they start at 0
+    steps: tuple[Assign, ...]
+    residuals: tuple[FlatEquation, ...]
+    static: bool
+
+    @property
+    def equations(self) -> tuple[FlatEquation, ...]:
+        return tuple(s.equation for s in self.steps) + self.residuals
+
+    @property
+    def span(self) -> Span:
+        return min((e.span for e in self.equations), key=lambda s: (s.file, s.line, s.column))
+
+
+@dataclass(frozen=True)
+class Check:
+    """An assertion, checked as soon as its variables are computed."""
+
+    assertion: FlatAssert
+    static: bool
+
+    @property
+    def span(self) -> Span:
+        return self.assertion.span
+
+
+Step = Assign | Call | Block | Check
+
+
+@dataclass
+class Plan:
+    problem: str  # "dynamics" or the goal as written
+    inputs: tuple[str, ...]  # given: states (dynamics) or goal inputs
+    targets: tuple[str, ...]
+    steps: tuple[Step, ...]
+    warnings: list[Diagnostic] = field(default_factory=list)
+
+    def computed(self) -> list[str]:
+        out = []
+        for step in self.steps:
+            out.extend(outputs_of(step))
+        return out
+
+
+def outputs_of(step: Step) -> tuple[str, ...]:
+    if isinstance(step, Assign):
+        return (step.target,)
+    if isinstance(step, Call):
+        return step.relation.outputs
+    if isinstance(step, Block):
+        return step.unknowns
+    return ()

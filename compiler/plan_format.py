@@ -1,0 +1,160 @@
+"""A plan as text (for people), JSON (for programs) and DOT (for graphviz): the same plan."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import sympy as sp
+
+from .flatten import System
+from .plan import Assign, Block, Call, Check, Plan, outputs_of
+
+
+def _place(span) -> str:
+    return f"{os.path.basename(span.file)}:{span.line}" if span else ""
+
+
+def _expr(expr: sp.Expr) -> str:
+    return sp.sstr(expr, order="none").replace("**", "^")
+
+
+def _residual_text(eq) -> str:
+    return f"0 = {_expr(eq.residual())}"
+
+
+def _call_text(step: Call) -> str:
+    r = step.relation
+    subtasks = [f"[{', '.join(s.inputs)} -> {', '.join(s.targets)}]" for s in step.subplans]
+    args = ", ".join(subtasks + list(r.inputs))
+    return f"{', '.join(r.outputs)} := {r.template.module}.{r.template.func}({args})"
+
+
+def text(plan: Plan, system: System) -> str:
+    lines = []
+    n_blocks = sum(1 for s in plan.steps if isinstance(s, Block))
+    n_steps = len(plan.steps)
+    head = f"plan for `{system.root.name}`"
+    head += " (dynamics)" if plan.problem == "dynamics" else f": {plan.problem}"
+    lines.append(f"{head}: {n_steps} steps, {n_blocks} loop block{'s' if n_blocks != 1 else ''}")
+    if plan.problem == "dynamics":
+        lines.append(f"given: time, {len(system.states)} states ({', '.join(plan.inputs) or 'none'}),"
+                     f" {len(system.params)} parameters")
+    else:
+        lines.append(f"given: {', '.join(plan.inputs) or 'nothing'}; "
+                     f"{len(system.params)} parameters")
+    lines.append(f"wanted: {', '.join(plan.targets)}")
+    lines.append("")
+    _steps(plan.steps, lines, "", system)
+    return "\n".join(lines) + "\n"
+
+
+def _steps(steps, lines, prefix, system: System) -> None:
+    width = 56
+    for i, step in enumerate(steps, start=1):
+        number = f"{prefix}{i}"
+        static = " (once)" if getattr(step, "static", False) else ""
+        if isinstance(step, Assign):
+            body = f"{step.target} := {_expr(step.expr)}"
+            lines.append(f"{number:>6}  {body:<{width}}  {_place(step.span)}{static}")
+        elif isinstance(step, Call):
+            lines.append(f"{number:>6}  {_call_text(step):<{width}}  {_place(step.span)}{static}")
+            for k, sub in enumerate(step.subplans, start=1):
+                lines.append(f"{'':>6}  subtask {k}: {sub.problem}")
+                _steps(sub.steps, lines, f"{number}.{k}.", system)
+        elif isinstance(step, Check):
+            body = f"check {_expr(step.assertion.cond)}"
+            lines.append(f"{number:>6}  {body:<{width}}  {_place(step.span)}{static}")
+        else:
+            _block(step, number, lines, static)
+
+
+def _block(step: Block, number: str, lines, static: str) -> None:
+    eqs = len(step.equations)
+    lines.append(f"{number:>6}  block {step.number}: {eqs} equation{'s' if eqs > 1 else ''} "
+                 f"solved together for {', '.join(step.unknowns)}{static}")
+    for t in step.tears:
+        start = "no start value: starts at 0" if t in step.no_start else "starts at its init"
+        lines.append(f"{'':>8}iterate  {t}  ({start})")
+    for k, s in enumerate(step.steps, start=1):
+        body = f"{s.target} := {_expr(s.expr)}"
+        lines.append(f"{number + '.' + str(k):>10}  {body:<52}  {_place(s.span)}")
+    for eq in step.residuals:
+        body = _residual_text(eq)
+        lines.append(f"{'':>8}residual  {body:<50}  {_place(eq.span)}")
+
+
+def _span_json(span):
+    if span is None:
+        return None
+    return {"file": span.file, "line": span.line, "column": span.column}
+
+
+def _step_json(step):
+    base = {"static": getattr(step, "static", False), "place": _span_json(step.span)}
+    if isinstance(step, Assign):
+        return {"kind": "assign", "target": step.target, "expr": _expr(step.expr), **base}
+    if isinstance(step, Call):
+        r = step.relation
+        return {"kind": "call", "function": f"{r.template.module}.{r.template.func}",
+                "inputs": list(r.inputs), "outputs": list(r.outputs),
+                "subtasks": [{"inputs": list(s.inputs), "outputs": list(s.targets),
+                              "steps": [_step_json(x) for x in s.steps]} for s in step.subplans],
+                **base}
+    if isinstance(step, Check):
+        return {"kind": "check", "condition": _expr(step.assertion.cond),
+                "message": step.assertion.message, **base}
+    return {
+        "kind": "block", "number": step.number, "unknowns": list(step.unknowns),
+        "tears": list(step.tears), "no_start": list(step.no_start),
+        "steps": [_step_json(s) for s in step.steps],
+        "residuals": [{"expr": _expr(e.residual()), "place": _span_json(e.span)}
+                      for e in step.residuals],
+        **base,
+    }
+
+
+def to_json(plan: Plan, system: System) -> str:
+    data = {
+        "component": system.root.name,
+        "problem": plan.problem,
+        "inputs": list(plan.inputs),
+        "targets": list(plan.targets),
+        "states": list(system.states),
+        "steps": [_step_json(s) for s in plan.steps],
+    }
+    return json.dumps(data, indent=2) + "\n"
+
+
+def to_dot(plan: Plan, system: System) -> str:
+    """Variables as ellipses, steps as boxes, edges along the data flow."""
+    from .planner import step_inputs
+
+    lines = [f"digraph {json.dumps(system.root.name)} {{", "  rankdir=LR;",
+             "  node [fontname=\"Helvetica\", fontsize=10];"]
+    seen = set()
+
+    def var(name):
+        if name not in seen:
+            seen.add(name)
+            shape = "doublecircle" if name in plan.targets else "ellipse"
+            lines.append(f"  {json.dumps(name)} [shape={shape}];")
+        return json.dumps(name)
+
+    for i, step in enumerate(plan.steps, start=1):
+        node = f"\"step {i}\""
+        if isinstance(step, Block):
+            label = f"block {step.number}\\ntears: {', '.join(step.tears)}"
+            lines.append(f"  {node} [shape=box, style=filled, fillcolor=\"#ffe7c2\", "
+                         f"label={json.dumps(label)}];")
+        elif isinstance(step, Check):
+            lines.append(f"  {node} [shape=octagon, label=\"check {_place(step.span)}\"];")
+        else:
+            label = f"{i}: {_place(step.span)}"
+            lines.append(f"  {node} [shape=box, label={json.dumps(label)}];")
+        for v in sorted(step_inputs(step, system)):
+            lines.append(f"  {var(system.variables[v].name)} -> {node};")
+        for name in outputs_of(step):
+            lines.append(f"  {node} -> {var(name)};")
+    lines.append("}")
+    return "\n".join(lines) + "\n"

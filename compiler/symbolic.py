@@ -1,0 +1,196 @@
+"""The symbolic layer: spec expressions as sympy, and equations solved for their variables.
+
+Everything here works in a component type's own names (`p_in`, `oil.rho`, `der(z)`), so that
+it is done once per type and every instance reuses it by renaming.
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+
+from . import syntax as ast
+from .builtins import CONSTANTS
+
+TIME = sp.Symbol("time")
+
+
+def der_name(name: str) -> str:
+    return f"der({name})"
+
+
+class Source(sp.Function):
+    """A time source: kept as a call in expressions, evaluated by the runtime."""
+
+    nargs = None
+
+    def fdiff(self, argindex=1):
+        return sp.S.Zero  # piecewise linear in time: their slopes never enter a Jacobian
+
+
+class step(Source):
+    nargs = 2
+
+
+class ramp(Source):
+    nargs = 3
+
+
+class trapezoid(Source):
+    nargs = 5
+
+
+class sine(Source):
+    nargs = 3
+
+    def fdiff(self, argindex=1):
+        t, f, phase = self.args
+        if argindex == 1:
+            return 2 * sp.pi * f * sp.cos(2 * sp.pi * f * t + phase)
+        return sp.S.Zero
+
+
+SOURCES = {"step": step, "ramp": ramp, "trapezoid": trapezoid, "sine": sine}
+
+_FUNCTIONS = {
+    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "asin": sp.asin, "acos": sp.acos,
+    "atan": sp.atan, "sinh": sp.sinh, "cosh": sp.cosh, "tanh": sp.tanh, "exp": sp.exp,
+    "log": sp.log, "sqrt": sp.sqrt, "abs": sp.Abs, "sign": sp.sign, "atan2": sp.atan2,
+    "min": sp.Min, "max": sp.Max,
+}
+
+
+class ToSympy:
+    """Converts expressions of one component type. `name_of(path)` gives the local name of a
+    path that denotes a variable, parameter or constant (and None for a built-in constant)."""
+
+    def __init__(self, name_of, functions: dict[str, ast.FnDecl]):
+        self.name_of = name_of
+        self.functions = functions
+
+    def __call__(self, e, bound: dict[str, sp.Expr] | None = None) -> sp.Expr:
+        bound = bound or {}
+        if isinstance(e, ast.Number):
+            text = e.text
+            if not any(c in text for c in ".eE"):
+                return sp.Integer(int(text))
+            return sp.Float(e.value)
+        if isinstance(e, ast.Path):
+            if len(e.parts) == 1 and e.parts[0] in bound:
+                return bound[e.parts[0]]
+            local = self.name_of(e)
+            if local is None:
+                return sp.pi if e.parts[0] == "pi" else sp.E
+            return sp.Symbol(local)
+        if isinstance(e, ast.Time):
+            return TIME
+        if isinstance(e, ast.Der):
+            return sp.Symbol(der_name(self.name_of(e.arg)))
+        if isinstance(e, ast.Unary):
+            inner = self(e.operand, bound)
+            return -inner if e.op == "-" else sp.Not(inner)
+        if isinstance(e, ast.IfExpr):
+            return sp.Piecewise((self(e.then, bound), self(e.cond, bound)),
+                                (self(e.else_, bound), True))
+        if isinstance(e, ast.Call):
+            args = [self(a, bound) for a in e.args]
+            fn = self.functions.get(e.func)
+            if fn is not None:
+                return self(fn.body, dict(zip(fn.params, args)))
+            if e.func == "log10":
+                return sp.log(args[0]) / sp.log(10)
+            if e.func in SOURCES:
+                return SOURCES[e.func](*args)
+            return _FUNCTIONS[e.func](*args)
+        a, b = self(e.left, bound), self(e.right, bound)
+        op = e.op
+        if op == "+":
+            return a + b
+        if op == "-":
+            return a - b
+        if op == "*":
+            return a * b
+        if op == "/":
+            return a / b
+        if op == "^":
+            return a ** b
+        if op == "and":
+            return sp.And(a, b)
+        if op == "or":
+            return sp.Or(a, b)
+        return {
+            "==": sp.Eq, "!=": sp.Ne, "<": sp.Lt, "<=": sp.Le, ">": sp.Gt, ">=": sp.Ge,
+        }[op](a, b, evaluate=False)
+
+
+# ---- solving an equation for one variable ----------------------------------------------------
+
+_INVERSE = {
+    sp.exp: sp.log,
+    sp.log: sp.exp,
+    sp.sinh: sp.asinh,
+    sp.tanh: sp.atanh,
+    sp.atan: sp.tan,
+    sp.asin: sp.sin,
+    sp.acos: sp.cos,
+}
+
+
+def solve_for(residual: sp.Expr, var: sp.Symbol) -> sp.Expr | None:
+    """The unique explicit solution of `residual = 0` for `var`, or None if there is none.
+
+    First by inverting the expression tree along the path to `var` where it occurs once (cheap,
+    as CoCoViLa does), then by sympy where the equation is linear in `var`. Non-unique inversions
+    (an even power, `abs`, a periodic function) are refused: the equation is then solved
+    numerically, in a block, where the iteration decides the branch.
+    """
+    if residual.count(var) == 1:
+        inverted = _invert(residual, sp.S.Zero, var)
+        if inverted is not None:
+            return inverted
+    if residual.has(sp.Piecewise, sp.Abs, sp.sign, sp.Min, sp.Max, Source):
+        return None
+    derivative = sp.diff(residual, var)
+    if derivative.has(var) or derivative == 0:
+        return None
+    solution = sp.solve(residual, var, dict=False)
+    if len(solution) == 1 and not solution[0].has(var):
+        return solution[0]
+    return None
+
+
+def _invert(expr: sp.Expr, target: sp.Expr, var: sp.Symbol) -> sp.Expr | None:
+    """Solve expr = target for var, where var occurs exactly once in expr."""
+    while expr != var:
+        if expr.is_Add:
+            inner = [a for a in expr.args if a.has(var)][0]
+            target = target - (expr - inner)
+            expr = inner
+        elif expr.is_Mul:
+            inner = [a for a in expr.args if a.has(var)][0]
+            rest = expr / inner
+            target = target / rest
+            expr = inner
+        elif expr.is_Pow:
+            base, exponent = expr.args
+            if exponent.has(var):
+                if base.has(var):
+                    return None
+                target = sp.log(target) / sp.log(base)
+                expr = exponent
+            elif exponent == -1:
+                target = 1 / target
+                expr = base
+            elif exponent == sp.Rational(1, 2):
+                target = target ** 2
+                expr = base
+            elif exponent.is_Integer and int(exponent) % 2 == 1:
+                target = sp.sign(target) * sp.Abs(target) ** (sp.Integer(1) / exponent)
+                expr = base
+            else:
+                return None
+        elif expr.func in _INVERSE and len(expr.args) == 1:
+            target = _INVERSE[expr.func](target)
+            expr = expr.args[0]
+        else:
+            return None
+    return target

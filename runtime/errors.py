@@ -1,0 +1,22 @@
+"""The error a model raises when a run fails: what, where in the spec, and when."""
+
+from __future__ import annotations
+
+
+class ModelError(Exception):
+    """A run that cannot go on. `place` is (file, line, column) in the spec, or None."""
+
+    def __init__(self, message: str, place=None, time=None):
+        self.message, self.place, self.time = message, place, time
+        super().__init__(self.describe())
+
+    def describe(self) -> str:
+        when = f" at t = {format_time(self.time)} s" if self.time is not None else ""
+        return f"{self.message}{when}"
+
+
+def format_time(t) -> str:
+    try:
+        return format(float(t), ".6g")
+    except (TypeError, ValueError):
+        return str(t)

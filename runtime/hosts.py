@@ -1,0 +1,53 @@
+"""Host functions of relations, `{module.func}`: looked up as `module.py` beside the spec file,
+then on the Python path. Shared by the compiler (to check) and generated models (to call)."""
+
+from __future__ import annotations
+
+import difflib
+import importlib
+import importlib.util
+import os
+
+
+class HostError(Exception):
+    pass
+
+
+_loaded: dict[tuple[str, str], object] = {}
+
+
+def load_module(module: str, directory: str):
+    key = (module, directory)
+    if key in _loaded:
+        return _loaded[key]
+    beside = os.path.join(directory, *module.split(".")) + ".py"
+    try:
+        if os.path.isfile(beside):
+            spec = importlib.util.spec_from_file_location(f"polesynth_host_{module}", beside)
+            loaded = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(loaded)
+        else:
+            loaded = importlib.import_module(module)
+    except ModuleNotFoundError as exc:
+        if exc.name and module.startswith(exc.name):
+            raise HostError(
+                f"host module `{module}` not found: there is no `{module.replace('.', '/')}.py` "
+                "beside the spec, and no such module on the Python path"
+            ) from None
+        raise HostError(f"host module `{module}` cannot be imported: {exc}") from None
+    except Exception as exc:  # the user's module failed while importing
+        raise HostError(f"host module `{module}` failed to import: {type(exc).__name__}: {exc}") \
+            from None
+    _loaded[key] = loaded
+    return loaded
+
+
+def load_function(module: str, func: str, directory: str):
+    loaded = load_module(module, directory)
+    fn = getattr(loaded, func, None)
+    if not callable(fn):
+        names = [n for n in dir(loaded) if not n.startswith("_") and callable(getattr(loaded, n))]
+        close = difflib.get_close_matches(func, names, n=1)
+        hint = f"; did you mean `{close[0]}`?" if close else ""
+        raise HostError(f"host module `{module}` has no function `{func}`{hint}")
+    return fn

@@ -1,0 +1,108 @@
+"""Results of a run: arrays in memory, CSV or NPZ on disk, a summary for people."""
+
+from __future__ import annotations
+
+import csv
+import os
+import tempfile
+from dataclasses import dataclass
+
+import numpy as np
+
+from .sweeps import Members
+
+
+@dataclass
+class Results:
+    component: str
+    times: np.ndarray  # (m,)
+    series: dict[str, np.ndarray]  # record entry as written -> (m, batch)
+    members: Members
+    units: dict[str, str]
+    seconds: float
+    method: str
+
+    def column_names(self, name: str) -> list[str]:
+        if self.members.size == 1 and not self.members.labels[0]:
+            return [name]
+        return [f"{name}[{label}]" for label in self.members.labels]
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.series[name]
+
+    def write(self, path: str) -> None:
+        """CSV for `.csv`, NumPy for `.npz`; written to a temporary file first, so that a run
+        that fails midway never leaves a file that looks complete."""
+        if path.endswith(".npz"):
+            self._atomic(path, self._write_npz)
+        else:
+            self._atomic(path, self._write_csv)
+
+    def _atomic(self, path, writer):
+        directory = os.path.dirname(os.path.abspath(path))
+        os.makedirs(directory, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=directory, prefix=".polesynth-", suffix=os.path.splitext(path)[1])
+        os.close(fd)
+        try:
+            writer(tmp)
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.remove(tmp)
+
+    def _write_csv(self, path):
+        with open(path, "w", newline="") as f:
+            out = csv.writer(f)
+            header = ["time"]
+            for name in self.series:
+                header += self.column_names(name)
+            out.writerow(header)
+            table = np.column_stack([self.times] + [self.series[n] for n in self.series])
+            for row in table:
+                out.writerow([format(v, ".12g") for v in row])
+
+    def _write_npz(self, path):
+        arrays = {"time": self.times, "labels": np.array(self.members.labels)}
+        for name, values in self.series.items():
+            arrays[name] = values
+        for name, values in self.members.values.items():
+            arrays[f"param:{name}"] = values
+        for name, stats in self.summary().items():
+            for key, value in stats.items():
+                arrays[f"summary:{name}:{key}"] = value
+        with open(path, "wb") as f:
+            np.savez(f, **arrays)
+
+    def final(self) -> dict[str, np.ndarray]:
+        return {name: values[-1] for name, values in self.series.items()}
+
+    def summary(self) -> dict[str, dict[str, float]]:
+        """Statistics over the members of each recorded variable at the end of the run."""
+        out = {}
+        for name, values in self.series.items():
+            end = values[-1]
+            out[name] = {
+                "mean": float(np.mean(end)), "std": float(np.std(end)),
+                "min": float(np.min(end)), "p5": float(np.percentile(end, 5)),
+                "p50": float(np.percentile(end, 50)), "p95": float(np.percentile(end, 95)),
+                "max": float(np.max(end)),
+            }
+        return out
+
+    def report(self) -> str:
+        lines = []
+        size = self.members.size
+        what = "1 run" if size == 1 else f"{size} members" + (" (Monte Carlo)" if self.members.monte_carlo else "")
+        lines.append(f"{self.component}: {what}, t = {self.times[0]:g} .. {self.times[-1]:g} s, "
+                     f"{self.method}, {self.seconds:.2f} s")
+        if self.members.monte_carlo:
+            for name, s in self.summary().items():
+                unit = f" {self.units[name]}" if name in self.units else ""
+                lines.append(f"  {name} at the end: mean {s['mean']:.6g}, sd {s['std']:.3g}, "
+                             f"5% {s['p5']:.6g}, 95% {s['p95']:.6g}{unit}")
+            return "\n".join(lines)
+        for name, values in self.series.items():
+            unit = f" {self.units[name]}" if name in self.units else ""
+            for column, v in zip(self.column_names(name), values[-1]):
+                lines.append(f"  {column} = {v:.6g}{unit}")
+        return "\n".join(lines)

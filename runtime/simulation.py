@@ -1,0 +1,153 @@
+"""Running a generated model: parameters, sweeps, the initial state, integration, recording."""
+
+from __future__ import annotations
+
+import time as clock
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import integrate, newton
+from .errors import ModelError
+from .results import Results
+from .sweeps import Members, expand
+
+DEFAULTS = {"start": 0.0, "method": "lsoda", "rtol": 1e-6, "atol": 1e-9, "init": "rest",
+            "seed": 0}
+
+
+@dataclass(frozen=True)
+class Settings:
+    start: float
+    stop: float
+    method: str
+    step: float | None
+    rtol: float
+    atol: float
+    output: float
+    init: str
+    seed: int
+
+
+def _scalar(name, value) -> float:
+    array = np.asarray(value, dtype=float)
+    if array.ndim and np.ptp(array) != 0:
+        raise ModelError(f"the setting `{name}` must be the same for every member of a sweep")
+    return float(array.ravel()[0]) if array.ndim else float(array)
+
+
+def read_settings(model, p) -> Settings:
+    raw = {**DEFAULTS, **model.settings(p)}
+    if "stop" not in raw:
+        raise ModelError("the component has no `simulate` block with a `stop` time")
+    start, stop = _scalar("start", raw["start"]), _scalar("stop", raw["stop"])
+    if not stop > start:
+        raise ModelError(f"`stop` ({stop:g}) must be after `start` ({start:g})")
+    step = _scalar("step", raw["step"]) if "step" in raw else None
+    if step is not None and not step > 0:
+        raise ModelError(f"`step` must be positive, not {step:g}")
+    if raw["method"] in ("euler", "rk4") and step is None:
+        raise ModelError(f"method `{raw['method']}` needs a `step`")
+    output = _scalar("output", raw["output"]) if "output" in raw else (stop - start) / 1000
+    if not output > 0:
+        raise ModelError(f"`output` must be positive, not {output:g}")
+    rtol, atol = _scalar("rtol", raw["rtol"]), _scalar("atol", raw["atol"])
+    if not (rtol > 0 and atol > 0):
+        raise ModelError("`rtol` and `atol` must be positive")
+    return Settings(start, stop, raw["method"], step, rtol, atol, output, raw["init"],
+                    int(_scalar("seed", raw["seed"])))
+
+
+def output_times(s: Settings) -> np.ndarray:
+    count = int(np.floor((s.stop - s.start) / s.output + 1e-9))
+    times = s.start + s.output * np.arange(count + 1)
+    if s.stop - times[-1] > 1e-12 * max(1.0, abs(s.stop)):
+        times = np.append(times, s.stop)
+    times[-1] = min(times[-1], s.stop)
+    return times
+
+
+def members_of(model, given: dict) -> Members:
+    """The sweeps of the model, less those that `given` fixes to a single value."""
+    base = model.parameters(given)
+    seed = read_settings(model, base).seed if "stop" in model.settings(base) else 0
+    sweeps = [sw for sw in model.sweeps(base) if sw[0] not in given]
+    return expand(sweeps, seed)
+
+
+def run(model, given: dict | None = None, progress=None) -> Results:
+    """Simulate as the model's `simulate` block says; `given` overrides parameter values."""
+    given = dict(given or {})
+    began = clock.perf_counter()
+    members = members_of(model, given)
+    p = model.parameters({**given, **members.values})
+    s = read_settings(model, p)
+    evaluate = model.bind(p)
+    batch = members.size
+    n = len(model.STATES)
+    x0 = np.empty((n, batch))
+    for i, v in enumerate(model.initial_state(p)):
+        x0[i] = v
+
+    def rhs(t, x):
+        d = evaluate(t, x)
+        out = np.empty((n, x.shape[1]))
+        for i, v in enumerate(d):
+            out[i] = v
+        if not np.all(np.isfinite(out)):
+            _explain_nonfinite(model, evaluate, t, x)
+        return out
+
+    if s.init == "steady":
+        x0 = steady_state(rhs, x0, s.start, model.STATES)
+    times = output_times(s)
+    if progress is not None:
+        progress.span(s.start, s.stop, batch)
+    corners = [float(c) for c in np.ravel(model.corners(p))] if model.corners(p) else []
+    states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
+                                 progress)
+    series = _record(model, evaluate, times, states, batch)
+    return Results(model.COMPONENT, times, series, members, model.UNITS,
+                   clock.perf_counter() - began, s.method)
+
+
+def _record(model, evaluate, times, states, batch):
+    series = {name: np.empty((len(times), batch)) for name in model.RECORD}
+    for k, t in enumerate(times):
+        _, values = evaluate(t, states[k], "record")
+        for name, v in zip(model.RECORD, values):
+            series[name][k] = v
+    return series
+
+
+def steady_state(rhs, x0, t, names):
+    """Solve der(x) = 0 for the states, from x0, by Newton with a finite-difference Jacobian."""
+    n = x0.shape[0]
+    scale = np.maximum(np.abs(x0), 1e-8)
+
+    def system(x):
+        x = np.asarray(x, dtype=float)
+        f0 = rhs(t, x)
+        jacobian = [[None] * n for _ in range(n)]
+        for j in range(n):
+            h = 1e-7 * np.maximum(np.abs(x[j]), scale[j])
+            shifted = x.copy()
+            shifted[j] = x[j] + h
+            column = (rhs(t, shifted) - f0) / h
+            for i in range(n):
+                jacobian[i][j] = column[i]
+        return list(f0), jacobian
+
+    try:
+        return newton.newton(system, x0, list(names), "steady state", None, t)
+    except ModelError as exc:
+        raise ModelError("init = steady: " + exc.message.replace("loop block steady state ", ""),
+                         None, t) from None
+
+
+def _explain_nonfinite(model, evaluate, t, x):
+    values = evaluate(t, x, "all")
+    for ident, name in model.NAMES.items():
+        if ident in values and not np.all(np.isfinite(values[ident])):
+            raise ModelError(f"`{name}` is not a finite number (NaN or infinite)", None, t)
+    raise ModelError("a derivative is not a finite number (NaN or infinite)", None, t)

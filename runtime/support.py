@@ -1,0 +1,99 @@
+"""The small helpers generated code calls: blocks, host functions, checks."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ModelError
+from .hosts import HostError, load_function
+from .newton import newton
+
+
+@dataclass(frozen=True)
+class BlockInfo:
+    number: int
+    tears: tuple[str, ...]
+    place: tuple | None
+
+
+def solve_block(system, start, info: BlockInfo, t):
+    """Solve a loop block by Newton from its last solution (kept in `start`, a one-item list)."""
+    holder = {}
+
+    def residuals_and_jacobian(x):
+        residuals, jacobian, values = system(x)
+        holder["values"] = values
+        return residuals, jacobian
+
+    x = newton(residuals_and_jacobian, start[0], info.tears, info.number, info.place, t)
+    start[0] = x
+    return holder["values"]
+
+
+def host(module: str, func: str, directory: str):
+    try:
+        return load_function(module, func, directory)
+    except HostError as exc:
+        raise ModelError(str(exc)) from None
+
+
+def call_host(fn, n_outputs: int, place, t, *args):
+    """Call a host function with whole arrays; check that it returns what the spec says."""
+    try:
+        result = fn(*args)
+    except ModelError:
+        raise
+    except Exception as exc:
+        raise ModelError(f"host function `{_name(fn)}` raised {type(exc).__name__}: {exc}",
+                         place, t) from None
+    return _outputs(fn, result, n_outputs, place, t)
+
+
+def member_by_member(fn, n_outputs: int, place, t, *args):
+    """Call a host function marked `scalar` once per member of the batch, with floats."""
+    arrays = [a for a in args if isinstance(a, np.ndarray) and a.ndim > 0]
+    if not arrays:
+        return call_host(fn, n_outputs, place, t, *args)
+    size = np.broadcast(*arrays).shape[0]
+    per_member = []
+    for k in range(size):
+        member = [a[k] if isinstance(a, np.ndarray) and a.ndim > 0 else a for a in args]
+        member = [float(m) if isinstance(m, np.generic) else m for m in member]
+        out = call_host(fn, n_outputs, place, t, *member)
+        per_member.append(out if n_outputs > 1 else (out,))
+    columns = [np.array([m[i] for m in per_member], dtype=float) for i in range(n_outputs)]
+    return tuple(columns) if n_outputs > 1 else columns[0]
+
+
+def _outputs(fn, result, n_outputs, place, t):
+    if n_outputs == 1:
+        if isinstance(result, tuple):
+            if len(result) != 1:
+                raise ModelError(f"host function `{_name(fn)}` returned {len(result)} values; "
+                                 "the relation has 1 output", place, t)
+            return result[0]
+        return result
+    if not isinstance(result, (tuple, list)) or len(result) != n_outputs:
+        got = len(result) if isinstance(result, (tuple, list)) else 1
+        raise ModelError(f"host function `{_name(fn)}` returned {got} value(s); the relation has "
+                         f"{n_outputs} outputs", place, t)
+    return tuple(result)
+
+
+def _name(fn) -> str:
+    return f"{getattr(fn, '__module__', '?')}.{getattr(fn, '__name__', '?')}".replace(
+        "polesynth_host_", "")
+
+
+def missing(name: str, place):
+    raise ModelError(f"parameter `{name}` has no value; give it one with `--set {name}=...` "
+                     "or where its component is instantiated", place)
+
+
+def check(condition, message, place, t):
+    """An assertion of the spec: stop the run with its message where it fails."""
+    if not np.all(condition):
+        raise ModelError(f"assertion failed: {message}" if message else "assertion failed",
+                         place, t)

@@ -1,0 +1,84 @@
+"""Sweeps: the members of a family of curves, a grid, or a Monte-Carlo study."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ModelError
+
+
+@dataclass(frozen=True)
+class Members:
+    """The batch of a run: each swept parameter's values (one per member) and the labels."""
+
+    values: dict[str, np.ndarray]
+    labels: list[str]  # "" for a single run, "Uamp=2", "Uamp=2;p1=7e+06", "#17"
+    monte_carlo: bool
+
+    @property
+    def size(self) -> int:
+        return len(self.labels)
+
+
+def _label_value(v: float) -> str:
+    return format(float(v), ".12g")
+
+
+def expand(sweeps, seed: int = 0) -> Members:
+    """Lists and linspaces cross into a grid, the first varying slowest; random sweeps with the
+    same number of samples are drawn jointly (member k takes the k-th sample of each)."""
+    if not sweeps:
+        return Members({}, [""], False)
+    rng = np.random.default_rng(int(seed))
+    axes: list[tuple[list[str], np.ndarray, bool]] = []  # (names, values (n, k), random?)
+    random_groups: dict[int, int] = {}
+    for name, kind, args in sweeps:
+        if kind == "list":
+            values = np.array([float(a) for a in args])
+            axes.append(([name], values[:, None], False))
+            continue
+        n = _count(name, args[2])
+        if kind == "linspace":
+            axes.append(([name], np.linspace(float(args[0]), float(args[1]), n)[:, None], False))
+            continue
+        if kind == "normal":
+            sd = float(args[1])
+            if sd < 0:
+                raise ModelError(f"sweep of `{name}`: the standard deviation must not be negative")
+            sample = rng.normal(float(args[0]), sd, n)
+        else:
+            lo, hi = float(args[0]), float(args[1])
+            if hi < lo:
+                raise ModelError(f"sweep of `{name}`: uniform({lo:g}, {hi:g}) has hi < lo")
+            sample = rng.uniform(lo, hi, n)
+        if n in random_groups:
+            names, values, _ = axes[random_groups[n]]
+            axes[random_groups[n]] = (names + [name], np.column_stack([values, sample]), True)
+        else:
+            random_groups[n] = len(axes)
+            axes.append(([name], sample[:, None], True))
+    monte_carlo = any(r for _, _, r in axes)
+    grids = np.meshgrid(*[np.arange(len(v)) for _, v, _ in axes], indexing="ij")
+    picks = [g.ravel() for g in grids]
+    values: dict[str, np.ndarray] = {}
+    for (names, table, _), pick in zip(axes, picks):
+        for j, name in enumerate(names):
+            values[name] = table[pick, j]
+    size = len(picks[0])
+    labels = []
+    for k in range(size):
+        if monte_carlo:
+            labels.append(f"#{k}")
+        else:
+            labels.append(";".join(f"{n}={_label_value(values[n][k])}" for n in values))
+    return Members(values, labels, monte_carlo)
+
+
+def _count(name, n) -> int:
+    value = float(n)
+    if not value.is_integer() or value < 1:
+        raise ModelError(f"sweep of `{name}`: the number of samples must be a whole number of "
+                         f"at least 1, not {value:g}")
+    return int(value)
