@@ -53,8 +53,26 @@ def _digest(path: str) -> str | None:
         return None
 
 
+_FINGERPRINT: list[str] = []
+
+
+def compiler_fingerprint() -> str:
+    """The version and a hash of the compiler's own sources: a changed compiler never reuses a
+    module that an older one generated."""
+    if not _FINGERPRINT:
+        digest = hashlib.sha256(__version__.encode())
+        here = os.path.dirname(os.path.abspath(__file__))
+        for folder in (here, os.path.join(here, "templates")):
+            for name in sorted(os.listdir(folder)):
+                if name.endswith((".py", ".j2", ".lark")):
+                    with open(os.path.join(folder, name), "rb") as f:
+                        digest.update(name.encode() + f.read())
+        _FINGERPRINT.append(digest.hexdigest()[:16])
+    return _FINGERPRINT[0]
+
+
 def _key(file: str, component: str | None, problem: str) -> str:
-    text = json.dumps([__version__, os.path.abspath(file), component, problem])
+    text = json.dumps([compiler_fingerprint(), os.path.abspath(file), component, problem])
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
@@ -115,7 +133,7 @@ def _from_cache(directory: str, key: str) -> Compiled | None:
             source = f.read()
     except (OSError, ValueError):
         return None
-    if meta.get("version") != __version__:
+    if meta.get("version") != compiler_fingerprint():
         return None
     for path, digest in meta.get("files", {}).items():
         if _digest(path) != digest:
@@ -136,7 +154,7 @@ def _from_cache(directory: str, key: str) -> Compiled | None:
 def _store(directory: str, key: str, source: str, program: Program, warnings) -> None:
     files = {os.path.abspath(p): _digest(p) for p in program.files.files}
     meta = {
-        "version": __version__,
+        "version": compiler_fingerprint(),
         "files": files,
         "warnings": [
             {"message": w.message, **({"file": w.span.file, "line": w.span.line,

@@ -20,7 +20,7 @@ from . import syntax as ast
 from .codeprint import ModelPrinter, Names
 from .flatten import FlatEquation, System, parameter_order, qualify, rename
 from .plan import Assign, Block, Call, Check, Plan
-from .symbolic import TIME, Source, ToSympy
+from .symbolic import TIME, Source, ToSympy, symbol
 
 _TEMPLATES = jinja2.Environment(
     loader=jinja2.FileSystemLoader(Path(__file__).parent / "templates"),
@@ -157,17 +157,22 @@ class Emitter:
                     g = f"d_{self.ident(s.target)}_{k}"
                     body.line(f"{g} = {_sum(parts)}")
                     gradient[s.target][k] = g
-        residuals, jacobian = [], []
+        residuals, jacobian, scales = [], [], []
         for eq in block.residuals:
-            residuals.append(self.code(eq.residual()))
+            residual = eq.residual()
+            residuals.append(self.code(residual))
+            terms = residual.args if residual.is_Add else (residual,)
+            scales.append(" + ".join(f"np.abs({self.code(term)})" for term in terms))
             terms = self._chain(eq, None, gradient)
             jacobian.append([_sum(terms.get(k, [])) for k in range(len(tears))])
         body.line("residuals = (" + ", ".join(residuals) + ("," if len(residuals) == 1 else "")
                   + ")")
         rows = ["(" + ", ".join(row) + ("," if len(row) == 1 else "") + ")" for row in jacobian]
         body.line("jacobian = (" + ", ".join(rows) + ("," if len(rows) == 1 else "") + ")")
+        body.line("scales = (" + ", ".join(scales) + ("," if len(scales) == 1 else "") + ")")
         values = ", ".join(self.ident(v) for v in unknowns)
-        body.line(f"return residuals, jacobian, ({values}{',' if len(unknowns) == 1 else ''})")
+        body.line("return residuals, jacobian, scales, "
+                  f"({values}{',' if len(unknowns) == 1 else ''})")
         out.lines.extend(body.lines)
         t = "t" if in_time else "None"
         targets = ", ".join(self.ident(v) for v in unknowns)
@@ -267,7 +272,7 @@ def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
                 for src in expr.atoms(Source):
                     if src.args[0] != TIME or any(a.has(TIME) for a in src.args[1:]):
                         continue
-                    if any(a.free_symbols - {sp.Symbol(n) for n in system.params}
+                    if any(a.free_symbols - {symbol(n) for n in system.params}
                            for a in src.args[1:]):
                         continue
                     key = str(src)

@@ -17,7 +17,7 @@ from . import syntax as ast
 from .diagnostics import Span, error
 from ..runtime.hosts import HostError, load_function
 from .resolve import ComponentType, Program, lookup
-from .symbolic import TIME, ToSympy, der_name, solve_for
+from .symbolic import TIME, ToSympy, der_name, solve_for, symbol
 
 
 def qualify(prefix: str, local: str) -> str:
@@ -40,7 +40,7 @@ class EquationTemplate:
 
     def solution(self, local: str) -> sp.Expr | None:
         if local not in self._solutions:
-            self._solutions[local] = solve_for(self.residual, sp.Symbol(local))
+            self._solutions[local] = solve_for(self.residual, symbol(local))
         return self._solutions[local]
 
     def partial(self, solved_for: str | None, wrt: str) -> sp.Expr:
@@ -48,7 +48,7 @@ class EquationTemplate:
         key = (solved_for or "", wrt)
         if key not in self._partials:
             expr = self.residual if solved_for is None else self.solution(solved_for)
-            self._partials[key] = sp.diff(expr, sp.Symbol(wrt))
+            self._partials[key] = sp.diff(expr, symbol(wrt))
         return self._partials[key]
 
 
@@ -168,7 +168,7 @@ def _residuals(program, ctype, eq: ast.Equation, convert) -> list[sp.Expr]:
         for left, right in zip(poles[0].members, poles[1].members):
             a = ".".join(eq.lhs.parts[:-1] + left.parts)
             b = ".".join(eq.rhs.parts[:-1] + right.parts)
-            out.append(sp.Symbol(a) - sp.Symbol(b))
+            out.append(symbol(a) - symbol(b))
         return out
     return [convert(eq.lhs) - convert(eq.rhs)]
 
@@ -253,7 +253,7 @@ class System:
 def rename(expr: sp.Expr, prefix: str) -> sp.Expr:
     if not prefix:
         return expr
-    mapping = {s: sp.Symbol(qualify(prefix, s.name)) for s in expr.free_symbols if s != TIME}
+    mapping = {s: symbol(qualify(prefix, s.name)) for s in expr.free_symbols if s != TIME}
     return expr.xreplace(mapping)
 
 

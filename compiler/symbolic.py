@@ -11,7 +11,14 @@ import sympy as sp
 from . import syntax as ast
 from .builtins import CONSTANTS
 
-TIME = sp.Symbol("time")
+
+
+def symbol(name: str) -> sp.Symbol:
+    """The symbol of a spec name. Every quantity is real: so |x| differentiates to sign(x)."""
+    return sp.Symbol(name, real=True)
+
+
+TIME = symbol("time")
 
 
 def der_name(name: str) -> str:
@@ -80,11 +87,11 @@ class ToSympy:
             local = self.name_of(e)
             if local is None:
                 return sp.pi if e.parts[0] == "pi" else sp.E
-            return sp.Symbol(local)
+            return symbol(local)
         if isinstance(e, ast.Time):
             return TIME
         if isinstance(e, ast.Der):
-            return sp.Symbol(der_name(self.name_of(e.arg)))
+            return symbol(der_name(self.name_of(e.arg)))
         if isinstance(e, ast.Unary):
             inner = self(e.operand, bound)
             return -inner if e.op == "-" else sp.Not(inner)

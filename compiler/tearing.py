@@ -76,7 +76,7 @@ def _best_tear(unknown, eqs_of, count, used, eq_vars, solvable, var_names, hints
                 unlocked += 1
         occurrences = sum(1 for e in eqs_of[v] if e not in used)
         name = var_names[v]
-        return (unlocked > 0, name in hints, name in has_init, unlocked, occurrences, _neg(name))
+        return (name in hints, unlocked > 0, name in has_init, unlocked, occurrences, _neg(name))
 
     return max(sorted(unknown), key=score)
 

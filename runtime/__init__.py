@@ -4,12 +4,11 @@ Generated modules import it as `from polesynth import runtime as rt`.
 """
 
 from .errors import ModelError
-from .newton import newton
 from .sources import corners, ramp, sine, step, trapezoid
 from .support import (BlockInfo, call_host, check, host, member_by_member, missing,
                       solve_block)
 
 __all__ = [
     "BlockInfo", "ModelError", "call_host", "check", "corners", "host", "member_by_member",
-    "missing", "newton", "ramp", "sine", "solve_block", "step", "trapezoid",
+    "missing", "ramp", "sine", "solve_block", "step", "trapezoid",
 ]

@@ -8,6 +8,7 @@ from .errors import ModelError
 
 MAX_ITERATIONS = 60
 STEP_TOLERANCE = 1e-10
+RESIDUAL_TOLERANCE = 1e-10  # relative to the sum of the magnitudes of the residual's terms
 
 statistics = {"solves": 0, "iterations": 0}
 
@@ -19,56 +20,78 @@ def _as_array(values, n, batch):
     return out
 
 
-def newton(system, start, names, block, place, t):
+def solve(system, start, names, block, place, t):
     """Solve system(x) = 0 for the tear variables x, from `start`.
 
-    `system(x)` returns (residuals, jacobian): a sequence of n residuals and an n x n nested
-    sequence of partial derivatives, each a float or an array of shape (batch,). Returns x as an
-    array of shape (n,) or (n, batch). Raises ModelError naming the block, its variables and the
-    time when it does not converge.
+    `system(x)` returns (residuals, jacobian, scales): n residuals, an n x n nested sequence of
+    partial derivatives, and for each residual the sum of the magnitudes of its terms (or None),
+    each a float or an array of shape (batch,). The iteration has converged when every residual
+    is below RESIDUAL_TOLERANCE times its scale (round-off of the terms that cancel), or when
+    the Newton step is negligible against the variables. Returns x, of shape (n,) or (n, batch).
+    Raises ModelError naming the block, its variables and the time when it does not converge.
     """
     x = np.array(start, dtype=float)
     n = len(names)
     statistics["solves"] += 1
-    residual, jacobian = system(list(x))
+    residual, jacobian, scales = system(list(x))
     batch = np.broadcast(*residual, *[j for row in jacobian for j in row], x[0]).shape
     if x.shape[1:] != batch:
         x = np.broadcast_to(x.reshape((n,) + (1,) * len(batch)) if x.ndim == 1 else x,
                             (n,) + batch).copy()
-        residual, jacobian = system(list(x))
+        residual, jacobian, scales = system(list(x))
     r = _as_array(residual, n, batch)
-    norm = _norm(r)
+    error = _error(r, scales, _matrix(jacobian, n, batch), x, n, batch)
+    if np.all(error <= RESIDUAL_TOLERANCE):
+        return x
+    J = _matrix(jacobian, n, batch)
     for _ in range(MAX_ITERATIONS):
         statistics["iterations"] += 1
-        J = np.empty((n, n) + batch)
-        for i, row in enumerate(jacobian):
-            for k, v in enumerate(row):
-                J[i, k] = v
         dx = _solve(J, r, batch)
         if dx is None:
             _fail("the Jacobian of the block is singular", names, x, r, block, place, t)
-        scale = 1.0
-        for _halving in range(12):
-            trial = x - scale * dx
-            residual, jacobian = system(list(trial))
+        # Damped where the step makes things worse, member by member; near the solution (where
+        # only round-off is left to fight) the full Newton step is taken.
+        length = np.ones(batch)
+        for _halving in range(20):
+            trial = x - length * dx
+            residual, jacobian, scales = system(list(trial))
             r_trial = _as_array(residual, n, batch)
-            norm_trial = _norm(r_trial)
-            if np.all(np.isfinite(norm_trial)) and np.all(norm_trial <= norm * (1 + 1e-12) + 1e-300):
+            J_trial = _matrix(jacobian, n, batch)
+            error_trial = _error(r_trial, scales, J_trial, trial, n, batch)
+            good = np.isfinite(error_trial) & ((error_trial <= error * (1 + 1e-9))
+                                               | (error <= 1e-6))
+            if np.all(good):
                 break
-            scale /= 2
-        else:
-            trial = x - scale * dx
+            length = np.where(good, length, length / 2)
         step = np.abs(trial - x)
-        x, r, norm = trial, r_trial, norm_trial
-        if np.all(step <= STEP_TOLERANCE * (np.abs(x) + 1e-30)) or np.all(norm == 0):
-            if not np.all(np.isfinite(x)):
-                _fail("the iteration produced NaN", names, x, r, block, place, t)
+        x, r, J, error = trial, r_trial, J_trial, error_trial
+        if not np.all(np.isfinite(x)):
+            _fail("the iteration produced NaN", names, x, r, block, place, t)
+        if np.all((error <= RESIDUAL_TOLERANCE)
+                  | np.all(step <= STEP_TOLERANCE * np.abs(x), axis=0)):
             return x
     _fail(f"did not converge in {MAX_ITERATIONS} Newton iterations", names, x, r, block, place, t)
 
 
-def _norm(r):
-    return np.max(np.abs(r), axis=0)
+def _matrix(jacobian, n, batch):
+    J = np.empty((n, n) + batch)
+    for i, row in enumerate(jacobian):
+        for k, v in enumerate(row):
+            J[i, k] = v
+    return J
+
+
+def _error(r, scales, J, x, n, batch):
+    """The largest residual relative to its scale, per member: the scale of a residual is the
+    magnitude of its own terms plus what a relative change of the iteration variables would
+    change it by, so that the error is a backward error, free of units."""
+    scale = np.einsum("ik...,k...->i...", np.abs(J), np.abs(x))
+    if scales is not None:
+        scale = scale + _as_array(scales, n, batch)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        relative = np.abs(r) / scale
+    relative = np.where(r == 0, 0.0, relative)
+    return np.max(relative, axis=0)
 
 
 def _solve(J, r, batch):

@@ -136,10 +136,10 @@ def steady_state(rhs, x0, t, names):
             column = (rhs(t, shifted) - f0) / h
             for i in range(n):
                 jacobian[i][j] = column[i]
-        return list(f0), jacobian
+        return list(f0), jacobian, None
 
     try:
-        return newton.newton(system, x0, list(names), "steady state", None, t)
+        return newton.solve(system, x0, list(names), "steady state", None, t)
     except ModelError as exc:
         raise ModelError("init = steady: " + exc.message.replace("loop block steady state ", ""),
                          None, t) from None

@@ -8,7 +8,7 @@ import numpy as np
 
 from .errors import ModelError
 from .hosts import HostError, load_function
-from .newton import newton
+from . import newton
 
 
 @dataclass(frozen=True)
@@ -23,11 +23,11 @@ def solve_block(system, start, info: BlockInfo, t):
     holder = {}
 
     def residuals_and_jacobian(x):
-        residuals, jacobian, values = system(x)
+        residuals, jacobian, scales, values = system(x)
         holder["values"] = values
-        return residuals, jacobian
+        return residuals, jacobian, scales
 
-    x = newton(residuals_and_jacobian, start[0], info.tears, info.number, info.place, t)
+    x = newton.solve(residuals_and_jacobian, start[0], info.tears, info.number, info.place, t)
     start[0] = x
     return holder["values"]
 
