@@ -7,8 +7,11 @@ import numpy as np
 from .errors import ModelError
 
 MAX_ITERATIONS = 60
-STEP_TOLERANCE = 1e-10
-RESIDUAL_TOLERANCE = 1e-10  # relative to the sum of the magnitudes of the residual's terms
+STEP_TOLERANCE = 1e-15
+# The error is relative (see _error). The iteration goes on to round-off: an integrator's error
+# control sees the solution's noise in the derivatives, and a loose tolerance makes it crawl.
+RESIDUAL_TOLERANCE = 1e-14
+ROUND_OFF = 1e-8  # below this, an iteration that no longer gains a factor of 10 has converged
 
 statistics = {"solves": 0, "iterations": 0}
 
@@ -64,10 +67,11 @@ def solve(system, start, names, block, place, t):
                 break
             length = np.where(good, length, length / 2)
         step = np.abs(trial - x)
+        stalled = (error_trial <= ROUND_OFF) & (error_trial > error / 10)
         x, r, J, error = trial, r_trial, J_trial, error_trial
         if not np.all(np.isfinite(x)):
             _fail("the iteration produced NaN", names, x, r, block, place, t)
-        if np.all((error <= RESIDUAL_TOLERANCE)
+        if np.all((error <= RESIDUAL_TOLERANCE) | stalled
                   | np.all(step <= STEP_TOLERANCE * np.abs(x), axis=0)):
             return x
     _fail(f"did not converge in {MAX_ITERATIONS} Newton iterations", names, x, r, block, place, t)
