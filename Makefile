@@ -12,8 +12,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/polesynth check specs/examples/resistors.spec
-	$(BIN)/polesynth compute specs/examples/resistors.spec
+	$(BIN)/polesynth run specs/servovalve/fig4_step.spec --out out/fig4_step.csv --plot out/fig4_step.png
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

@@ -162,7 +162,6 @@ def resolve(files: LoadedFiles, reporter: Reporter) -> Program:
         visible_functions[path] = functions
 
     program = Program(files, {}, {})
-    building: list[str] = []
 
     def build(name: str) -> ComponentType | None:
         if name in program.types:
@@ -170,6 +169,7 @@ def resolve(files: LoadedFiles, reporter: Reporter) -> Program:
         comp, path = declared[name]
         ctype = ComponentType(name, comp, path)
         ctype.functions.update(visible_functions[path])
+        building.append(name)
         if comp.extends is not None:
             if comp.extends in building:
                 cycle = building[building.index(comp.extends):] + [comp.extends]
@@ -181,23 +181,19 @@ def resolve(files: LoadedFiles, reporter: Reporter) -> Program:
                     + did_you_mean(comp.extends, declared),
                     comp.extends_span,
                 )
-            elif not _check_visible(comp.extends, comp.extends_span, path, declared,
-                                    visible_types, reporter):
-                pass
-            else:
-                building.append(name)
+            elif _check_visible(comp.extends, comp.extends_span, path, declared, visible_types,
+                                reporter):
                 base = build(comp.extends)
-                building.pop()
                 if base is not None:
                     _inherit(ctype, base)
+        building.pop()
         _add_own(ctype, comp, reporter)
         program.types[name] = ctype
         return ctype
 
+    building: list[str] = []
     for name in declared:
-        building = [name]
         build(name)
-        building = []
 
     for ctype in program.types.values():
         for table in (ctype.params, ctype.consts, ctype.vars):

@@ -1,0 +1,66 @@
+"""Shared helpers: run the command line in-process, write specs into a temporary folder."""
+
+from __future__ import annotations
+
+import os
+import textwrap
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from polesynth.compiler.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+SPECS = ROOT / "specs"
+
+
+@pytest.fixture(autouse=True, scope="session")
+def _private_cache(tmp_path_factory):
+    os.environ["POLESYNTH_CACHE"] = str(tmp_path_factory.mktemp("cache"))
+
+
+@dataclass
+class Result:
+    code: int
+    out: str
+    err: str
+
+
+@pytest.fixture
+def cli(capsys):
+    """cli("check", path, ...) -> Result(code, out, err)."""
+
+    def run(*args) -> Result:
+        capsys.readouterr()
+        try:
+            code = main([str(a) for a in args])
+        except SystemExit as exc:  # argparse
+            code = exc.code
+        captured = capsys.readouterr()
+        return Result(code, captured.out, captured.err)
+
+    return run
+
+
+@pytest.fixture
+def write(tmp_path):
+    """write("name.spec", text) -> path of the file, dedented."""
+
+    def put(name: str, text: str) -> Path:
+        path = tmp_path / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(textwrap.dedent(text).lstrip("\n"))
+        return path
+
+    return put
+
+
+def values(out: str) -> dict[str, float]:
+    """The `name = value [unit]` lines of `polesynth compute`."""
+    result = {}
+    for line in out.splitlines():
+        if " = " in line:
+            name, _, rest = line.partition(" = ")
+            result[name.strip()] = float(rest.split()[0])
+    return result
