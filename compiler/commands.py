@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import sys
 
 from ..runtime.errors import ModelError
+from ..runtime.simulation import compute as evaluate_goal
 from . import plan_format
 from .build import DYNAMICS, choose_problem, compile_model, generate, plan_problem
 from .diagnostics import Diagnostic, SpecError, did_you_mean, error, render
@@ -195,33 +195,15 @@ def compute(args) -> int:
     values = parse_sets(args.set)
     _check_sets(model, values, model.GOAL_INPUTS)
     try:
-        given = {n: v for n, v in values.items() if n in model.SETTABLE}
-        p = model.parameters(given)
-        start = model.settings(p).get("start", 0.0)
-        inputs = dict(zip(model.STATES, model.initial_state(p)))
-        for name in model.GOAL_INPUTS:
-            if name in values:
-                inputs[name] = values[name]
-            elif name in p:
-                inputs[name] = p[name]
-            else:
-                raise error(f"goal input `{name}` needs a value: --set {name}=...")
-        outputs = model.bind(p)(start, inputs)
+        results = evaluate_goal(model, values)
     except ModelError as exc:
         raise model_error(exc) from None
-    results = {}
-    for name in model.GOAL_OUTPUTS:
-        value = outputs[name] if name in outputs else p[name]
-        results[name] = float(value)
     if args.json:
         print(json.dumps(results, indent=2))
     else:
         for name, value in results.items():
             unit = model.UNITS.get(name)
             print(f"{name} = {format(value, '.12g')}" + (f" [{unit}]" if unit else ""))
-    for name, value in results.items():
-        if not math.isfinite(value):
-            raise error(f"`{name}` is not a finite number ({value})")
     return 0
 
 

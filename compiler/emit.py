@@ -19,7 +19,7 @@ from . import __version__
 from . import syntax as ast
 from .codeprint import ModelPrinter, Names
 from .flatten import FlatEquation, System, parameter_order, qualify, rename
-from .plan import Assign, Block, Call, Check, Plan
+from .plan import Assign, Block, Call, Check, Plan, outputs_of
 from .symbolic import TIME, Source, ToSympy, symbol
 
 _TEMPLATES = jinja2.Environment(
@@ -76,6 +76,7 @@ class Emitter:
         self.hosts: dict[tuple, str] = {}
         self.blocks: list[str] = []  # module-level constants for the blocks
         self.subtask_counter = 0
+        self.places: dict[str, str] = {}  # identifier -> place of the step computing it
 
     def code(self, expr: sp.Expr) -> str:
         return self.printer.doprint(expr)
@@ -87,6 +88,8 @@ class Emitter:
 
     def steps(self, steps, out: _Writer, in_time: bool) -> None:
         for step in steps:
+            for name in outputs_of(step):
+                self.places.setdefault(self.ident(name), place_of(step.span))
             if isinstance(step, Assign):
                 out.line(f"{self.ident(step.target)} = {self.code(step.expr)}",
                          comment_of(step.span))
@@ -340,6 +343,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         corners=_corners(plan, system, e),
         units=units,
         names=[(v.name, e.ident(v.name)) for v in system.variables],
+        places=list(e.places.items()),
     )
 
 

@@ -11,7 +11,7 @@ import math
 from pathlib import Path as FsPath
 
 from lark import Lark, Token, Transformer
-from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
+from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from . import syntax as ast
 from .diagnostics import Diagnostic, SpecError, Span

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 from . import builtins
 from . import syntax as ast
-from .diagnostics import Reporter, SpecError, Span, did_you_mean, error
+from .diagnostics import Reporter, Span, did_you_mean, error
 from .loader import LoadedFiles
 from .units import Dim, DimensionChecker, dimension_of
 

@@ -9,7 +9,6 @@ from __future__ import annotations
 import sympy as sp
 
 from . import syntax as ast
-from .builtins import CONSTANTS
 
 
 

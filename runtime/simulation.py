@@ -79,6 +79,11 @@ def run(model, given: dict | None = None, progress=None) -> Results:
     """Simulate as the model's `simulate` block says; `given` overrides parameter values."""
     given = dict(given or {})
     began = clock.perf_counter()
+    with np.errstate(all="ignore"):  # NaN and overflow are reported as errors, not as warnings
+        return _run(model, given, began, progress)
+
+
+def _run(model, given, began, progress):
     members = members_of(model, given)
     p = model.parameters({**given, **members.values})
     s = read_settings(model, p)
@@ -114,9 +119,15 @@ def run(model, given: dict | None = None, progress=None) -> Results:
 def _record(model, evaluate, times, states, batch):
     series = {name: np.empty((len(times), batch)) for name in model.RECORD}
     for k, t in enumerate(times):
+        if not np.all(np.isfinite(states[k])):
+            bad = [n for n, row in zip(model.STATES, states[k]) if not np.all(np.isfinite(row))]
+            raise ModelError(f"state `{bad[0]}` is not a finite number (the integration diverged)",
+                             None, t)
         _, values = evaluate(t, states[k], "record")
         for name, v in zip(model.RECORD, values):
             series[name][k] = v
+            if not np.all(np.isfinite(series[name][k])):
+                _explain_nonfinite(model, evaluate, t, states[k])
     return series
 
 
@@ -146,8 +157,35 @@ def steady_state(rhs, x0, t, names):
 
 
 def _explain_nonfinite(model, evaluate, t, x):
+    """Name the first variable, in the order of the plan, that is NaN or infinite."""
     values = evaluate(t, x, "all")
-    for ident, name in model.NAMES.items():
+    for ident, place in model.PLACES.items():
         if ident in values and not np.all(np.isfinite(values[ident])):
-            raise ModelError(f"`{name}` is not a finite number (NaN or infinite)", None, t)
+            raise ModelError(f"`{model.NAMES[ident]}` is not a finite number (NaN or infinite)",
+                             place, t)
     raise ModelError("a derivative is not a finite number (NaN or infinite)", None, t)
+
+
+def compute(model, values: dict) -> dict[str, float]:
+    """A goal module on the numbers: `values` holds parameters and goal inputs. States hold
+    their init values; the time is the `start` of the simulate block (or 0)."""
+    with np.errstate(all="ignore"):
+        p = model.parameters({n: v for n, v in values.items() if n in model.SETTABLE})
+        inputs = dict(zip(model.STATES, model.initial_state(p)))
+        for name in model.GOAL_INPUTS:
+            if name in values:
+                inputs[name] = values[name]
+            elif name in p:
+                inputs[name] = p[name]
+            else:
+                raise ModelError(f"goal input `{name}` needs a value: --set {name}=...")
+        outputs = model.bind(p)(model.settings(p).get("start", 0.0), inputs)
+        results = {}
+        for name in model.GOAL_OUTPUTS:
+            value = float(outputs[name] if name in outputs else p[name])
+            if not np.isfinite(value):
+                ident = next((i for i, n in model.NAMES.items() if n == name), None)
+                raise ModelError(f"`{name}` is not a finite number ({value})",
+                                 model.PLACES.get(ident))
+            results[name] = value
+        return results

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import re
 
-import pytest
 
 HEAD = re.compile(r"^(?P<file>[^:\n]+):(?P<line>\d+):(?P<col>\d+): (?P<sev>error|warning): "
                   r"(?P<msg>.*)$", re.M)

@@ -9,7 +9,7 @@ import math
 import pytest
 
 from conftest import SPECS, values
-from test_diagnostics import HEAD, first
+from test_diagnostics import first
 
 
 def compute(cli, path, *args):

@@ -1,0 +1,304 @@
+"""Code generation and the runtime through `polesynth run` and `polesynth compile`, on small
+dynamic specs with known solutions."""
+
+from __future__ import annotations
+
+import csv
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+from test_diagnostics import first
+
+
+def read_csv(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], np.array(rows[1:], dtype=float)
+    return header, data
+
+
+DECAY = """
+    component Decay {{
+        param tau = 0.5;
+        var x;
+        init x = 2;
+        der(x) = -x/tau;
+        simulate {{ stop = 2; output = 0.05; {settings} }}
+    }}
+"""
+
+
+@pytest.mark.parametrize("settings,tolerance", [
+    ("", 1e-5),
+    ("method = rk4; step = 1e-3;", 1e-9),
+    ("method = bdf; rtol = 1e-8; atol = 1e-10;", 1e-6),
+    ("method = radau; rtol = 1e-8; atol = 1e-10;", 1e-6),
+    ("method = rk45; rtol = 1e-8; atol = 1e-10;", 1e-6),
+    ("method = euler; step = 1e-5;", 1e-4),
+])
+def test_exponential_decay_against_the_exact_solution(cli, write, tmp_path, settings, tolerance):
+    path = write("decay.spec", DECAY.format(settings=settings))
+    out = tmp_path / "d.csv"
+    r = cli("run", path, "--out", out)
+    assert r.code == 0, r.err
+    header, data = read_csv(out)
+    assert header == ["time", "x"]
+    exact = 2 * np.exp(-data[:, 0] / 0.5)
+    assert np.max(np.abs(data[:, 1] - exact)) < tolerance * 2
+    assert data[-1, 0] == pytest.approx(2) and len(data) == 41
+
+
+OSCILLATOR = """
+    /// x'' = a, where a comes out of a loop of two equations: x = cos(w t).
+    component Oscillator {{
+        param w = 1 [rad/s];
+        var x, v, a, c;
+        init x = 1;
+        der(x) = v;
+        der(v) = a;
+        a + c = -w^2*x;
+        a - c = -w^2*x;
+        simulate {{ stop = 3; output = 0.01; record = (x, a); sweep w = [1, 2.5]; {settings} }}
+    }}
+"""
+
+
+@pytest.mark.parametrize("settings", ["rtol = 1e-9; atol = 1e-12;", "method = rk4; step = 1e-3;"])
+def test_oscillator_with_a_loop_swept_over_its_frequency(cli, write, tmp_path, settings):
+    path = write("osc.spec", OSCILLATOR.format(settings=settings))
+    out = tmp_path / "o.csv"
+    r = cli("run", path, "--out", out)
+    assert r.code == 0, r.err
+    header, data = read_csv(out)
+    assert header == ["time", "x[w=1]", "x[w=2.5]", "a[w=1]", "a[w=2.5]"]
+    t = data[:, 0]
+    for column, w in ((1, 1.0), (2, 2.5)):
+        assert np.max(np.abs(data[:, column] - np.cos(w * t))) < 1e-6
+        assert np.max(np.abs(data[:, column + 2] + w**2 * np.cos(w * t))) < 1e-5
+    assert "block 1: 2 equations" in cli("plan", path).out
+
+
+def test_sources_match_their_definitions(cli, write, tmp_path):
+    path = write("src.spec", """
+        component Sources {
+            var dummy, s, r, rs, tz, sn;
+            der(dummy) = 0;
+            s = step(time, 0.3);
+            r = ramp(time, 0.2, 0.6);
+            rs = ramp(time, 0.5, 0.5);
+            tz = trapezoid(time, 0.1, 0.2, 0.3, 0.2);
+            sn = sine(time, 2, 0.5);
+            simulate { stop = 1; output = 0.01; method = rk4; step = 0.01; record = (s, r, rs, tz, sn); }
+        }
+    """)
+    out = tmp_path / "s.csv"
+    assert cli("run", path, "--out", out).code == 0
+    _, data = read_csv(out)
+    t = data[:, 0]
+    ramp = lambda t, a, b: np.where(t < a, 0, np.where(t >= b, 1, (t - a) / max(b - a, 1e-300)))
+    assert np.allclose(data[:, 1], (t >= 0.3 - 1e-12) * 1.0)
+    assert np.allclose(data[:, 2], ramp(t, 0.2, 0.6))
+    assert np.allclose(data[:, 3], (t >= 0.5 - 1e-12) * 1.0)
+    assert np.allclose(data[:, 4], ramp(t, 0.1, 0.3) - ramp(t, 0.6, 0.8))
+    assert np.allclose(data[:, 5], np.sin(2 * np.pi * 2 * t + 0.5))
+
+
+def test_csv_columns_of_a_grid_and_of_a_monte_carlo_study(cli, write, tmp_path):
+    path = write("g.spec", """
+        component G {
+            param a = 1;
+            param b = 1;
+            var x;
+            der(x) = a - b*x;
+            simulate { stop = 0.1; output = 0.05; sweep a = [1, 2]; sweep b = [7e6, 3]; }
+        }
+    """)
+    out = tmp_path / "g.csv"
+    assert cli("run", path, "--out", out).code == 0
+    header, data = read_csv(out)
+    # labels use format(v, ".12g"), as the contract says
+    assert header == ["time", "x[a=1;b=7000000]", "x[a=1;b=3]", "x[a=2;b=7000000]", "x[a=2;b=3]"]
+    path = write("mc.spec", """
+        component MC {
+            param a = 1;
+            param b = 1;
+            var x;
+            der(x) = a - b*x;
+            simulate { stop = 0.1; output = 0.05; seed = 4;
+                       sweep a = normal(1, 0.1, 20); sweep b = uniform(1, 2, 20); }
+        }
+    """)
+    out = tmp_path / "mc.csv"
+    r = cli("run", path, "--out", out)
+    assert r.code == 0 and "20 members (Monte Carlo)" in r.out and "mean" in r.out
+    header, _ = read_csv(out)
+    assert header == ["time"] + [f"x[#{k}]" for k in range(20)]
+    npz = tmp_path / "mc.npz"
+    assert cli("run", path, "--out", npz).code == 0
+    saved = np.load(npz)
+    assert saved["x"].shape == (3, 20) and saved["param:a"].shape == (20,)
+    assert saved["summary:x:mean"] == pytest.approx(saved["x"][-1].mean())
+    again = tmp_path / "again.npz"
+    cli("run", path, "--out", again)
+    assert np.array_equal(np.load(again)["param:b"], saved["param:b"])  # the seed decides
+
+
+def test_set_replaces_a_sweep(cli, write, tmp_path):
+    path = write("g.spec", "component G {\n param a = 1;\n var x;\n der(x) = a;\n"
+                 " simulate { stop = 1; output = 0.5; sweep a = [1, 2, 3]; }\n}\n")
+    r = cli("run", path, "--set", "a=5", "--out", tmp_path / "g.csv")
+    assert r.code == 0 and "1 run" in r.out
+    header, data = read_csv(tmp_path / "g.csv")
+    assert header == ["time", "x"] and data[-1, 1] == pytest.approx(5)
+
+
+def test_fixed_step_and_adaptive_agree_on_a_smooth_problem(cli, write, tmp_path):
+    text = """
+        component VdP {{
+            param mu = 1;
+            var x, y;
+            init x = 2;
+            der(x) = y;
+            der(y) = mu*(1 - x^2)*y - x;
+            simulate {{ stop = 5; output = 0.1; {s} }}
+        }}
+    """
+    runs = {}
+    for name, s in (("rk4", "method = rk4; step = 1e-3;"), ("lsoda", "rtol = 1e-9; atol = 1e-12;"),
+                    ("radau", "method = radau; rtol = 1e-9; atol = 1e-12;")):
+        path = write(f"{name}.spec", text.format(s=s))
+        assert cli("run", path, "--out", tmp_path / f"{name}.csv").code == 0
+        runs[name] = read_csv(tmp_path / f"{name}.csv")[1]
+    assert np.max(np.abs(runs["rk4"] - runs["lsoda"])) < 1e-6
+    assert np.max(np.abs(runs["radau"] - runs["lsoda"])) < 1e-6
+
+
+def test_steady_initialisation(cli, write, tmp_path):
+    path = write("s.spec", "component S {\n param k = 2;\n var x;\n der(x) = 3 - k*x;\n"
+                 " simulate { stop = 1; output = 0.5; init = steady; }\n}\n")
+    out = tmp_path / "s.csv"
+    assert cli("run", path, "--out", out).code == 0
+    _, data = read_csv(out)
+    assert np.allclose(data[:, 1], 1.5)
+
+
+def test_plot_is_written(cli, write, tmp_path):
+    path = write("decay.spec", DECAY.format(settings="sweep tau = [0.5, 1];"))
+    for name in ("p.png", "p.svg"):
+        r = cli("run", path, "--plot", tmp_path / name)
+        assert r.code == 0 and (tmp_path / name).stat().st_size > 1000
+    assert (tmp_path / "p.svg").read_text().lstrip().startswith("<?xml")
+    assert cli("run", path, "--plot", tmp_path / "p.jpg").code == 1
+
+
+def test_generated_module_runs_without_the_compiler(cli, write, tmp_path):
+    path = write("decay.spec", DECAY.format(settings=""))
+    model = tmp_path / "decay_model.py"
+    assert cli("compile", path, "-o", model).code == 0
+    source = model.read_text()
+    assert "import polesynth.compiler" not in source and "decay.spec:" in source
+    script = (
+        "import sys\n"
+        "sys.modules['polesynth.compiler'] = None\n"  # importing the compiler would fail
+        "import decay_model as m\n"
+        "p = m.parameters({})\n"
+        "f = m.bind(p)\n"
+        "print(f(0.0, [2.0])[0], m.initial_state(p))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
+                          text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split()[0] == "-4.0"
+
+
+def test_generated_functions_work_on_floats_and_arrays(cli, write, tmp_path):
+    path = write("osc.spec", OSCILLATOR.format(settings=""))
+    model = tmp_path / "osc_model.py"
+    assert cli("compile", path, "-o", model).code == 0
+    namespace = {}
+    exec(compile(model.read_text(), str(model), "exec"), namespace)
+    states = namespace["STATES"]
+    assert sorted(states) == ["v", "x"]
+    x, v = states.index("x"), states.index("v")
+    p = namespace["parameters"]({"w": np.array([1.0, 2.0])})
+    f = namespace["bind"](p)
+    batch_state = np.zeros((2, 2))
+    batch_state[x] = 1.0
+    batch = f(0.0, batch_state)
+    assert np.allclose(batch[v], [-1.0, -4.0])  # der(v) = a = -w^2 x
+    single_state = [0.0, 0.0]
+    single_state[x] = 1.0
+    single = namespace["bind"](namespace["parameters"]({"w": 2.0}))(0.0, single_state)
+    assert float(single[v]) == pytest.approx(-4.0)
+
+
+# ---- runs that fail -----------------------------------------------------------------------------
+
+def test_failed_assertion_stops_the_run_with_place_and_time(cli, write, tmp_path):
+    path = write("a.spec", "component A {\n var x;\n der(x) = 1;\n assert x < 0.5 \"x ran away\";\n"
+                 " simulate { stop = 1; method = rk4; step = 0.01; }\n}\n")
+    out = tmp_path / "a.csv"
+    r = cli("run", path, "--out", out)
+    assert r.code == 1
+    line, col, msg = first(r)
+    assert (line, col) == (4, 2) and msg.startswith("assertion failed: x ran away at t = 0.5")
+    assert not out.exists()
+
+
+def test_assertion_on_parameters_is_checked_before_the_run(cli, write):
+    path = write("a.spec", "component A {\n param d = 1;\n var x;\n assert d > 0 \"d must be positive\";\n"
+                 " der(x) = d;\n simulate { stop = 1; }\n}\n")
+    assert cli("run", path).code == 0
+    r = cli("run", path, "--set", "d=-1")
+    assert r.code == 1 and "assertion failed: d must be positive" in r.err
+
+
+def test_nan_names_the_variable_and_the_time(cli, write, tmp_path):
+    path = write("n.spec", "component N {\n var x, z, w;\n der(x) = 1;\n z = sqrt(0.5 - x);\n"
+                 " der(w) = z;\n simulate { stop = 1; method = rk4; step = 0.01; }\n}\n")
+    r = cli("run", path, "--out", tmp_path / "n.csv")
+    assert r.code == 1
+    line, col, msg = first(r)
+    assert line == 4 and msg.startswith("`z` is not a finite number") and "at t = 0.5" in msg
+    assert not (tmp_path / "n.csv").exists()
+    recorded = write("r.spec", "component N {\n var x, z;\n der(x) = 1;\n z = log(0.5 - x);\n"
+                     " simulate { stop = 1; method = rk4; step = 0.01; record = (z); }\n}\n")
+    r = cli("run", recorded, "--out", tmp_path / "r.csv")
+    assert r.code == 1 and "`z` is not a finite number" in r.err
+    assert not (tmp_path / "r.csv").exists()
+
+
+def test_a_loop_that_does_not_converge(cli, write, tmp_path):
+    path = write("c.spec", "component C {\n var x, y, s;\n der(s) = 1;\n"
+                 " x^2 + y^2 = -1 - s;\n x = y;\n simulate { stop = 1; record = (x); }\n}\n")
+    r = cli("run", path, "--out", tmp_path / "c.csv")
+    assert r.code == 1
+    assert "loop block 1" in r.err and "at t = 0" in r.err and "x =" in r.err
+    assert not (tmp_path / "c.csv").exists()
+
+
+def test_an_exception_in_a_host_function(cli, write, tmp_path):
+    write("hosts.py", "def boom(x):\n    raise ValueError('no good')\n")
+    path = write("h.spec", "component H {\n var x, y;\n der(x) = 1;\n x -> y {hosts.boom};\n"
+                 " simulate { stop = 1; record = (y); }\n}\n")
+    r = cli("run", path, "--out", tmp_path / "h.csv")
+    assert r.code == 1
+    line, col, msg = first(r)
+    assert line == 4 and "host function `hosts.boom` raised ValueError: no good" in msg
+    assert not (tmp_path / "h.csv").exists()
+
+
+def test_python_api(tmp_path):
+    from polesynth.compiler.api import load
+
+    model = load(str(ROOT / "specs" / "examples" / "decay.spec"))
+    results = model.run(tau=0.25)
+    assert results["x"].shape == (201, 1)
+    assert results["x"][-1, 0] == pytest.approx(2 * math.exp(-8), rel=1e-4)
+    family = model.run()
+    assert family.members.labels == ["tau=0.5", "tau=1"]
