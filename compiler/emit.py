@@ -96,7 +96,7 @@ class Emitter:
             elif isinstance(step, Call):
                 self.call(step, out, in_time)
             elif isinstance(step, Block):
-                self.block(step, out, in_time)
+                self.block(step, out, in_time, [c for c in steps if isinstance(c, Check)])
             elif isinstance(step, Check):
                 a = step.assertion
                 t = "t" if in_time else "None"
@@ -136,7 +136,7 @@ class Emitter:
             call = f"rt.call_host({fn}, {n_out}, {place}, {t}, {', '.join(args)})"
         out.line(f"{outputs} = {call}", comment_of(relation.span))
 
-    def block(self, block: Block, out: _Writer, in_time: bool) -> None:
+    def block(self, block: Block, out: _Writer, in_time: bool, checks=()) -> None:
         n = block.number
         fn = f"block_{n}"
         tears = list(block.tears)
@@ -179,11 +179,20 @@ class Emitter:
         out.lines.extend(body.lines)
         t = "t" if in_time else "None"
         targets = ", ".join(self.ident(v) for v in unknowns)
+        mine = set(unknowns)
+        relevant = [c for c in checks if mine & set(c.assertion.variables)]
+        check_fn = "None"
+        if relevant:
+            check_fn = f"checks_{n}"
+            out.line(f"def {check_fn}({targets}):")
+            for c in relevant:
+                a = c.assertion
+                out.line(f"    rt.check({self.code(a.cond)}, {a.message!r}, {place_of(a.span)}, "
+                         f"{t})", comment_of(a.span))
         out.line(f"{targets}{',' if len(unknowns) == 1 else ''} = "
-                 f"rt.solve_block({fn}, START_{n}, BLOCK_{n}, {t})")
-        self.blocks.append(
-            f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, {place_of(block.span)})"
-        )
+                 f"rt.solve_block({fn}, START_{n}, BLOCK_{n}, {t}, {check_fn})")
+        places = ", ".join(place_of(e.span) for e in block.residuals)
+        self.blocks.append(f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, [{places}])")
 
     def _chain(self, eq: FlatEquation, local_target: str | None, gradient) -> dict[int, list[str]]:
         """Terms of d(expression)/d(tear k), by the chain rule through the block's variables."""
@@ -322,7 +331,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         problem=plan.problem,
         is_goal=goal_outputs is not None,
         goal_inputs=[(n, e.ident(n)) for n in goal_inputs],
-        goal_outputs=[(n, e.ident(n)) for n in (goal_outputs or [])],
+        goal_outputs=[(n, e.ident(n)) for n in (goal_outputs or []) if n in system.index],
+        goal_output_names=list(goal_outputs or []),
         parameters=e.parameters(),
         settable=[n for n in system.params if system.params[n].kind == "param"],
         constants=[n for n in system.params if system.params[n].kind == "const"],

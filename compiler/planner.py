@@ -427,7 +427,10 @@ def _unreachable(system: System, run: _Synthesis, known: set[int], targets, miss
     names = [system.variables[v].name for v in missing]
     extra = minimal_extra_inputs(system, known, targets, run)
     message = "cannot compute " + ", ".join(f"`{n}`" for n in names)
-    if extra:
+    if extra and set(extra) == set(names):
+        message += ": no equation or relation can be solved for " + (
+            "it" if len(names) == 1 else "them")
+    elif extra:
         message += "; it would be computable given " + ", ".join(f"`{n}`" for n in extra)
     notes = []
     for v in missing[:5]:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import syntax as ast
+from .diagnostics import error
 
 
 
@@ -108,7 +109,13 @@ class ToSympy:
                 return SOURCES[e.func](*args)
             return _FUNCTIONS[e.func](*args)
         a, b = self(e.left, bound), self(e.right, bound)
-        op = e.op
+        result = self._binary(e.op, a, b)
+        if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            raise error("this expression is undefined: it divides by zero or overflows", e.span)
+        return result
+
+    @staticmethod
+    def _binary(op, a, b):
         if op == "+":
             return a + b
         if op == "-":

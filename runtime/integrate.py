@@ -20,6 +20,8 @@ def integrate(rhs, x0, times, corners, method, step=None, rtol=1e-6, atol=1e-9, 
     `rhs(t, x)` gives der(x) for x of shape (n, batch) as an array of the same shape.
     """
     x0 = np.array(x0, dtype=float)
+    if x0.shape[0] == 0:  # no states: only the outputs change, with the time
+        return np.zeros((len(times),) + x0.shape)
     if method in ("euler", "rk4"):
         return _fixed(rhs, x0, times, corners, method, step, progress)
     return _adaptive(rhs, x0, times, corners, SCIPY_METHODS[method], step, rtol, atol, progress)

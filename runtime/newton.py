@@ -23,14 +23,15 @@ def _as_array(values, n, batch):
     return out
 
 
-def solve(system, start, names, block, place, t):
+def solve(system, start, names, block, place, t, absolute=0.0):
     """Solve system(x) = 0 for the tear variables x, from `start`.
 
     `system(x)` returns (residuals, jacobian, scales): n residuals, an n x n nested sequence of
     partial derivatives, and for each residual the sum of the magnitudes of its terms (or None),
     each a float or an array of shape (batch,). The iteration has converged when every residual
     is below RESIDUAL_TOLERANCE times its scale (round-off of the terms that cancel), or when
-    the Newton step is negligible against the variables. Returns x, of shape (n,) or (n, batch).
+    the Newton step is negligible against the variables (relative, plus `absolute`, for a
+    caller that knows the variables' scale). Returns x, of shape (n,) or (n, batch).
     Raises ModelError naming the block, its variables and the time when it does not converge.
     """
     x = np.array(start, dtype=float)
@@ -72,7 +73,7 @@ def solve(system, start, names, block, place, t):
         if not np.all(np.isfinite(x)):
             _fail("the iteration produced NaN", names, x, r, block, place, t)
         if np.all((error <= RESIDUAL_TOLERANCE) | stalled
-                  | np.all(step <= STEP_TOLERANCE * np.abs(x), axis=0)):
+                  | np.all(step <= STEP_TOLERANCE * np.abs(x) + absolute, axis=0)):
             return x
     _fail(f"did not converge in {MAX_ITERATIONS} Newton iterations", names, x, r, block, place, t)
 
@@ -115,6 +116,9 @@ def _fail(why, names, x, r, block, place, t):
     worst = int(np.argmax(np.nanmax(np.abs(np.nan_to_num(r, nan=np.inf)), axis=0))) if r.size else 0
     values = ", ".join(f"{n} = {x[i, worst]:.6g}" for i, n in enumerate(names))
     residual = float(np.nanmax(np.abs(r[:, worst]))) if r.size else float("nan")
+    if isinstance(place, list):  # one place per residual: point at the worst one
+        row = int(np.argmax(np.nan_to_num(np.abs(r[:, worst]), nan=np.inf))) if r.size else 0
+        place = place[row] if place else None
     member = f" (member {worst} of the batch)" if x.shape[1] > 1 else ""
     raise ModelError(
         f"loop block {block} {why}{member}: {values}; largest residual {residual:.3g}",

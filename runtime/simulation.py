@@ -104,7 +104,7 @@ def _run(model, given, began, progress):
         return out
 
     if s.init == "steady":
-        x0 = steady_state(rhs, x0, s.start, model.STATES)
+        x0 = steady_state(rhs, x0, s.start, model.STATES, s.atol)
     times = output_times(s)
     if progress is not None:
         progress.span(s.start, s.stop, batch)
@@ -131,8 +131,10 @@ def _record(model, evaluate, times, states, batch):
     return series
 
 
-def steady_state(rhs, x0, t, names):
-    """Solve der(x) = 0 for the states, from x0, by Newton with a finite-difference Jacobian."""
+def steady_state(rhs, x0, t, names, atol):
+    """Solve der(x) = 0 for the states, from x0, by Newton with a finite-difference Jacobian.
+    A state has settled when its Newton step is below a thousandth of the integrator's `atol`:
+    states that are 0 at rest (velocities) give no relative scale of their own."""
     n = x0.shape[0]
     scale = np.maximum(np.abs(x0), 1e-8)
 
@@ -150,7 +152,7 @@ def steady_state(rhs, x0, t, names):
         return list(f0), jacobian, None
 
     try:
-        return newton.solve(system, x0, list(names), "steady state", None, t)
+        return newton.solve(system, x0, list(names), "steady state", None, t, 1e-3 * atol)
     except ModelError as exc:
         raise ModelError("init = steady: " + exc.message.replace("loop block steady state ", ""),
                          None, t) from None

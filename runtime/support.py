@@ -15,11 +15,15 @@ from . import newton
 class BlockInfo:
     number: int
     tears: tuple[str, ...]
-    place: tuple | None
+    places: list  # of the residual equations, in order
 
 
-def solve_block(system, start, info: BlockInfo, t):
-    """Solve a loop block by Newton from its last solution (kept in `start`, a one-item list)."""
+def solve_block(system, start, info: BlockInfo, t, checks=None):
+    """Solve a loop block by Newton from its last solution (kept in `start`, a one-item list).
+
+    When the iteration fails, `checks(values)` runs the assertions on the block's variables at
+    the last iterate first: a model whose assumptions break (a flapper that closes a nozzle)
+    stops with its own message rather than with the failure it caused."""
     holder = {}
 
     def residuals_and_jacobian(x):
@@ -27,7 +31,13 @@ def solve_block(system, start, info: BlockInfo, t):
         holder["values"] = values
         return residuals, jacobian, scales
 
-    x = newton.solve(residuals_and_jacobian, start[0], info.tears, info.number, info.place, t)
+    try:
+        x = newton.solve(residuals_and_jacobian, start[0], info.tears, info.number, info.places,
+                         t)
+    except ModelError:
+        if checks is not None and "values" in holder:
+            checks(*holder["values"])
+        raise
     start[0] = x
     return holder["values"]
 
