@@ -152,3 +152,17 @@ class ModelPrinter(PythonCodePrinter):
     def _print_NegativeInfinity(self, e):
         return "-np.inf"
 
+
+
+class PlaceholderPrinter(ModelPrinter):
+    """Prints the k-th symbol of a template as `{k}`: the code of a component type's equation is
+    printed once and formatted with each instance's names."""
+
+    def __init__(self, symbols: tuple[str, ...]):
+        super().__init__(None)
+        self.position = {name: k for k, name in enumerate(symbols)}
+
+    def _print_Symbol(self, s):
+        if s.name == "time":
+            return "t"
+        return "{%d}" % self.position[s.name]

@@ -17,8 +17,8 @@ import sympy as sp
 
 from . import __version__
 from . import syntax as ast
-from .codeprint import ModelPrinter, Names
-from .flatten import FlatEquation, System, parameter_order, qualify, rename
+from .codeprint import ModelPrinter, Names, PlaceholderPrinter
+from .flatten import FlatEquation, System, parameter_order
 from .plan import Assign, Block, Call, Check, Plan, outputs_of
 from .symbolic import TIME, Source, ToSympy, symbol
 
@@ -77,9 +77,24 @@ class Emitter:
         self.blocks: list[str] = []  # module-level constants for the blocks
         self.subtask_counter = 0
         self.places: dict[str, str] = {}  # identifier -> place of the step computing it
+        self.placeholders: dict[int, PlaceholderPrinter] = {}
 
     def code(self, expr: sp.Expr) -> str:
         return self.printer.doprint(expr)
+
+    def eq_code(self, eq: FlatEquation, key: tuple, expr_of) -> str:
+        """An expression of an equation's template, printed once per type, named per instance."""
+        template = eq.template
+        printer = self.placeholders.get(id(template))
+        if printer is None:
+            printer = self.placeholders[id(template)] = PlaceholderPrinter(template.symbols)
+        code = template.code(key, expr_of, printer)
+        return code.format(*[self.ident(n) for n in eq.names])
+
+    def solution_code(self, step: Assign) -> str:
+        template = step.equation.template
+        local = template.variables[step.position]
+        return self.eq_code(step.equation, ("solution", local), lambda: template.solution(local))
 
     def ident(self, name: str) -> str:
         return self.names[name]
@@ -91,7 +106,7 @@ class Emitter:
             for name in outputs_of(step):
                 self.places.setdefault(self.ident(name), place_of(step.span))
             if isinstance(step, Assign):
-                out.line(f"{self.ident(step.target)} = {self.code(step.expr)}",
+                out.line(f"{self.ident(step.target)} = {self.solution_code(step)}",
                          comment_of(step.span))
             elif isinstance(step, Call):
                 self.call(step, out, in_time)
@@ -148,7 +163,7 @@ class Emitter:
         body.line(", ".join(self.ident(v) for v in tears) + (", = x" if len(tears) == 1 else " = x"))
         gradient: dict[str, dict[int, str]] = {v: {k: "1"} for k, v in enumerate(tears)}
         for s in block.steps:
-            body.line(f"{self.ident(s.target)} = {self.code(s.expr)}", comment_of(s.span))
+            body.line(f"{self.ident(s.target)} = {self.solution_code(s)}", comment_of(s.span))
             local_target = s.equation.template.variables[s.position]
             terms = self._chain(s.equation, local_target, gradient)
             if all(len(parts) == 1 and parts[0].isidentifier() for parts in terms.values()):
@@ -162,10 +177,9 @@ class Emitter:
                     gradient[s.target][k] = g
         residuals, jacobian, scales = [], [], []
         for eq in block.residuals:
-            residual = eq.residual()
-            residuals.append(self.code(residual))
-            terms = residual.args if residual.is_Add else (residual,)
-            scales.append(" + ".join(f"np.abs({self.code(term)})" for term in terms))
+            template = eq.template
+            residuals.append(self.eq_code(eq, ("residual",), lambda: template.residual))
+            scales.append(self.eq_code(eq, ("scale",), lambda: _magnitude(template.residual)))
             terms = self._chain(eq, None, gradient)
             jacobian.append([_sum(terms.get(k, [])) for k in range(len(tears))])
         body.line("residuals = (" + ", ".join(residuals) + ("," if len(residuals) == 1 else "")
@@ -197,16 +211,17 @@ class Emitter:
     def _chain(self, eq: FlatEquation, local_target: str | None, gradient) -> dict[int, list[str]]:
         """Terms of d(expression)/d(tear k), by the chain rule through the block's variables."""
         terms: dict[int, list[str]] = {}
-        for local in eq.template.variables:
+        template = eq.template
+        for local in template.variables:
             if local == local_target:
                 continue
-            name = qualify(eq.prefix, local)
+            name = eq.qualified(local)
             if name not in gradient:
                 continue
-            partial = eq.template.partial(local_target, local)
-            if partial == 0:
+            if template.partial(local_target, local) == 0:
                 continue
-            code = self.code(rename(partial, eq.prefix))
+            code = self.eq_code(eq, ("partial", local_target, local),
+                                lambda: template.partial(local_target, local))
             for k, g in gradient[name].items():
                 terms.setdefault(k, []).append(_product(code, g))
         return terms
@@ -235,6 +250,12 @@ class Emitter:
             init = self.system.inits.get(v)
             values.append(self.code(init[0]) if init else "0.0")
         return "[np.array([" + ", ".join(values) + "], dtype=float)]"
+
+
+def _magnitude(residual: sp.Expr) -> sp.Expr:
+    """The sum of the magnitudes of a residual's terms: the scale its round-off is measured by."""
+    terms = residual.args if residual.is_Add else (residual,)
+    return sp.Add(*[sp.Abs(t) for t in terms], evaluate=False)
 
 
 def _product(partial: str, gradient: str) -> str:
@@ -276,10 +297,11 @@ def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
     def visit(steps):
         for step in steps:
             exprs = []
-            if isinstance(step, Assign):
+            if isinstance(step, Assign) and step.equation.template.residual.has(Source):
                 exprs = [step.expr]
             elif isinstance(step, Block):
-                exprs = [s.expr for s in step.steps] + [e.residual() for e in step.residuals]
+                exprs = [s.expr for s in step.steps if s.equation.template.residual.has(Source)]
+                exprs += [e.residual() for e in step.residuals if e.template.residual.has(Source)]
             for expr in exprs:
                 for src in expr.atoms(Source):
                     if src.args[0] != TIME or any(a.has(TIME) for a in src.args[1:]):

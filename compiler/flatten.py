@@ -31,10 +31,15 @@ def qualify(prefix: str, local: str) -> str:
 
 @dataclass
 class EquationTemplate:
+    """An equation in a component type's own names, with its solutions and partial derivatives
+    worked out once and shared by every instance."""
+
     residual: sp.Expr
     variables: tuple[str, ...]  # local names of the unknowns it can involve (vars and der(x))
+    symbols: tuple[str, ...]  # every local name in it (variables and parameters), sorted
     span: Span
     _solutions: dict[str, sp.Expr | None] = field(default_factory=dict)
+    _code: dict[tuple, str] = field(default_factory=dict)
 
     _partials: dict[tuple[str, str], sp.Expr] = field(default_factory=dict)
 
@@ -50,6 +55,21 @@ class EquationTemplate:
             expr = self.residual if solved_for is None else self.solution(solved_for)
             self._partials[key] = sp.diff(expr, symbol(wrt))
         return self._partials[key]
+
+    def code(self, key: tuple, expr_of, printer) -> str:
+        """Python source of one of the template's expressions, with `{k}` for its k-th symbol:
+        printed once per type, formatted per instance."""
+        if key not in self._code:
+            self._code[key] = printer.doprint(expr_of())
+        return self._code[key]
+
+
+def _symbols_of(expr: sp.Expr) -> tuple[str, ...]:
+    return tuple(sorted(s.name for s in expr.free_symbols if s != TIME))
+
+
+# A connection of two pole members: one template for all of them.
+ALIAS = EquationTemplate(symbol("a") - symbol("b"), ("a", "b"), ("a", "b"), Span("", 0, 0))
 
 
 @dataclass(frozen=True)
@@ -87,7 +107,7 @@ class TypeTemplates:
     ctype: ComponentType
     params: dict[str, ParamTemplate]
     variables: dict[str, ast.Var]
-    equations: list[EquationTemplate]
+    equations: list[tuple[EquationTemplate, tuple[str, ...] | None, Span]]  # (template, alias, span)
     relations: list[RelationTemplate]
     asserts: list[AssertTemplate]
     inits: list[tuple[str, sp.Expr, Span]]
@@ -124,10 +144,16 @@ def build_templates(program: Program, ctype: ComponentType) -> TypeTemplates:
         params[name] = ParamTemplate(name, "const", convert(k.value),
                                      k.unit.text if k.unit else None, k.doc, k.span)
 
-    equations = []
+    equations: list[tuple[EquationTemplate, tuple[str, ...] | None, Span]] = []
     for eq in ctype.equations:
-        for residual in _residuals(program, ctype, eq, convert):
-            equations.append(EquationTemplate(residual, _variables_of(residual, is_var), eq.span))
+        pairs = _pole_pairs(program, ctype, eq)
+        if pairs is not None:
+            equations.extend((ALIAS, pair, eq.span) for pair in pairs)
+            continue
+        residual = convert(eq.lhs) - convert(eq.rhs)
+        template = EquationTemplate(residual, _variables_of(residual, is_var),
+                                    _symbols_of(residual), eq.span)
+        equations.append((template, None, eq.span))
 
     directory = os.path.dirname(os.path.abspath(ctype.file))
     relations = [
@@ -158,19 +184,16 @@ def _path(dotted: str) -> ast.Path:
     return ast.Path(tuple(dotted.split(".")), Span("", 0, 0))
 
 
-def _residuals(program, ctype, eq: ast.Equation, convert) -> list[sp.Expr]:
+def _pole_pairs(program, ctype, eq: ast.Equation) -> list[tuple[str, str]] | None:
+    """For an equation of two poles, the local names it equates member by member; else None."""
     poles = []
     for side in (eq.lhs, eq.rhs):
         found = lookup(program, ctype, side) if isinstance(side, ast.Path) else None
-        poles.append(found.decl if found is not None and found.kind == "pole" else None)
-    if poles[0] is not None and poles[1] is not None:
-        out = []
-        for left, right in zip(poles[0].members, poles[1].members):
-            a = ".".join(eq.lhs.parts[:-1] + left.parts)
-            b = ".".join(eq.rhs.parts[:-1] + right.parts)
-            out.append(symbol(a) - symbol(b))
-        return out
-    return [convert(eq.lhs) - convert(eq.rhs)]
+        if found is None or found.kind != "pole":
+            return None
+        poles.append(found.decl)
+    return [(".".join(eq.lhs.parts[:-1] + left.parts), ".".join(eq.rhs.parts[:-1] + right.parts))
+            for left, right in zip(poles[0].members, poles[1].members)]
 
 
 # ---- the flat system -------------------------------------------------------------------------
@@ -197,19 +220,24 @@ class FlatVar:
 @dataclass(frozen=True)
 class FlatEquation:
     template: EquationTemplate
-    prefix: str
+    names: tuple[str, ...]  # the qualified names of template.symbols, in order
     variables: tuple[int, ...]  # variable ids, in the order of template.variables
+    span: Span
 
-    @property
-    def span(self) -> Span:
-        return self.template.span
+    def qualified(self, local: str) -> str:
+        return self.names[self.template.symbols.index(local)]
+
+    def rename(self, expr: sp.Expr) -> sp.Expr:
+        mapping = dict(zip(self.template.symbols, self.names))
+        return expr.xreplace({s: symbol(mapping[s.name]) for s in expr.free_symbols
+                              if s.name in mapping})
 
     def residual(self) -> sp.Expr:
-        return rename(self.template.residual, self.prefix)
+        return self.rename(self.template.residual)
 
     def solution(self, position: int) -> sp.Expr | None:
         solved = self.template.solution(self.template.variables[position])
-        return None if solved is None else rename(solved, self.prefix)
+        return None if solved is None else self.rename(solved)
 
 
 @dataclass(frozen=True)
@@ -289,11 +317,13 @@ def flatten(program: Program, root: ComponentType) -> System:
             q = prefix + name
             index[q] = len(variables)
             variables.append(FlatVar(q, v.unit.text if v.unit else None, v.doc, v.span))
-        for eq in t.equations:
-            for local in eq.variables:
-                if local.startswith("der("):
-                    der_of.add(qualify(prefix, local)[4:-1])
-            equations.append(FlatEquation(eq, prefix, ()))  # ids filled in below
+        for eq, pair, span in t.equations:
+            names = tuple(prefix + n for n in pair) if pair else tuple(
+                qualify(prefix, n) for n in eq.symbols)
+            for name in names:
+                if name.startswith("der("):
+                    der_of.add(name[4:-1])
+            equations.append(FlatEquation(eq, names, (), span))  # ids filled in below
         for r in t.relations:
             relations.append(FlatRelation(
                 r,
@@ -329,8 +359,8 @@ def flatten(program: Program, root: ComponentType) -> System:
         unit = f"({base.unit})/s" if base.unit else None
         variables.append(FlatVar(d, unit, f"time derivative of {state}", base.span))
     equations = [
-        FlatEquation(e.template, e.prefix,
-                     tuple(index[qualify(e.prefix, n)] for n in e.template.variables))
+        FlatEquation(e.template, e.names,
+                     tuple(index[e.qualified(n)] for n in e.template.variables), e.span)
         for e in equations
     ]
     system = System(root, program, params, variables, index, sorted(der_of), equations,

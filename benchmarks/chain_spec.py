@@ -1,0 +1,31 @@
+"""Write the spec of a chain of N resistors connected pole to pole (a benchmark input)."""
+
+from __future__ import annotations
+
+import sys
+
+
+def chain_spec(n: int) -> str:
+    lines = [
+        "/// An ohmic resistor between two poles.",
+        "component R {",
+        "    param R = 1 [Ohm];",
+        "    var u_in [V], u_out [V], i [A];",
+        "    pole a = (u_in, i);",
+        "    pole b = (u_out, i);",
+        "    u_in - u_out = R*i;",
+        "}",
+        "",
+        f"/// {n} resistors in series.",
+        "component Chain {",
+        "    var u0 [V], un [V], i [A];",
+    ]
+    lines += [f"    R r{k}(R = {1 + k % 7});" for k in range(1, n + 1)]
+    lines += ["    u0 = r1.u_in;", "    i = r1.i;", f"    un = r{n}.u_out;"]
+    lines += [f"    r{k}.b = r{k + 1}.a;" for k in range(1, n)]
+    lines += ["    goal u0, i -> un;", "    goal u0, un -> i;", "}"]
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    sys.stdout.write(chain_spec(int(sys.argv[1])))
