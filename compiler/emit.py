@@ -67,9 +67,10 @@ class _Writer:
 
 
 class Emitter:
-    def __init__(self, system: System, plan: Plan):
+    def __init__(self, system: System, plan: Plan, keep=()):
         self.system = system
         self.plan = plan
+        self.keep = set(keep)  # names that must stay variables of their own
         everything = list(system.params) + [v.name for v in system.variables]
         self.names = Names(everything)
         self.printer = ModelPrinter(self.names)
@@ -78,6 +79,8 @@ class Emitter:
         self.subtask_counter = 0
         self.places: dict[str, str] = {}  # identifier -> place of the step computing it
         self.placeholders: dict[int, PlaceholderPrinter] = {}
+        # `a := b` is not written out: a's uses read b (Modelica's alias elimination)
+        self.aliases: dict[str, str] = {}
 
     def code(self, expr: sp.Expr) -> str:
         return self.printer.doprint(expr)
@@ -97,17 +100,20 @@ class Emitter:
         return self.eq_code(step.equation, ("solution", local), lambda: template.solution(local))
 
     def ident(self, name: str) -> str:
-        return self.names[name]
+        return self.aliases.get(name) or self.names[name]
 
     # ---- steps -----------------------------------------------------------------------------
 
-    def steps(self, steps, out: _Writer, in_time: bool) -> None:
+    def steps(self, steps, out: _Writer, in_time: bool, nested: bool = False) -> None:
         for step in steps:
             for name in outputs_of(step):
-                self.places.setdefault(self.ident(name), place_of(step.span))
+                self.places.setdefault(self.names[name], place_of(step.span))
             if isinstance(step, Assign):
-                out.line(f"{self.ident(step.target)} = {self.solution_code(step)}",
-                         comment_of(step.span))
+                code = self.solution_code(step)
+                if not nested and code.isidentifier() and step.target not in self.keep:
+                    self.aliases[step.target] = code
+                    continue
+                out.line(f"{self.ident(step.target)} = {code}", comment_of(step.span))
             elif isinstance(step, Call):
                 self.call(step, out, in_time)
             elif isinstance(step, Block):
@@ -135,7 +141,7 @@ class Emitter:
             params = ", ".join(self.ident(n) for n in sub.inputs)
             out.line(f"def {name}({params}):", comment_of(relation.span))
             inner = _Writer(out.indent + 1)
-            self.steps(sub.steps, inner, in_time)
+            self.steps(sub.steps, inner, in_time, nested=True)
             results = [self.ident(n) for n in sub.targets]
             inner.line("return " + (results[0] if len(results) == 1 else ", ".join(results)))
             out.lines.extend(inner.lines)
@@ -280,6 +286,16 @@ def _sum(terms: list[str]) -> str:
     return out
 
 
+def _subtask_names(plan: Plan) -> set[str]:
+    """Names that subtask functions take or compute: they shadow, so they are never aliased."""
+    out = set()
+    for step in plan.steps:
+        if isinstance(step, Call):
+            for sub in step.subplans:
+                out |= set(sub.inputs) | set(sub.computed()) | set(sub.targets)
+    return out
+
+
 def _all_blocks(steps):
     for step in steps:
         if isinstance(step, Block):
@@ -325,7 +341,7 @@ def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
 def emit_module(system: System, plan: Plan, record: list[str] | None = None,
                 simulate: ast.Simulate | None = None, goal_outputs: list[str] | None = None) -> str:
     """The source of a standalone module for `plan` (dynamics, or a goal if goal_outputs)."""
-    e = Emitter(system, plan)
+    e = Emitter(system, plan, keep=_subtask_names(plan))
     static_steps = [s for s in plan.steps if getattr(s, "static", False)]
     dynamic_steps = [s for s in plan.steps if not getattr(s, "static", False)]
     static = _Writer(1)
@@ -374,7 +390,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         sweeps=sweeps,
         corners=_corners(plan, system, e),
         units=units,
-        names=[(v.name, e.ident(v.name)) for v in system.variables],
+        names=[(v.name, e.names[v.name]) for v in system.variables],
         places=list(e.places.items()),
     )
 
