@@ -342,12 +342,16 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
                 simulate: ast.Simulate | None = None, goal_outputs: list[str] | None = None) -> str:
     """The source of a standalone module for `plan` (dynamics, or a goal if goal_outputs)."""
     e = Emitter(system, plan, keep=_subtask_names(plan))
-    static_steps = [s for s in plan.steps if getattr(s, "static", False)]
-    dynamic_steps = [s for s in plan.steps if not getattr(s, "static", False)]
-    static = _Writer(1)
-    e.steps(static_steps, static, in_time=False)
-    dynamic = _Writer(2)
-    e.steps(dynamic_steps, dynamic, in_time=True)
+    if goal_outputs is not None:  # computed once: one function, every step in it
+        static, dynamic = _Writer(1), _Writer(1)
+        e.steps(plan.steps, dynamic, in_time=True)
+    else:
+        static_steps = [s for s in plan.steps if getattr(s, "static", False)]
+        dynamic_steps = [s for s in plan.steps if not getattr(s, "static", False)]
+        static = _Writer(1)
+        e.steps(static_steps, static, in_time=False)
+        dynamic = _Writer(2)
+        e.steps(dynamic_steps, dynamic, in_time=True)
 
     used_params = sorted(system.params)
     states = list(system.states)
