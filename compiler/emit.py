@@ -78,12 +78,26 @@ class Emitter:
         self.blocks: list[str] = []  # module-level constants for the blocks
         self.subtask_counter = 0
         self.places: dict[str, str] = {}  # identifier -> place of the step computing it
+        self.functions: list[str] = []  # module-level functions of the loop blocks
         self.placeholders: dict[int, PlaceholderPrinter] = {}
         # `a := b` is not written out: a's uses read b (Modelica's alias elimination)
         self.aliases: dict[str, str] = {}
+        self._known: set[str] | None = None
 
     def code(self, expr: sp.Expr) -> str:
         return self.printer.doprint(expr)
+
+    def free_names(self, code: str, assigned: set[str]) -> list[str]:
+        """The spec names (and `t`) that `code` reads but does not assign, in a fixed order."""
+        words = set(re.findall(r"[A-Za-z_]\w*", code))
+        known = self.known_idents()
+        out = sorted(w for w in words if w in known and w not in assigned)
+        return (["t"] if "t" in words else []) + out
+
+    def known_idents(self) -> set[str]:
+        if self._known is None:
+            self._known = set(self.names.identifier.values()) | set(self.aliases.values())
+        return self._known | set(self.aliases.values())
 
     def eq_code(self, eq: FlatEquation, key: tuple, expr_of) -> str:
         """An expression of an equation's template, printed once per type, named per instance."""
@@ -162,17 +176,20 @@ class Emitter:
         fn = f"block_{n}"
         tears = list(block.tears)
         unknowns = list(block.tears) + [s.target for s in block.steps]
-        out.line(f"# block {n}: {len(block.equations)} equations solved together, "
-                 f"torn to {len(tears)}: {', '.join(tears)}")
-        out.line(f"def {fn}(x):")
-        body = _Writer(out.indent + 1)
+        body = _Writer(1)
         body.line(", ".join(self.ident(v) for v in tears) + (", = x" if len(tears) == 1 else " = x"))
         gradient: dict[str, dict[int, str]] = {v: {k: "1"} for k, v in enumerate(tears)}
+        named: set[str] = set()  # the gradient variables written in the body
         for s in block.steps:
-            body.line(f"{self.ident(s.target)} = {self.solution_code(s)}", comment_of(s.span))
+            code = self.solution_code(s)
+            if code.isidentifier() and s.target not in self.keep:
+                self.aliases[s.target] = code
+            else:
+                body.line(f"{self.ident(s.target)} = {code}", comment_of(s.span))
             local_target = s.equation.template.variables[s.position]
             terms = self._chain(s.equation, local_target, gradient)
-            if all(len(parts) == 1 and parts[0].isidentifier() for parts in terms.values()):
+            if all(len(parts) == 1 and (parts[0] in named or parts[0] == "1")
+                   for parts in terms.values()):
                 # an alias, or a copy of one gradient: reuse it instead of naming it again
                 gradient[s.target] = {k: parts[0] for k, parts in terms.items()}
             elif terms:
@@ -181,6 +198,7 @@ class Emitter:
                     g = f"d_{self.ident(s.target)}_{k}"
                     body.line(f"{g} = {_sum(parts)}")
                     gradient[s.target][k] = g
+                    named.add(g)
         residuals, jacobian, scales = [], [], []
         for eq in block.residuals:
             template = eq.template
@@ -193,12 +211,21 @@ class Emitter:
         rows = ["(" + ", ".join(row) + ("," if len(row) == 1 else "") + ")" for row in jacobian]
         body.line("jacobian = (" + ", ".join(rows) + ("," if len(rows) == 1 else "") + ")")
         body.line("scales = (" + ", ".join(scales) + ("," if len(scales) == 1 else "") + ")")
-        values = ", ".join(self.ident(v) for v in unknowns)
+        results = list(dict.fromkeys(self.ident(v) for v in unknowns))  # aliases share a name
         body.line("return residuals, jacobian, scales, "
-                  f"({values}{',' if len(unknowns) == 1 else ''})")
-        out.lines.extend(body.lines)
+                  f"({', '.join(results)}{',' if len(results) == 1 else ''})")
+        # A module-level function that takes what it reads from outside as one tuple: a nested
+        # function closing over thousands of names would compile in quadratic time.
+        assigned = {self.ident(v) for v in unknowns} | named
+        env = self.free_names(body.text(), assigned)
+        header = [f"def {fn}(x, env):",
+                  f'    """Block {n}: {len(block.equations)} equations solved together, torn to '
+                  f'{len(tears)}: {", ".join(tears)}."""']
+        if env:
+            header.append(f"    {', '.join(env)}, = env")
+        self.functions.append("\n".join(header + body.lines))
         t = "t" if in_time else "None"
-        targets = ", ".join(self.ident(v) for v in unknowns)
+        targets = ", ".join(results)
         mine = set(unknowns)
         relevant = [c for c in checks if mine & set(c.assertion.variables)]
         check_fn = "None"
@@ -209,8 +236,9 @@ class Emitter:
                 a = c.assertion
                 out.line(f"    rt.check({self.code(a.cond)}, {a.message!r}, {place_of(a.span)}, "
                          f"{t})", comment_of(a.span))
-        out.line(f"{targets}{',' if len(unknowns) == 1 else ''} = "
-                 f"rt.solve_block({fn}, START_{n}, BLOCK_{n}, {t}, {check_fn})")
+        env_tuple = f"({', '.join(env)},)" if env else "()"
+        out.line(f"{targets}{',' if len(results) == 1 else ''} = rt.solve_block("
+                 f"{fn}, {env_tuple}, START_{n}, BLOCK_{n}, {t}, {check_fn})")
         places = ", ".join(place_of(e.span) for e in block.residuals)
         self.blocks.append(f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, [{places}])")
 
@@ -350,10 +378,17 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         dynamic_steps = [s for s in plan.steps if not getattr(s, "static", False)]
         static = _Writer(1)
         e.steps(static_steps, static, in_time=False)
-        dynamic = _Writer(2)
+        dynamic = _Writer(1)
         e.steps(dynamic_steps, dynamic, in_time=True)
 
     used_params = sorted(system.params)
+    dynamic_text = dynamic.text() + " " + " ".join(e.ident(f"der({s})") for s in system.states) \
+        + " " + " ".join(e.ident(r) for r in (record or []))
+    bound = {e.names[n] for n in system.params} | {f"START_{b.number}" for b in _all_blocks(
+        plan.steps)} | {e.ident(n) for st in plan.steps if getattr(st, "static", False)
+                        for n in outputs_of(st)}
+    words = set(re.findall(r"[A-Za-z_]\w*", dynamic_text))
+    evaluate_env = sorted(words & bound) if goal_outputs is None else []
     states = list(system.states)
     init_values = []
     for s in states:
@@ -396,6 +431,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         units=units,
         names=[(v.name, e.names[v.name]) for v in system.variables],
         places=list(e.places.items()),
+        functions=e.functions,
+        evaluate_env=evaluate_env,
     )
 
 

@@ -21,6 +21,7 @@ from .diagnostics import Diagnostic, SpecError
 from .flatten import System
 from .plan import Assign, Block, Call, Check, Plan, outputs_of
 from .symbolic import TIME
+from .matching import maximum_matching
 from .tearing import tear_block
 
 
@@ -190,15 +191,8 @@ class _Synthesis:
         remaining = [e for e in range(len(self.count)) if not self.used[e] and self.count[e] >= 2]
         if not remaining:
             return False
-        graph = nx.Graph()
-        eq_nodes = [("e", e) for e in remaining]
-        graph.add_nodes_from(eq_nodes, bipartite=0)
-        for e in remaining:
-            for v in inc.eq_vars[e]:
-                if not self.known[v]:
-                    graph.add_edge(("e", e), ("v", v))
-        matching = nx.bipartite.hopcroft_karp_matching(graph, top_nodes=eq_nodes)
-        matched_var = {e: matching[("e", e)][1] for e in remaining if ("e", e) in matching}
+        matched_var = maximum_matching(
+            remaining, lambda e: [v for v in inc.eq_vars[e] if not self.known[v]])
         eq_of_var = {v: e for e, v in matched_var.items()}
         dependency = nx.DiGraph()
         dependency.add_nodes_from(sorted(matched_var))

@@ -18,7 +18,7 @@ class BlockInfo:
     places: list  # of the residual equations, in order
 
 
-def solve_block(system, start, info: BlockInfo, t, checks=None):
+def solve_block(system, env, start, info: BlockInfo, t, checks=None):
     """Solve a loop block by Newton from its last solution (kept in `start`, a one-item list).
 
     When the iteration fails, `checks(values)` runs the assertions on the block's variables at
@@ -27,7 +27,7 @@ def solve_block(system, start, info: BlockInfo, t, checks=None):
     holder = {}
 
     def residuals_and_jacobian(x):
-        residuals, jacobian, scales, values = system(x)
+        residuals, jacobian, scales, values = system(x, env)
         holder["values"] = values
         return residuals, jacobian, scales
 
