@@ -120,8 +120,9 @@ class Emitter:
 
     def steps(self, steps, out: _Writer, in_time: bool, nested: bool = False) -> None:
         for step in steps:
+            place = place_of(step.span)
             for name in outputs_of(step):
-                self.places.setdefault(self.names[name], place_of(step.span))
+                self.places.setdefault(self.names[name], place)
             if isinstance(step, Assign):
                 code = self.solution_code(step)
                 if not nested and code.isidentifier() and step.target not in self.keep:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import sympy as sp
 
@@ -54,11 +55,11 @@ class Block:
     residuals: tuple[FlatEquation, ...]
     static: bool
 
-    @property
+    @cached_property
     def equations(self) -> tuple[FlatEquation, ...]:
         return tuple(s.equation for s in self.steps) + self.residuals
 
-    @property
+    @cached_property
     def span(self) -> Span:
         return min((e.span for e in self.equations), key=lambda s: (s.file, s.line, s.column))
 
