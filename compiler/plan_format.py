@@ -71,8 +71,10 @@ def _steps(steps, lines, prefix, system: System) -> None:
 
 def _block(step: Block, number: str, lines, static: str) -> None:
     eqs = len(step.equations)
+    unknowns = ", ".join(step.unknowns) if len(step.unknowns) <= 8 else \
+        f"{len(step.unknowns)} unknowns (the tears, then in the order below)"
     lines.append(f"{number:>6}  block {step.number}: {eqs} equation{'s' if eqs > 1 else ''} "
-                 f"solved together for {', '.join(step.unknowns)}{static}")
+                 f"solved together for {unknowns}{static}")
     for t in step.tears:
         start = "no start value: starts at 0" if t in step.no_start else "starts at its init"
         lines.append(f"{'':>8}iterate  {t}  ({start})")
