@@ -42,8 +42,6 @@ def main(sizes):
         path.write_text(chain_spec(n))
         for kind, goal, sets in (("forward", "u0, i -> un", ("u0=1", "i=1")),
                                  ("loop", "u0, un -> i", ("u0=1", "un=0"))):
-            if kind == "loop" and n > 10000:
-                continue
             parse, flat, plan, tears = stages(path, goal)
             args = ["compute", path, "--goal", goal]
             for s in sets:

@@ -15,15 +15,17 @@ from dataclasses import dataclass
 
 from . import __version__
 from .diagnostics import Diagnostic, Span, error
-from .emit import emit_module, record_list
-from .flatten import System, flatten
 from .goals import DYNAMICS, Problem, goal_problem, parse_goal
-from .plan import Plan
-from .planner import plan_dynamics, plan_goal
 from .resolve import ComponentType, Program, load_program
 
+# The symbolic passes (sympy) are imported where they are used: a run from the cache needs none
+# of them, and importing sympy alone takes longer than loading a cached model.
 
-def plan_problem(system: System, problem: Problem) -> Plan:
+
+def plan_problem(system, problem: Problem):
+    from .emit import record_list
+    from .planner import plan_dynamics, plan_goal
+
     if problem.is_goal:
         return plan_goal(system, problem.inputs, problem.outputs, problem.text, problem.span)
     return plan_dynamics(system, record_list(system, system.root.simulate))
@@ -31,6 +33,9 @@ def plan_problem(system: System, problem: Problem) -> Plan:
 
 def generate(program: Program, ctype: ComponentType, problem: Problem):
     """(source of the module, plan, system)."""
+    from .emit import emit_module, record_list
+    from .flatten import flatten
+
     system = flatten(program, ctype)
     plan = plan_problem(system, problem)
     record = record_list(system, ctype.simulate) if not problem.is_goal else []

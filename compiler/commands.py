@@ -8,10 +8,8 @@ import sys
 
 from ..runtime.errors import ModelError
 from ..runtime.simulation import compute as evaluate_goal
-from . import plan_format
 from .build import DYNAMICS, choose_problem, compile_model, generate, plan_problem
 from .diagnostics import Diagnostic, SpecError, did_you_mean, error, render
-from .flatten import flatten
 from .resolve import ComponentType, Program, load_program, unset_parameters
 
 
@@ -60,6 +58,9 @@ def check(args) -> int:
 
 
 def plan(args) -> int:
+    from . import plan_format
+    from .flatten import flatten
+
     program, ctype = front_end(args)
     problem = _plan_problem(program, ctype, args.goal)
     system = flatten(program, ctype)
@@ -94,6 +95,7 @@ def _variable(system, name: str) -> str:
 
 
 def _explain(system, the_plan, name: str) -> int:
+    from . import plan_format
     from .planner import prune
 
     _variable(system, name)

@@ -7,7 +7,6 @@ from dataclasses import dataclass
 
 from . import syntax as ast
 from .diagnostics import Reporter, SpecError, error
-from .parser import read_and_parse
 
 
 @dataclass(frozen=True)
@@ -30,6 +29,8 @@ class LoadedFiles:
 
 def load(path: str) -> LoadedFiles:
     """Parse `path` and its imports. Raises SpecError listing every file's problems."""
+    from .parser import read_and_parse  # builds the LALR tables: only when a spec is read
+
     if not os.path.exists(path):
         raise error(f"cannot read `{path}`: no such file")
     if os.path.isdir(path):

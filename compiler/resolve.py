@@ -253,10 +253,16 @@ def _file_functions(spec: ast.SpecFile, reporter: Reporter) -> dict[str, ast.FnD
     return functions
 
 
+_STATEMENT_LISTS = {
+    ast.Equation: "equations", ast.Init: "inits", ast.Relation: "relations",
+    ast.Assert: "asserts", ast.Goal: "goals", ast.Tear: "tears",
+}
+
+
 def _inherit(ctype: ComponentType, base: ComponentType) -> None:
     for attr in ("params", "consts", "vars", "poles", "instances", "functions"):
         getattr(ctype, attr).update(getattr(base, attr))
-    for attr in ("equations", "inits", "relations", "asserts", "goals", "tears"):
+    for attr in _STATEMENT_LISTS.values():
         getattr(ctype, attr).extend(getattr(base, attr))
     ctype.simulate = base.simulate
 
@@ -300,18 +306,8 @@ def _add_own(ctype: ComponentType, comp: ast.Component, reporter: Reporter) -> N
                 reporter.error(f"`{stmt.name}` is a built-in function; choose another name",
                                stmt.span)
             ctype.functions[stmt.name] = stmt
-        elif isinstance(stmt, ast.Equation):
-            ctype.equations.append(stmt)
-        elif isinstance(stmt, ast.Init):
-            ctype.inits.append(stmt)
-        elif isinstance(stmt, ast.Relation):
-            ctype.relations.append(stmt)
-        elif isinstance(stmt, ast.Assert):
-            ctype.asserts.append(stmt)
-        elif isinstance(stmt, ast.Goal):
-            ctype.goals.append(stmt)
-        elif isinstance(stmt, ast.Tear):
-            ctype.tears.append(stmt)
+        elif type(stmt) in _STATEMENT_LISTS:
+            getattr(ctype, _STATEMENT_LISTS[type(stmt)]).append(stmt)
         elif isinstance(stmt, ast.Simulate):
             if ctype.simulate is not None and ctype.simulate in comp.body:
                 reporter.error("a component has at most one `simulate` block", stmt.span)

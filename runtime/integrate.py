@@ -68,7 +68,10 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress):
         statistics["evaluations"] += 1
         return rhs(t, y.reshape(batch, n).T).T.ravel()
 
-    options = {"rtol": rtol, "atol": atol}
+    # solve_ivp measures the error by an RMS norm over the whole vector: in a batch, one member's
+    # error would be diluted by the others. Scaled so, every member meets the tolerances.
+    shrink = 1.0 / np.sqrt(batch)
+    options = {"rtol": rtol * shrink, "atol": atol * shrink}
     if max_step:
         options["max_step"] = max_step
     if method in ("BDF", "Radau") and batch > 1:

@@ -54,3 +54,15 @@ component Rest extends Fig4 {
         record = (sv.U, sv.h, sv.z, sv.dp, sv.nf.qV1, sv.nf.qV8);
     }
 }
+
+/// The first 4 ms of Fig. 4 with fixed-step RK4 at 5e-6 s, beside the hand-written yardstick.
+component ShortRK4 extends Fig4 {
+    simulate {
+        stop = 0.004;
+        output = 1e-4;
+        method = rk4;
+        step = 5e-6;
+        record = (sv.U, sv.h, sv.z);
+        sweep Uamp = [2, 8];
+    }
+}

@@ -1,0 +1,14 @@
+"""`make bench`: every benchmark, one after the other, each printing its figures."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+
+for script, args in (("bench_planner.py", []), ("bench_batch.py", []),
+                     ("bench_servovalve.py", sys.argv[1:])):
+    print(f"==== {script} {' '.join(args)}", flush=True)
+    subprocess.run([sys.executable, str(HERE / script), *args], check=True, cwd=HERE)

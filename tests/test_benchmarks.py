@@ -1,0 +1,41 @@
+"""The benchmark inputs work, and the hand-written yardstick (an independent implementation of
+the servovalve's equations) agrees with what polesynth synthesizes from the specs."""
+
+from __future__ import annotations
+
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, values
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from chain_spec import chain_spec  # noqa: E402
+import handwritten_servovalve as hand  # noqa: E402
+
+
+def test_chain_benchmark_spec_computes_both_directions(cli, tmp_path):
+    path = tmp_path / "chain.spec"
+    path.write_text(chain_spec(50))
+    total = sum(1 + k % 7 for k in range(1, 51))
+    out = values(cli("compute", path, "--goal", "u0, i -> un", "--set", "u0=100",
+                     "--set", "i=0.5").out)
+    assert out["un"] == pytest.approx(100 - 0.5 * total)
+    out = values(cli("compute", path, "--goal", "u0, un -> i", "--set", "u0=100",
+                     "--set", "un=0").out)
+    assert out["i"] == pytest.approx(100 / total)
+
+
+def test_hand_written_yardstick_agrees_with_the_synthesized_model(cli, tmp_path):
+    from polesynth.compiler.api import load
+
+    results = load(str(ROOT / "tests" / "specs" / "servovalve_cases.spec"), "ShortRK4")
+    ours = results.run()
+    for k, Uamp in enumerate((2.0, 8.0)):
+        t, h, z = hand.simulate(Uamp, stop=0.004)
+        z_ours = np.interp(t, ours.times, ours["sv.z"][:, k])
+        h_ours = np.interp(t, ours.times, ours["sv.h"][:, k])
+        assert np.max(np.abs(np.array(z) - z_ours)) < 1e-6 * np.max(np.abs(z)) + 1e-15
+        assert np.max(np.abs(np.array(h) - h_ours)) < 1e-6 * np.max(np.abs(h))
