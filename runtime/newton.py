@@ -37,12 +37,12 @@ def solve(system, start, names, block, place, t, absolute=0.0):
     x = np.array(start, dtype=float)
     n = len(names)
     statistics["solves"] += 1
-    residual, jacobian, scales = system(list(x))
+    residual, jacobian, scales = system(_values(x))
     batch = np.broadcast(*residual, *[j for row in jacobian for j in row], x[0]).shape
     if x.shape[1:] != batch:
         x = np.broadcast_to(x.reshape((n,) + (1,) * len(batch)) if x.ndim == 1 else x,
                             (n,) + batch).copy()
-        residual, jacobian, scales = system(list(x))
+        residual, jacobian, scales = system(_values(x))
     r = _as_array(residual, n, batch)
     error = _error(r, scales, _matrix(jacobian, n, batch), x, n, batch)
     if np.all(error <= RESIDUAL_TOLERANCE):
@@ -58,7 +58,7 @@ def solve(system, start, names, block, place, t, absolute=0.0):
         length = np.ones(batch)
         for _halving in range(20):
             trial = x - length * dx
-            residual, jacobian, scales = system(list(trial))
+            residual, jacobian, scales = system(_values(trial))
             r_trial = _as_array(residual, n, batch)
             J_trial = _matrix(jacobian, n, batch)
             error_trial = _error(r_trial, scales, J_trial, trial, n, batch)
@@ -76,6 +76,12 @@ def solve(system, start, names, block, place, t, absolute=0.0):
                   | np.all(step <= STEP_TOLERANCE * np.abs(x) + absolute, axis=0)):
             return x
     _fail(f"did not converge in {MAX_ITERATIONS} Newton iterations", names, x, r, block, place, t)
+
+
+def _values(x):
+    """The iteration variables as the generated code takes them: Python floats for a single
+    member (much faster than numpy scalars), rows of the batch otherwise."""
+    return x.tolist() if x.ndim == 1 else list(x)
 
 
 def _matrix(jacobian, n, batch):

@@ -83,19 +83,46 @@ def run(model, given: dict | None = None, progress=None) -> Results:
         return _run(model, given, began, progress)
 
 
+# Up to this many members, each runs on plain floats: on arrays this small, numpy's cost per
+# operation exceeds what vectorizing saves.
+SCALAR_BATCH = 8
+
+
 def _run(model, given, began, progress):
     members = members_of(model, given)
     p = model.parameters({**given, **members.values})
     s = read_settings(model, p)
-    evaluate = model.bind(p)
+    times = output_times(s)
     batch = members.size
+    if progress is not None:
+        progress.span(s.start, s.stop, batch)
+    corners = [float(c) for c in np.ravel(model.corners(p))] if model.corners(p) else []
+    if batch <= SCALAR_BATCH:
+        runs = [_simulate(model, _member(p, k), s, times, corners, progress, 1, scalar=True)
+                for k in range(batch)]
+        series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
+    else:
+        series = _simulate(model, p, s, times, corners, progress, batch, scalar=False)
+    return Results(model.COMPONENT, times, series, members, model.UNITS,
+                   clock.perf_counter() - began, s.method)
+
+
+def _member(p: dict, k: int) -> dict:
+    """The parameter values of member k, as floats."""
+    return {name: float(np.asarray(v).ravel()[k]) if np.ndim(v) else v for name, v in p.items()}
+
+
+def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scalar: bool):
+    """The recorded series, (len(times), batch) each, of one run of `batch` members."""
+    evaluate = model.bind(p)
     n = len(model.STATES)
     x0 = np.empty((n, batch))
     for i, v in enumerate(model.initial_state(p)):
         x0[i] = v
+    as_input = (lambda x: x[:, 0].tolist()) if scalar else (lambda x: x)
 
     def rhs(t, x):
-        d = evaluate(t, x)
+        d = evaluate(t, as_input(x))
         out = np.empty((n, x.shape[1]))
         for i, v in enumerate(d):
             out[i] = v
@@ -105,25 +132,19 @@ def _run(model, given, began, progress):
 
     if s.init == "steady":
         x0 = steady_state(rhs, x0, s.start, model.STATES, s.atol)
-    times = output_times(s)
-    if progress is not None:
-        progress.span(s.start, s.stop, batch)
-    corners = [float(c) for c in np.ravel(model.corners(p))] if model.corners(p) else []
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress)
-    series = _record(model, evaluate, times, states, batch)
-    return Results(model.COMPONENT, times, series, members, model.UNITS,
-                   clock.perf_counter() - began, s.method)
+    return _record(model, evaluate, times, states, batch, as_input)
 
 
-def _record(model, evaluate, times, states, batch):
+def _record(model, evaluate, times, states, batch, as_input):
     series = {name: np.empty((len(times), batch)) for name in model.RECORD}
     for k, t in enumerate(times):
         if not np.all(np.isfinite(states[k])):
             bad = [n for n, row in zip(model.STATES, states[k]) if not np.all(np.isfinite(row))]
             raise ModelError(f"state `{bad[0]}` is not a finite number (the integration diverged)",
                              None, t)
-        _, values = evaluate(t, states[k], "record")
+        _, values = evaluate(t, as_input(states[k]), "record")
         for name, v in zip(model.RECORD, values):
             series[name][k] = v
             if not np.all(np.isfinite(series[name][k])):
