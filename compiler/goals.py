@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from . import syntax as ast
 from .diagnostics import Span, error
-from .resolve import ComponentType, LookupError_, Program, lookup
+from .resolve import ComponentType, UnknownName, Program, lookup
 
 
 @dataclass
@@ -57,7 +57,7 @@ def parse_goal(program: Program, ctype: ComponentType, text: str) -> Problem:
         for n in names:
             try:
                 found = lookup(program, ctype, ast.Path(tuple(n.split(".")), Span("", 0, 0)))
-            except LookupError_ as exc:
+            except UnknownName as exc:
                 raise error(f"goal {what} `{n}`: {exc.message}") from None
             if found.kind not in allowed:
                 raise error(f"goal {what} `{n}` is a {found.kind}; a goal {what} is a variable"

@@ -86,17 +86,17 @@ class Resolved:
     owner: ComponentType  # the component type that declares it
 
 
-class LookupError_(Exception):
+class UnknownName(Exception):
     def __init__(self, message: str, span: Span):
         self.message, self.span = message, span
 
 
 def lookup(program: Program, ctype: ComponentType, path: ast.Path) -> Resolved:
-    """What a dotted path names, seen from inside `ctype`; LookupError_ if nothing."""
+    """What a dotted path names, seen from inside `ctype`; UnknownName if nothing."""
     owner = ctype
     found = owner.member(path.parts[0])
     if found is None:
-        raise LookupError_(
+        raise UnknownName(
             f"unknown name `{path.parts[0]}`" + did_you_mean(path.parts[0], _visible(owner)),
             path.span,
         )
@@ -104,14 +104,14 @@ def lookup(program: Program, ctype: ComponentType, path: ast.Path) -> Resolved:
         kind, decl = found
         prefix = ".".join(path.parts[:index])
         if kind != "instance":
-            raise LookupError_(f"`{prefix}` is a {_kind_word(kind)}; it has no member `{part}`", path.span)
+            raise UnknownName(f"`{prefix}` is a {_kind_word(kind)}; it has no member `{part}`", path.span)
         inner = program.types.get(decl.type_name)
         if inner is None:
-            raise LookupError_(f"`{prefix}` has an unknown type", path.span)
+            raise UnknownName(f"`{prefix}` has an unknown type", path.span)
         owner = inner
         found = owner.member(part)
         if found is None:
-            raise LookupError_(
+            raise UnknownName(
                 f"component `{owner.name}` (the type of `{prefix}`) has no member `{part}`"
                 + did_you_mean(part, owner.member_names()),
                 path.span,
@@ -379,7 +379,7 @@ class _Checker:
     def name(self, path: ast.Path, allowed, where: str) -> Resolved | None:
         try:
             found = lookup(self.program, self.ctype, path)
-        except LookupError_ as exc:
+        except UnknownName as exc:
             if len(path.parts) == 1 and path.parts[0] in builtins.CONSTANTS and "const" in allowed:
                 return None
             self.reporter.error(exc.message, exc.span)
@@ -474,7 +474,7 @@ class _Checker:
         if isinstance(e, ast.Path):
             try:
                 found = lookup(self.program, self.ctype, e)
-            except LookupError_:
+            except UnknownName:
                 return None
             if found.kind == "pole":
                 return found.decl
@@ -527,7 +527,7 @@ class _Checker:
             if inner is not None:
                 try:
                     found = lookup(self.program, inner, mod.target)
-                except LookupError_ as exc:
+                except UnknownName as exc:
                     self.reporter.error(
                         exc.message.replace("unknown name", f"component `{inner.name}` has no parameter"),
                         exc.span,
@@ -675,7 +675,7 @@ class _Checker:
     def _unit_of(self, path: ast.Path):
         try:
             found = lookup(self.program, self.ctype, path)
-        except LookupError_:
+        except UnknownName:
             return None
         if found.kind in ("param", "const", "var"):
             return self.program.dim(found.decl)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .errors import ModelError
@@ -37,6 +39,10 @@ def solve(system, start, names, block, place, t, absolute=0.0):
     x = np.array(start, dtype=float)
     n = len(names)
     statistics["solves"] += 1
+    if x.ndim == 1:
+        solved = _solve_floats(system, x.tolist(), names, block, place, t, absolute)
+        if solved is not None:
+            return np.array(solved)
     residual, jacobian, scales = system(_values(x))
     batch = np.broadcast(*residual, *[j for row in jacobian for j in row], x[0]).shape
     if x.shape[1:] != batch:
@@ -76,6 +82,57 @@ def solve(system, start, names, block, place, t, absolute=0.0):
                   | np.all(step <= STEP_TOLERANCE * np.abs(x) + absolute, axis=0)):
             return x
     _fail(f"did not converge in {MAX_ITERATIONS} Newton iterations", names, x, r, block, place, t)
+
+
+def _solve_floats(system, x, names, block, place, t, absolute):
+    """The same iteration on Python floats, for a single member: numpy's overhead on 4 x 4
+    systems costs more than the block itself. None if the block turns out to be batched."""
+    residual, jacobian, scales = system(x)
+    if any(isinstance(v, np.ndarray) and v.ndim for v in residual):
+        return None
+    n = len(x)
+    error = _error_floats(residual, scales, jacobian, x)
+    if error <= RESIDUAL_TOLERANCE:
+        return x
+    for _ in range(MAX_ITERATIONS):
+        statistics["iterations"] += 1
+        try:
+            dx = np.linalg.solve(np.array(jacobian, dtype=float), np.array(residual, dtype=float))
+        except np.linalg.LinAlgError:
+            _fail("the Jacobian of the block is singular", names, x, residual, block, place, t)
+        dx = dx.tolist()
+        length = 1.0
+        for _halving in range(20):
+            trial = [a - length * d for a, d in zip(x, dx)]
+            r_trial, j_trial, s_trial = system(trial)
+            e_trial = _error_floats(r_trial, s_trial, j_trial, trial)
+            if math.isfinite(e_trial) and (e_trial <= error * (1 + 1e-9) or error <= 1e-6):
+                break
+            length /= 2
+        stalled = ROUND_OFF >= e_trial > error / 10
+        converged = all(abs(a - b) <= STEP_TOLERANCE * abs(a) + absolute
+                        for a, b in zip(trial, x))
+        x, residual, jacobian, error = trial, r_trial, j_trial, e_trial
+        if not all(math.isfinite(v) for v in x):
+            _fail("the iteration produced NaN", names, x, residual, block, place, t)
+        if error <= RESIDUAL_TOLERANCE or stalled or converged:
+            return x
+    _fail(f"did not converge in {MAX_ITERATIONS} Newton iterations", names, x, residual, block,
+          place, t)
+
+
+def _error_floats(residual, scales, jacobian, x) -> float:
+    worst = 0.0
+    for i, r in enumerate(residual):
+        if r == 0:
+            continue
+        scale = sum(abs(j) * abs(v) for j, v in zip(jacobian[i], x))
+        if scales is not None:
+            scale += abs(scales[i])
+        if not scale > 0:
+            return math.inf
+        worst = max(worst, abs(r) / scale)
+    return worst if not math.isnan(worst) else math.inf
 
 
 def _values(x):
