@@ -45,6 +45,9 @@ class Results:
         os.close(fd)
         try:
             writer(tmp)
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)  # as an ordinary file, not mkstemp's private one
             os.replace(tmp, path)
         finally:
             if os.path.exists(tmp):
