@@ -225,6 +225,14 @@ class Emitter:
         if env:
             header.append(f"    {', '.join(env)}, = env")
         self.functions.append("\n".join(header + body.lines))
+        float_fn = "None"
+        float_body = _with_math(body.text())
+        if float_body is not None:
+            float_fn = f"{fn}_floats"
+            self.functions.append("\n".join(
+                [f"def {float_fn}(x, env):",
+                 f'    """Block {n} on the floats of a single member (`math` in place of numpy)."""']
+                + header[2:] + [float_body]))
         t = "t" if in_time else "None"
         targets = ", ".join(results)
         mine = set(unknowns)
@@ -239,7 +247,7 @@ class Emitter:
                          f"{t})", comment_of(a.span))
         env_tuple = f"({', '.join(env)},)" if env else "()"
         out.line(f"{targets}{',' if len(results) == 1 else ''} = rt.solve_block("
-                 f"{fn}, {env_tuple}, START_{n}, BLOCK_{n}, {t}, {check_fn})")
+                 f"{fn}, {env_tuple}, START_{n}, BLOCK_{n}, {t}, {check_fn}, {float_fn})")
         places = ", ".join(place_of(e.span) for e in block.residuals)
         self.blocks.append(f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, [{places}])")
 
@@ -285,6 +293,22 @@ class Emitter:
             init = self.system.inits.get(v)
             values.append(self.code(init[0]) if init else "0.0")
         return "[np.array([" + ", ".join(values) + "], dtype=float)]"
+
+
+_MATH = {
+    "abs": "abs", "sign": "rt.fsign", "sqrt": "math.sqrt", "exp": "math.exp", "log": "math.log",
+    "sin": "math.sin", "cos": "math.cos", "tan": "math.tan", "arcsin": "math.asin",
+    "arccos": "math.acos", "arctan": "math.atan", "arctan2": "math.atan2", "sinh": "math.sinh",
+    "cosh": "math.cosh", "tanh": "math.tanh", "arcsinh": "math.asinh", "arctanh": "math.atanh",
+    "pi": "math.pi", "e": "math.e",
+}
+
+
+def _with_math(code: str) -> str | None:
+    """The code with numpy's functions replaced by `math`'s, for floats; None where it uses
+    something that has no float counterpart here (np.where, np.minimum, ...)."""
+    out = re.sub(r"\bnp\.(\w+)\b", lambda m: _MATH.get(m.group(1), m.group(0)), code)
+    return None if re.search(r"\bnp\.", out) else out
 
 
 def _magnitude(residual: sp.Expr) -> sp.Expr:

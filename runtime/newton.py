@@ -25,7 +25,7 @@ def _as_array(values, n, batch):
     return out
 
 
-def solve(system, start, names, block, place, t, absolute=0.0):
+def solve(system, start, names, block, place, t, absolute=0.0, floats=None):
     """Solve system(x) = 0 for the tear variables x, from `start`.
 
     `system(x)` returns (residuals, jacobian, scales): n residuals, an n x n nested sequence of
@@ -40,9 +40,11 @@ def solve(system, start, names, block, place, t, absolute=0.0):
     n = len(names)
     statistics["solves"] += 1
     if x.ndim == 1:
-        solved = _solve_floats(system, x.tolist(), names, block, place, t, absolute)
-        if solved is not None:
-            return np.array(solved)
+        # `floats`, where given, is the same system written with `math` for one member
+        for variant in ((floats, system) if floats is not None else (system,)):
+            solved = _solve_floats(variant, x.tolist(), names, block, place, t, absolute)
+            if solved is not None:
+                return np.array(solved)
     residual, jacobian, scales = system(_values(x))
     batch = np.broadcast(*residual, *[j for row in jacobian for j in row], x[0]).shape
     if x.shape[1:] != batch:
@@ -87,10 +89,10 @@ def solve(system, start, names, block, place, t, absolute=0.0):
 def _solve_floats(system, x, names, block, place, t, absolute):
     """The same iteration on Python floats, for a single member: numpy's overhead on 4 x 4
     systems costs more than the block itself. None if the block turns out to be batched."""
-    residual, jacobian, scales = system(x)
-    if any(isinstance(v, np.ndarray) and v.ndim for v in residual):
+    first = _call(system, x)
+    if first is None:
         return None
-    n = len(x)
+    residual, jacobian, scales = first
     error = _error_floats(residual, scales, jacobian, x)
     if error <= RESIDUAL_TOLERANCE:
         return x
@@ -104,11 +106,15 @@ def _solve_floats(system, x, names, block, place, t, absolute):
         length = 1.0
         for _halving in range(20):
             trial = [a - length * d for a, d in zip(x, dx)]
-            r_trial, j_trial, s_trial = system(trial)
-            e_trial = _error_floats(r_trial, s_trial, j_trial, trial)
-            if math.isfinite(e_trial) and (e_trial <= error * (1 + 1e-9) or error <= 1e-6):
-                break
+            evaluated = _call(system, trial)
+            if evaluated is not None:
+                r_trial, j_trial, s_trial = evaluated
+                e_trial = _error_floats(r_trial, s_trial, j_trial, trial)
+                if math.isfinite(e_trial) and (e_trial <= error * (1 + 1e-9) or error <= 1e-6):
+                    break
             length /= 2
+        if evaluated is None:
+            return None  # the float variant cannot go on here: the array code will say why
         stalled = ROUND_OFF >= e_trial > error / 10
         converged = all(abs(a - b) <= STEP_TOLERANCE * abs(a) + absolute
                         for a, b in zip(trial, x))
@@ -119,6 +125,19 @@ def _solve_floats(system, x, names, block, place, t, absolute):
             return x
     _fail(f"did not converge in {MAX_ITERATIONS} Newton iterations", names, x, residual, block,
           place, t)
+
+
+def _call(system, x):
+    """system(x) on floats, or None where the float code cannot give real numbers (math raises
+    where numpy gives NaN, and a negative base to a fractional power is complex)."""
+    try:
+        residual, jacobian, scales = system(x)
+    except (ArithmeticError, ValueError, TypeError):
+        return None
+    for v in (*residual, *(j for row in jacobian for j in row)):
+        if isinstance(v, complex) or (isinstance(v, np.ndarray) and v.ndim):
+            return None
+    return residual, jacobian, scales
 
 
 def _error_floats(residual, scales, jacobian, x) -> float:

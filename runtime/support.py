@@ -18,7 +18,7 @@ class BlockInfo:
     places: list  # of the residual equations, in order
 
 
-def solve_block(system, env, start, info: BlockInfo, t, checks=None):
+def solve_block(system, env, start, info: BlockInfo, t, checks=None, floats=None):
     """Solve a loop block by Newton from its last solution (kept in `start`, a one-item list).
 
     When the iteration fails, `checks(values)` runs the assertions on the block's variables at
@@ -26,14 +26,16 @@ def solve_block(system, env, start, info: BlockInfo, t, checks=None):
     stops with its own message rather than with the failure it caused."""
     holder = {}
 
-    def residuals_and_jacobian(x):
-        residuals, jacobian, scales, values = system(x, env)
+    def residuals_and_jacobian(x, variant=system):
+        residuals, jacobian, scales, values = variant(x, env)
         holder["values"] = values
         return residuals, jacobian, scales
 
+    with_floats = None if floats is None else (lambda x: residuals_and_jacobian(x, floats))
+
     try:
         x = newton.solve(residuals_and_jacobian, start[0], info.tears, info.number, info.places,
-                         t)
+                         t, floats=with_floats)
     except ModelError:
         if checks is not None and "values" in holder:
             checks(*holder["values"])
@@ -95,6 +97,11 @@ def _outputs(fn, result, n_outputs, place, t):
 def _name(fn) -> str:
     return f"{getattr(fn, '__module__', '?')}.{getattr(fn, '__name__', '?')}".replace(
         "polesynth_host_", "")
+
+
+def fsign(x):
+    """sign() on a float, for the `math` variant of the generated code."""
+    return 1.0 if x > 0 else -1.0 if x < 0 else 0.0
 
 
 def missing(name: str, place):

@@ -302,3 +302,16 @@ def test_python_api(tmp_path):
     assert results["x"][-1, 0] == pytest.approx(2 * math.exp(-8), rel=1e-4)
     family = model.run()
     assert family.members.labels == ["tau=0.5", "tau=1"]
+
+
+def test_batched_and_member_by_member_runs_agree(cli, write, tmp_path):
+    # more than 8 members run as arrays; 8 or fewer member by member on floats
+    path = write("osc.spec", OSCILLATOR.format(settings="method = rk4; step = 1e-3;").replace(
+        "sweep w = [1, 2.5];", "sweep w = linspace(1, 2.5, 12);"))
+    assert cli("run", path, "--out", tmp_path / "batch.csv").code == 0
+    header, batch = read_csv(tmp_path / "batch.csv")
+    for column in (1, 12):
+        w = float(header[column].split("=")[1].rstrip("]"))
+        assert cli("run", path, "--set", f"w={w}", "--out", tmp_path / "one.csv").code == 0
+        _, single = read_csv(tmp_path / "one.csv")
+        assert np.allclose(single[:, 1], batch[:, column], rtol=0, atol=1e-12)
