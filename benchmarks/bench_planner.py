@@ -15,20 +15,21 @@ from common import table, timed_cli
 
 def stages(path: Path, goal: str):
     """Seconds of parse+resolve, flatten, plan (in this process), and the whole command."""
-    from polesynth.compiler.build import choose_problem
+    from polesynth.compiler.build import choose_problem, compiling
     from polesynth.compiler.flatten import flatten
     from polesynth.compiler.planner import plan_goal
     from polesynth.compiler.resolve import load_program
 
-    t0 = time.perf_counter()
-    program, _ = load_program(str(path))
-    ctype = program.component(None)
-    t1 = time.perf_counter()
-    system = flatten(program, ctype)
-    t2 = time.perf_counter()
-    problem = choose_problem(program, ctype, goal)
-    plan = plan_goal(system, problem.inputs, problem.outputs, problem.text, None)
-    t3 = time.perf_counter()
+    with compiling():  # as the command line does
+        t0 = time.perf_counter()
+        program, _ = load_program(str(path))
+        ctype = program.component(None)
+        t1 = time.perf_counter()
+        system = flatten(program, ctype)
+        t2 = time.perf_counter()
+        problem = choose_problem(program, ctype, goal)
+        plan = plan_goal(system, problem.inputs, problem.outputs, problem.text, None)
+        t3 = time.perf_counter()
     tears = sum(len(s.tears) for s in plan.steps if hasattr(s, "tears"))
     return t1 - t0, t2 - t1, t3 - t2, tears
 

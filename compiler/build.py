@@ -6,6 +6,8 @@ spec file it was built from has the same contents and the compiler has the same 
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import hashlib
 import json
 import os
@@ -20,6 +22,19 @@ from .resolve import ComponentType, Program, load_program
 
 # The symbolic passes (sympy) are imported where they are used: a run from the cache needs none
 # of them, and importing sympy alone takes longer than loading a cached model.
+
+
+@contextlib.contextmanager
+def compiling():
+    """The compiler allocates millions of objects and frees few cycles: the cycle collector's
+    repeated scans of them made planning grow faster than the system. It runs again after."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def plan_problem(system, problem: Problem):
@@ -104,10 +119,11 @@ def compile_model(file: str, component: str | None, mode: str, goal: str | None 
     cached = _from_cache(directory, key)
     if cached is not None:
         return cached
-    program, reporter = load_program(file)
-    ctype = program.component(component)
-    problem = choose_problem(program, ctype, goal) if mode == "compute" else DYNAMICS
-    source, plan, _ = generate(program, ctype, problem)
+    with compiling():
+        program, reporter = load_program(file)
+        ctype = program.component(component)
+        problem = choose_problem(program, ctype, goal) if mode == "compute" else DYNAMICS
+        source, plan, _ = generate(program, ctype, problem)
     warnings = reporter.warnings() + plan.warnings
     path = os.path.join(directory, f"{key}.py")
     module = load_source(source, f"polesynth_model_{key}", path)

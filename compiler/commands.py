@@ -8,7 +8,7 @@ import sys
 
 from ..runtime.errors import ModelError
 from ..runtime.simulation import compute as evaluate_goal
-from .build import DYNAMICS, choose_problem, compile_model, generate, plan_problem
+from .build import DYNAMICS, choose_problem, compile_model, compiling, generate, plan_problem
 from .diagnostics import Diagnostic, SpecError, did_you_mean, error, render
 from .resolve import ComponentType, Program, load_program, unset_parameters
 
@@ -22,7 +22,8 @@ def report_warnings(warnings, strict: bool) -> None:
 
 
 def front_end(args) -> tuple[Program, ComponentType]:
-    program, reporter = load_program(args.file)
+    with compiling():
+        program, reporter = load_program(args.file)
     report_warnings(reporter.warnings(), args.strict)
     return program, program.component(args.component)
 
@@ -63,10 +64,11 @@ def plan(args) -> int:
 
     program, ctype = front_end(args)
     problem = _plan_problem(program, ctype, args.goal)
-    system = flatten(program, ctype)
-    if args.why_not:
-        return _why_not(system, problem, args.why_not)
-    the_plan = plan_problem(system, problem)
+    with compiling():
+        system = flatten(program, ctype)
+        if args.why_not:
+            return _why_not(system, problem, args.why_not)
+        the_plan = plan_problem(system, problem)
     report_warnings(the_plan.warnings, args.strict)
     if args.explain:
         return _explain(system, the_plan, args.explain)
@@ -141,7 +143,8 @@ def _why_not(system, problem, name: str) -> int:
 
 def compile(args) -> int:
     program, ctype = front_end(args)
-    source, the_plan, _ = generate(program, ctype, DYNAMICS)
+    with compiling():
+        source, the_plan, _ = generate(program, ctype, DYNAMICS)
     report_warnings(the_plan.warnings, args.strict)
     if args.output:
         with open(args.output, "w") as f:
