@@ -56,6 +56,12 @@ class EquationTemplate:
             self._partials[key] = sp.diff(expr, symbol(wrt))
         return self._partials[key]
 
+    @property
+    def uses_time(self) -> bool:
+        if "time" not in self._code:
+            self._code["time"] = self.residual.has(TIME)
+        return self._code["time"]
+
     def code(self, key: tuple, expr_of, printer) -> str:
         """Python source of one of the template's expressions, with `{k}` for its k-th symbol:
         printed once per type, formatted per instance."""

@@ -43,7 +43,6 @@ class _Incidence:
         for i, vs in enumerate(self.rel_inputs):
             for v in vs:
                 self.var_rels[v].append(i)
-        self.has_time = [e.template.residual.has(TIME) for e in system.equations]
 
     def solvable(self, e: int, v: int) -> bool:
         eq = self.system.equations[e]
@@ -263,7 +262,9 @@ class _Synthesis:
 def step_inputs(step, system: System) -> set[int]:
     index = system.index
     if isinstance(step, Assign):
-        return {v for v in step.equation.variables if system.variables[v].name != step.target}
+        inputs = set(step.equation.variables)
+        inputs.discard(index[step.target])
+        return inputs
     if isinstance(step, Block):
         own = {index[n] for n in step.unknowns}
         return {v for e in step.equations for v in e.variables} - own
@@ -300,9 +301,9 @@ def _mark_static(steps, system: System, dynamic_inputs: set[int]):
     for step in steps:
         uses_time = False
         if isinstance(step, Assign):
-            uses_time = step.equation.template.residual.has(TIME)
+            uses_time = step.equation.template.uses_time
         elif isinstance(step, Block):
-            uses_time = any(e.template.residual.has(TIME) for e in step.equations)
+            uses_time = any(e.template.uses_time for e in step.equations)
         elif isinstance(step, Call):
             uses_time = bool(step.subplans)  # a subtask's plan is rebuilt at every call
         elif isinstance(step, Check):
