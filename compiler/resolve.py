@@ -418,15 +418,10 @@ class _Checker:
                     stack.append(node.arg)
                 else:
                     self.name(node.arg, frozenset({"var"}), "`der`")
-            elif isinstance(node, ast.Call):
-                self._call(node)
-                stack.extend(node.args)
-            elif isinstance(node, ast.Unary):
-                stack.append(node.operand)
-            elif isinstance(node, ast.Binary):
-                stack.extend((node.left, node.right))
-            elif isinstance(node, ast.IfExpr):
-                stack.extend((node.cond, node.then, node.else_))
+            else:
+                if isinstance(node, ast.Call):
+                    self._call(node)
+                stack.extend(ast.children(node))
 
     def _call(self, call: ast.Call) -> None:
         fn = self.ctype.functions.get(call.func)
@@ -697,22 +692,8 @@ def _allowed_words(allowed) -> str:
 def _recursion(fn: ast.FnDecl, functions: dict[str, ast.FnDecl]) -> list[str]:
     """A call chain from fn back to itself, or []."""
     def calls(f: ast.FnDecl) -> list[str]:
-        out, stack = [], [f.body]
-        while stack:
-            node = stack.pop()
-            if isinstance(node, ast.Call):
-                if node.func in functions:
-                    out.append(node.func)
-                stack.extend(node.args)
-            elif isinstance(node, ast.Unary):
-                stack.append(node.operand)
-            elif isinstance(node, ast.Binary):
-                stack.extend((node.left, node.right))
-            elif isinstance(node, ast.IfExpr):
-                stack.extend((node.cond, node.then, node.else_))
-            elif isinstance(node, ast.Der):
-                stack.append(node.arg)
-        return out
+        return [n.func for n in ast.walk(f.body)
+                if isinstance(n, ast.Call) and n.func in functions]
 
     path, seen = [fn.name], set()
     def dfs(name: str) -> list[str] | None:

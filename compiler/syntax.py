@@ -72,6 +72,30 @@ class IfExpr:
 
 Expr = Number | Path | Time | Call | Der | Unary | Binary | IfExpr
 
+
+def children(e) -> tuple:
+    """The subexpressions of an expression node."""
+    if isinstance(e, Call):
+        return e.args
+    if isinstance(e, Der):
+        return (e.arg,)
+    if isinstance(e, Unary):
+        return (e.operand,)
+    if isinstance(e, Binary):
+        return (e.left, e.right)
+    if isinstance(e, IfExpr):
+        return (e.cond, e.then, e.else_)
+    return ()
+
+
+def walk(e):
+    """Every node of an expression, without recursion."""
+    stack = [e]
+    while stack:
+        node = stack.pop()
+        yield node
+        stack.extend(children(node))
+
 # ---- units ----------------------------------------------------------------------------------
 
 
