@@ -118,7 +118,7 @@ def _why_not(system, problem, name: str) -> int:
     from .planner import synthesize
 
     _variable(system, name)
-    known = list(system.states) + list(problem.inputs) if problem.is_goal else list(system.states)
+    known = list(system.states) + list(problem.inputs)  # the dynamics have no inputs
     the_plan = plan_problem(system, problem)
     if name in the_plan.computed():
         print(f"`{name}` is computed by this plan: see --explain {name}")

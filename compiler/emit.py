@@ -32,9 +32,14 @@ _TEMPLATES = jinja2.Environment(
 _TEMPLATES.filters["py"] = repr
 
 
+def _words(code: str) -> set[str]:
+    """The identifiers that occur in some Python code."""
+    return set(re.findall(r"[A-Za-z_]\w*", code))
+
+
 def _used_in(pairs, text: str):
     """The (name, identifier) pairs whose identifier occurs in `text`."""
-    words = set(re.findall(r"[A-Za-z_]\w*", text))
+    words = _words(text)
     return [(name, ident) for name, ident in pairs if ident in words]
 
 
@@ -89,7 +94,7 @@ class Emitter:
 
     def free_names(self, code: str, assigned: set[str]) -> list[str]:
         """The spec names (and `t`) that `code` reads but does not assign, in a fixed order."""
-        words = set(re.findall(r"[A-Za-z_]\w*", code))
+        words = _words(code)
         known = self.known_idents()
         out = sorted(w for w in words if w in known and w not in assigned)
         return (["t"] if "t" in words else []) + out
@@ -399,8 +404,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         static, dynamic = _Writer(1), _Writer(1)
         e.steps(plan.steps, dynamic, in_time=True)
     else:
-        static_steps = [s for s in plan.steps if getattr(s, "static", False)]
-        dynamic_steps = [s for s in plan.steps if not getattr(s, "static", False)]
+        static_steps = [s for s in plan.steps if s.static]
+        dynamic_steps = [s for s in plan.steps if not s.static]
         static = _Writer(1)
         e.steps(static_steps, static, in_time=False)
         dynamic = _Writer(1)
@@ -410,10 +415,9 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     dynamic_text = dynamic.text() + " " + " ".join(e.ident(f"der({s})") for s in system.states) \
         + " " + " ".join(e.ident(r) for r in (record or []))
     bound = {e.names[n] for n in system.params} | {f"START_{b.number}" for b in _all_blocks(
-        plan.steps)} | {e.ident(n) for st in plan.steps if getattr(st, "static", False)
+        plan.steps)} | {e.ident(n) for st in plan.steps if st.static
                         for n in outputs_of(st)}
-    words = set(re.findall(r"[A-Za-z_]\w*", dynamic_text))
-    evaluate_env = sorted(words & bound) if goal_outputs is None else []
+    evaluate_env = sorted(_words(dynamic_text) & bound) if goal_outputs is None else []
     states = list(system.states)
     init_values = []
     for s in states:

@@ -91,7 +91,9 @@ class RelationTemplate:
 
 
 @dataclass(frozen=True)
-class AssertTemplate:
+class Assertion:
+    """`assert cond "message";`, in a type's own names (a template) or in qualified names."""
+
     cond: sp.Expr
     variables: tuple[str, ...]
     message: str
@@ -115,7 +117,7 @@ class TypeTemplates:
     variables: dict[str, ast.Var]
     equations: list[tuple[EquationTemplate, tuple[str, ...] | None, Span]]  # (template, alias, span)
     relations: list[RelationTemplate]
-    asserts: list[AssertTemplate]
+    asserts: list[Assertion]
     inits: list[tuple[str, sp.Expr, Span]]
     tears: list[str]
     modifiers: dict[str, list[tuple[str, sp.Expr, Span]]]  # instance -> (param path, value)
@@ -175,7 +177,7 @@ def build_templates(program: Program, ctype: ComponentType) -> TypeTemplates:
     asserts = []
     for a in ctype.asserts:
         cond = convert(a.cond)
-        asserts.append(AssertTemplate(cond, _variables_of(cond, is_var), a.message, a.span))
+        asserts.append(Assertion(cond, _variables_of(cond, is_var), a.message, a.span))
     inits = [(i.target.dotted, convert(i.value), i.span) for i in ctype.inits]
     tears = [p.dotted for t in ctype.tears for p in t.names]
     modifiers = {
@@ -258,14 +260,6 @@ class FlatRelation:
         return self.template.span
 
 
-@dataclass(frozen=True)
-class FlatAssert:
-    cond: sp.Expr
-    variables: tuple[str, ...]
-    message: str
-    span: Span
-
-
 @dataclass
 class System:
     root: ComponentType
@@ -276,7 +270,7 @@ class System:
     states: list[str]
     equations: list[FlatEquation]
     relations: list[FlatRelation]
-    asserts: list[FlatAssert]
+    asserts: list[Assertion]
     inits: dict[str, tuple[sp.Expr, Span]]
     tears: set[str]
 
@@ -304,7 +298,7 @@ def flatten(program: Program, root: ComponentType) -> System:
     index: dict[str, int] = {}
     equations: list[FlatEquation] = []
     relations: list[FlatRelation] = []
-    asserts: list[FlatAssert] = []
+    asserts: list[Assertion] = []
     inits: dict[str, tuple[sp.Expr, Span]] = {}
     tears: set[str] = set()
     der_of: set[str] = set()
@@ -339,7 +333,7 @@ def flatten(program: Program, root: ComponentType) -> System:
                       for i, o in r.subtasks),
             ))
         for a in t.asserts:
-            asserts.append(FlatAssert(rename(a.cond, prefix),
+            asserts.append(Assertion(rename(a.cond, prefix),
                                       tuple(qualify(prefix, n) for n in a.variables),
                                       a.message, a.span))
         for target, value, span in t.inits:

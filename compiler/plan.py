@@ -8,7 +8,7 @@ from functools import cached_property
 import sympy as sp
 
 from .diagnostics import Diagnostic, Span
-from .flatten import FlatAssert, FlatEquation, FlatRelation
+from .flatten import Assertion, FlatEquation, FlatRelation
 
 
 @dataclass(frozen=True)
@@ -68,7 +68,7 @@ class Block:
 class Check:
     """An assertion, checked as soon as its variables are computed."""
 
-    assertion: FlatAssert
+    assertion: Assertion
     static: bool
 
     @property

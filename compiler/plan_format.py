@@ -53,7 +53,7 @@ def _steps(steps, lines, prefix, system: System) -> None:
     width = 56
     for i, step in enumerate(steps, start=1):
         number = f"{prefix}{i}"
-        static = " (once)" if getattr(step, "static", False) else ""
+        static = " (once)" if step.static else ""
         if isinstance(step, Assign):
             body = f"{step.target} := {_expr(step.expr)}"
             lines.append(f"{number:>6}  {body:<{width}}  {_place(step.span)}{static}")
@@ -93,7 +93,7 @@ def _span_json(span):
 
 
 def _step_json(step):
-    base = {"static": getattr(step, "static", False), "place": _span_json(step.span)}
+    base = {"static": step.static, "place": _span_json(step.span)}
     if isinstance(step, Assign):
         return {"kind": "assign", "target": step.target, "expr": _expr(step.expr), **base}
     if isinstance(step, Call):

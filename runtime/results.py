@@ -76,9 +76,6 @@ class Results:
         with open(path, "wb") as f:
             np.savez(f, **arrays)
 
-    def final(self) -> dict[str, np.ndarray]:
-        return {name: values[-1] for name, values in self.series.items()}
-
     def summary(self) -> dict[str, dict[str, float]]:
         """Statistics over the members of each recorded variable at the end of the run."""
         out = {}
