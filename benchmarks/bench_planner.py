@@ -43,8 +43,8 @@ def main(sizes):
         path.write_text(chain_spec(n))
         for kind, goal, sets in (("forward", "u0, i -> un", ("u0=1", "i=1")),
                                  ("loop", "u0, un -> i", ("u0=1", "un=0"))):
-            runs = [stages(path, goal) for _ in range(3 if n <= 10000 else 1)]
-            parse, flat, plan, tears = min(runs, key=lambda r: r[2])  # best of 3 where cheap
+            runs = [stages(path, goal) for _ in range(3)]
+            parse, flat, plan, tears = min(runs, key=lambda r: r[2])  # best of 3
             args = ["compute", path, "--goal", goal]
             for s in sets:
                 args += ["--set", s]

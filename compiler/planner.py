@@ -15,8 +15,7 @@ from __future__ import annotations
 
 from collections import deque
 
-import networkx as nx
-
+from .blt import block_order
 from .diagnostics import Diagnostic, SpecError
 from .flatten import System
 from .plan import Assign, Block, Call, Check, Plan, outputs_of
@@ -193,20 +192,14 @@ class _Synthesis:
         matched_var = maximum_matching(
             remaining, lambda e: [v for v in inc.eq_vars[e] if not self.known[v]])
         eq_of_var = {v: e for e, v in matched_var.items()}
-        dependency = nx.DiGraph()
-        dependency.add_nodes_from(sorted(matched_var))
+        needed_by: dict[int, list[int]] = {e: [] for e in matched_var}
         for e in matched_var:
             for v in inc.eq_vars[e]:
-                if not self.known[v] and v in eq_of_var and eq_of_var[v] != e:
-                    dependency.add_edge(eq_of_var[v], e)
-        components = list(nx.strongly_connected_components(dependency))
-        condensed = nx.condensation(dependency, scc=components)
-        order = nx.lexicographical_topological_sort(
-            condensed, key=lambda c: min(condensed.nodes[c]["members"])
-        )
+                source = eq_of_var.get(v)
+                if source is not None and source != e and not self.known[v]:
+                    needed_by[source].append(e)
         progress = False
-        for c in order:
-            members = sorted(condensed.nodes[c]["members"])
+        for members in block_order(sorted(matched_var), needed_by.__getitem__):
             block_vars = {matched_var[e] for e in members}
             ready = all(
                 self.known[v] or v in block_vars

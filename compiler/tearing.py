@@ -9,6 +9,7 @@ The equations that no assignment used are the residuals; there are as many as te
 
 from __future__ import annotations
 
+import heapq
 from collections import deque
 
 
@@ -30,6 +31,13 @@ def tear_block(equations, variables, eq_vars, solvable, var_names, hints, has_in
     assignments: list[tuple[int, int]] = []
     tears: list[int] = []
     queue = deque(sorted(e for e in equations if count[e] == 1))
+    # A variable's score changes only when an equation it occurs in changes, so the candidates
+    # wait in a heap and only those next to what was settled are scored again: tearing stays
+    # O(n log n) however many variables it tears.
+    candidates = _Candidates(unknown, eqs_of, count, used, eq_vars, solvable, var_names, hints,
+                             has_init)
+
+    touch = candidates.touched.append
 
     def the_unknown(e):
         for v in eq_vars(e):
@@ -41,6 +49,7 @@ def tear_block(equations, variables, eq_vars, solvable, var_names, hints, has_in
         unknown.discard(v)
         for e in eqs_of[v]:
             count[e] -= 1
+            touch(e)
             if count[e] == 1 and e not in used:
                 queue.append(e)
 
@@ -53,44 +62,60 @@ def tear_block(equations, variables, eq_vars, solvable, var_names, hints, has_in
             if v is None or not solvable(e, v):
                 continue
             used.add(e)
+            touch(e)
             assignments.append((e, v))
             settle(v)
         if not unknown:
             break
-        v = _best_tear(unknown, eqs_of, count, used, eq_vars, solvable, var_names, hints,
-                       has_init)
+        v = candidates.best()
         tears.append(v)
         settle(v)
     residuals = sorted(e for e in equations if e not in used)
     return assignments, tears, residuals
 
 
-def _best_tear(unknown, eqs_of, count, used, eq_vars, solvable, var_names, hints, has_init):
-    def score(v):
+class _Candidates:
+    """The unknowns by how good a tear each would be: `tear` hints first, then those that unlock
+    an explicit equation, those with an `init`, how many they unlock, how often they occur, and
+    the alphabetically first name on a tie."""
+
+    def __init__(self, unknown, eqs_of, count, used, eq_vars, solvable, var_names, hints,
+                 has_init):
+        self.unknown, self.eqs_of, self.count, self.used = unknown, eqs_of, count, used
+        self.eq_vars, self.solvable, self.names = eq_vars, solvable, var_names
+        self.hints, self.has_init = hints, has_init
+        self.current = {v: self.key(v) for v in unknown}
+        self.heap = sorted(self.current.values())
+        self.touched: list[int] = []  # equations changed since the last tear
+
+    def key(self, v):
         unlocked = 0
-        for e in eqs_of[v]:
-            if e in used or count[e] != 2:
+        occurrences = 0
+        for e in self.eqs_of[v]:
+            if e in self.used:
                 continue
-            other = next((w for w in eq_vars(e) if w in unknown and w != v), None)
-            if other is not None and solvable(e, other):
+            occurrences += 1
+            if self.count[e] != 2:
+                continue
+            other = next((w for w in self.eq_vars(e) if w in self.unknown and w != v), None)
+            if other is not None and self.solvable(e, other):
                 unlocked += 1
-        occurrences = sum(1 for e in eqs_of[v] if e not in used)
-        name = var_names[v]
-        return (name in hints, unlocked > 0, name in has_init, unlocked, occurrences, _neg(name))
+        name = self.names[v]
+        # heapq pops the smallest: negate what should be large
+        return (-(name in self.hints), -(unlocked > 0), -(name in self.has_init), -unlocked,
+                -occurrences, name, v)
 
-    return max(sorted(unknown), key=score)
-
-
-class _neg:
-    """Orders names in reverse, so that `max` prefers the alphabetically first on a tie."""
-
-    __slots__ = ("name",)
-
-    def __init__(self, name):
-        self.name = name
-
-    def __lt__(self, other):
-        return self.name > other.name
-
-    def __eq__(self, other):
-        return self.name == other.name
+    def best(self) -> int:
+        stale = {v for e in self.touched for v in self.eq_vars(e)}
+        self.touched.clear()
+        for v in sorted(stale):
+            if v in self.unknown:
+                key = self.key(v)
+                if key != self.current[v]:
+                    self.current[v] = key
+                    heapq.heappush(self.heap, key)
+        while True:
+            key = heapq.heappop(self.heap)
+            v = key[-1]
+            if v in self.unknown and self.current[v] == key:
+                return v
