@@ -1,7 +1,8 @@
 """From a spec file to a loaded, runnable model module, with a cache of generated modules.
 
 The cache key is the main file, the component and the problem; an entry is valid while every
-spec file it was built from has the same contents and the compiler has the same version.
+spec file it was built from has the same contents and the compiler has the same version. An entry
+is the module's source, its compiled code (for this Python) and what it was built from.
 """
 
 from __future__ import annotations
@@ -9,8 +10,11 @@ from __future__ import annotations
 import contextlib
 import gc
 import hashlib
+import importlib.util
 import json
+import marshal
 import os
+import re
 import sys
 import types
 from dataclasses import dataclass
@@ -96,11 +100,32 @@ def _key(file: str, component: str | None, problem: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
-def load_source(source: str, name: str, filename: str) -> types.ModuleType:
+def load_module(code: list[types.CodeType], name: str, filename: str) -> types.ModuleType:
     module = types.ModuleType(name)
     module.__file__ = filename
-    exec(compile(source, filename, "exec"), module.__dict__)
+    for part in code:
+        exec(part, module.__dict__)
     return module
+
+
+_TOP_LEVEL = re.compile(r"^(?:def |[A-Za-z_]\w* = )", re.MULTILINE)
+
+
+def compile_source(source: str, filename: str) -> list[types.CodeType]:
+    """The module compiled statement group by statement group, each at its own lines: CPython's
+    compiler needs memory many times a source's size, and a model of 100,000 components
+    compiled whole takes twice as long, most of it in fetching fresh memory."""
+    starts = [m.start() for m in _TOP_LEVEL.finditer(source)] + [len(source)]
+    with compiling():
+        try:
+            parts, line = [], 0
+            for a, b in zip([0] + starts, starts):
+                text = source[a:b]
+                parts.append(compile("\n" * line + text, filename, "exec"))  # at its own lines
+                line += text.count("\n")
+            return parts
+        except SyntaxError:  # a group was cut in the middle of a statement
+            return [compile(source, filename, "exec")]
 
 
 @dataclass
@@ -119,16 +144,24 @@ def compile_model(file: str, component: str | None, mode: str, goal: str | None 
     cached = _from_cache(directory, key)
     if cached is not None:
         return cached
+    source, warnings, files = _source_of(file, component, mode, goal)
+    path = os.path.join(directory, f"{key}.py")
+    code = compile_source(source, path)
+    module = load_module(code, f"polesynth_model_{key}", path)
+    _store(directory, key, source, code, files, warnings)
+    return Compiled(module, warnings, False)
+
+
+def _source_of(file: str, component: str | None, mode: str, goal: str | None):
+    """(generated source, warnings, the spec files it was built from). The compiler's own data
+    is freed when this returns: CPython compiles a large module at half the speed while millions
+    of other objects are alive."""
     with compiling():
         program, reporter = load_program(file)
         ctype = program.component(component)
         problem = choose_problem(program, ctype, goal) if mode == "compute" else DYNAMICS
         source, plan, _ = generate(program, ctype, problem)
-    warnings = reporter.warnings() + plan.warnings
-    path = os.path.join(directory, f"{key}.py")
-    module = load_source(source, f"polesynth_model_{key}", path)
-    _store(directory, key, source, program, warnings)
-    return Compiled(module, warnings, False)
+    return source, reporter.warnings() + plan.warnings, list(program.files.files)
 
 
 def choose_problem(program: Program, ctype: ComponentType, goal: str | None) -> Problem:
@@ -150,8 +183,6 @@ def _from_cache(directory: str, key: str) -> Compiled | None:
     try:
         with open(meta_path) as f:
             meta = json.load(f)
-        with open(source_path) as f:
-            source = f.read()
     except (OSError, ValueError):
         return None
     if meta.get("version") != compiler_fingerprint():
@@ -159,6 +190,9 @@ def _from_cache(directory: str, key: str) -> Compiled | None:
     for path, digest in meta.get("files", {}).items():
         if _digest(path) != digest:
             return None
+    code = _cached_code(directory, key, source_path)
+    if code is None:
+        return None
     warnings = [
         Diagnostic("warning", w["message"],
                    Span(w["file"], w["line"], w["column"], w["end_line"], w["end_column"])
@@ -166,14 +200,32 @@ def _from_cache(directory: str, key: str) -> Compiled | None:
         for w in meta.get("warnings", [])
     ]
     try:
-        module = load_source(source, f"polesynth_model_{key}", source_path)
+        module = load_module(code, f"polesynth_model_{key}", source_path)
     except Exception:
         return None
     return Compiled(module, warnings, True)
 
 
-def _store(directory: str, key: str, source: str, program: Program, warnings) -> None:
-    files = {os.path.abspath(p): _digest(p) for p in program.files.files}
+def _cached_code(directory: str, key: str, source_path: str) -> list[types.CodeType] | None:
+    """The module's compiled code as stored beside its source (marshal, valid for this Python
+    only); else the source compiled again (a large model's source takes seconds)."""
+    try:
+        with open(os.path.join(directory, f"{key}.code"), "rb") as f:
+            data = f.read()
+        if data.startswith(importlib.util.MAGIC_NUMBER):
+            return marshal.loads(data[len(importlib.util.MAGIC_NUMBER):])
+    except (OSError, ValueError, EOFError, TypeError):
+        pass
+    try:
+        with open(source_path) as f:
+            return compile_source(f.read(), source_path)
+    except (OSError, SyntaxError, ValueError):
+        return None
+
+
+def _store(directory: str, key: str, source: str, code: list[types.CodeType], spec_files: list[str],
+           warnings) -> None:
+    files = {os.path.abspath(p): _digest(p) for p in spec_files}
     meta = {
         "version": compiler_fingerprint(),
         "files": files,
@@ -186,10 +238,13 @@ def _store(directory: str, key: str, source: str, program: Program, warnings) ->
     }
     try:
         os.makedirs(directory, exist_ok=True)
-        for name, text in ((f"{key}.py", source), (f"{key}.json", json.dumps(meta, indent=1))):
+        # the metadata last: an entry counts only once its source and code are in place
+        for name, data in ((f"{key}.py", source.encode()),
+                           (f"{key}.code", importlib.util.MAGIC_NUMBER + marshal.dumps(code)),
+                           (f"{key}.json", json.dumps(meta, indent=1).encode())):
             tmp = os.path.join(directory, f".{name}.{os.getpid()}")
-            with open(tmp, "w") as f:
-                f.write(text)
+            with open(tmp, "wb") as f:
+                f.write(data)
             os.replace(tmp, os.path.join(directory, name))
     except OSError as exc:  # a read-only home: run without the cache
         print(f"polesynth: note: cannot write the cache in {directory}: {exc.strerror}",

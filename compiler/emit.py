@@ -232,7 +232,7 @@ class Emitter:
         self.functions.append("\n".join(header + body.lines))
         float_fn = "None"
         float_body = _with_math(body.text())
-        if float_body is not None:
+        if float_body is not None and float_body != body.text():
             float_fn = f"{fn}_floats"
             self.functions.append("\n".join(
                 [f"def {float_fn}(x, env):",
