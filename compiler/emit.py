@@ -118,6 +118,14 @@ class Emitter:
         local = template.variables[step.position]
         return self.eq_code(step.equation, ("solution", local), lambda: template.solution(local))
 
+    def fresh(self, local: str) -> str:
+        """A name for a value of the generated code's own that no spec name has taken."""
+        if self._known is None:
+            self.known_idents()
+        while local in self._known:
+            local += "_"
+        return local
+
     def ident(self, name: str) -> str:
         return self.aliases.get(name) or self.names[name]
 
@@ -193,24 +201,28 @@ class Emitter:
             else:
                 body.line(f"{self.ident(s.target)} = {code}", comment_of(s.span))
             local_target = s.equation.template.variables[s.position]
-            terms = self._chain(s.equation, local_target, gradient)
+            terms = self._chain(s.equation, local_target, gradient, body, self.ident(s.target),
+                                named)
             if all(len(parts) == 1 and (parts[0] in named or parts[0] == "1")
                    for parts in terms.values()):
                 # an alias, or a copy of one gradient: reuse it instead of naming it again
                 gradient[s.target] = {k: parts[0] for k, parts in terms.items()}
             elif terms:
                 gradient[s.target] = {}
+                written: dict[str, str] = {}  # two tears often reach a variable the same way
                 for k, parts in sorted(terms.items()):
-                    g = f"d_{self.ident(s.target)}_{k}"
-                    body.line(f"{g} = {_sum(parts)}")
-                    gradient[s.target][k] = g
-                    named.add(g)
+                    total = _sum(parts)
+                    if total not in written:
+                        written[total] = self.fresh(f"d_{self.ident(s.target)}_{k}")
+                        body.line(f"{written[total]} = {total}")
+                    gradient[s.target][k] = written[total]
+                    named.add(written[total])
         residuals, jacobian, scales = [], [], []
-        for eq in block.residuals:
+        for i, eq in enumerate(block.residuals):
             template = eq.template
             residuals.append(self.eq_code(eq, ("residual",), lambda: template.residual))
             scales.append(self.eq_code(eq, ("scale",), lambda: _magnitude(template.residual)))
-            terms = self._chain(eq, None, gradient)
+            terms = self._chain(eq, None, gradient, body, f"residual{i}", named)
             jacobian.append([_sum(terms.get(k, [])) for k in range(len(tears))])
         body.line("residuals = (" + ", ".join(residuals) + ("," if len(residuals) == 1 else "")
                   + ")")
@@ -256,8 +268,11 @@ class Emitter:
         places = ", ".join(place_of(e.span) for e in block.residuals)
         self.blocks.append(f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, [{places}])")
 
-    def _chain(self, eq: FlatEquation, local_target: str | None, gradient) -> dict[int, list[str]]:
-        """Terms of d(expression)/d(tear k), by the chain rule through the block's variables."""
+    def _chain(self, eq: FlatEquation, local_target: str | None, gradient, body: _Writer,
+               prefix: str, named: set[str]) -> dict[int, list[str]]:
+        """Terms of d(expression)/d(tear k), by the chain rule through the block's variables;
+        a partial that several terms share is written to `body` once, named after `prefix`
+        (and added to `named`)."""
         terms: dict[int, list[str]] = {}
         template = eq.template
         for local in template.variables:
@@ -270,6 +285,12 @@ class Emitter:
                 continue
             code = self.eq_code(eq, ("partial", local_target, local),
                                 lambda: template.partial(local_target, local))
+            if len(gradient[name]) > 1 and not _is_simple(code):
+                # forward mode: a partial is computed once, however many tears it carries
+                shared = self.fresh(f"p_{prefix}_{self.ident(name)}")
+                body.line(f"{shared} = {code}")
+                named.add(shared)
+                code = shared
             for k, g in gradient[name].items():
                 terms.setdefault(k, []).append(_product(code, g))
         return terms
@@ -320,6 +341,11 @@ def _magnitude(residual: sp.Expr) -> sp.Expr:
     """The sum of the magnitudes of a residual's terms: the scale its round-off is measured by."""
     terms = residual.args if residual.is_Add else (residual,)
     return sp.Add(*[sp.Abs(t) for t in terms], evaluate=False)
+
+
+def _is_simple(code: str) -> bool:
+    """A name or a number: nothing to compute twice."""
+    return code.lstrip("-").isidentifier() or bool(re.fullmatch(r"-?[\d.]+(e-?\d+)?", code))
 
 
 def _product(partial: str, gradient: str) -> str:
