@@ -318,7 +318,8 @@ class Emitter:
         for v in block.tears:
             init = self.system.inits.get(v)
             values.append(self.code(init[0]) if init else "0.0")
-        return "[np.array([" + ", ".join(values) + "], dtype=float)]"
+        start = "np.array([" + ", ".join(values) + "], dtype=float)"
+        return f"[{start}, {start}]"  # the last solution, then the start values again
 
 
 _MATH = {

@@ -1,6 +1,6 @@
 """Integrators. Fixed-step `euler` and `rk4` run the whole batch as arrays; the adaptive and
-implicit methods go through scipy's solve_ivp with the batch as one system whose Jacobian is
-block-diagonal (member by member). Both land exactly on every output time and every corner of
+implicit methods step through scipy's solvers (RK45, BDF, Radau, LSODA) with the batch as one
+system whose Jacobian is block-diagonal (member by member). Both land exactly on every output time and every corner of
 the inputs, so no corner of a ramp is stepped over."""
 
 from __future__ import annotations
@@ -58,8 +58,6 @@ def _fixed(rhs, x, times, corners, method, h, progress):
 
 
 def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress):
-    from scipy.integrate import solve_ivp
-
     n, batch = x0.shape
     start, stop = times[0], times[-1]
     edges = [start] + sorted(c for c in set(corners) if start < c < stop) + [stop]
@@ -68,18 +66,17 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress):
         statistics["evaluations"] += 1
         return rhs(t, y.reshape(batch, n).T).T.ravel()
 
-    # solve_ivp measures the error by an RMS norm over the whole vector: in a batch, one member's
+    # scipy measures the error by an RMS norm over the whole vector: in a batch, one member's
     # error would be diluted by the others. Scaled so, every member meets the tolerances.
     shrink = 1.0 / np.sqrt(batch)
     options = {"rtol": rtol * shrink, "atol": atol * shrink}
-    if max_step:
-        options["max_step"] = max_step
     if method in ("BDF", "Radau") and batch > 1:
         from scipy.sparse import block_diag
 
         options["jac_sparsity"] = block_diag([np.ones((n, n))] * batch)
     elif method == "LSODA" and batch > 1:
         options["lband"] = options["uband"] = n - 1
+    spacing = np.min(np.diff(times)) if len(times) > 1 else stop - start
 
     out = np.empty((len(times), n, batch))
     out[0] = x0
@@ -88,16 +85,72 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress):
         if b <= a:
             continue
         rows = np.nonzero((times > a) & (times <= b))[0]
-        t_eval = np.unique(np.append(times[rows], b))
-        result = solve_ivp(fun, (a, b), y, method=method, t_eval=t_eval, **options)
-        statistics["steps"] += int(result.t.size)
-        if result.status < 0 or result.t.size != t_eval.size:
-            where = result.t[-1] if result.t.size else a
-            raise ModelError(f"the integrator ({method}) failed: {result.message}", None, where)
-        states = result.y.T.reshape(-1, batch, n).transpose(0, 2, 1)
-        position = np.searchsorted(t_eval, times[rows])
-        out[rows] = states[position]
-        y = result.y[:, -1]
+        y = _segment(fun, method, a, b, y, times, rows, out, max_step or np.inf,
+                     1e-4 * min(spacing, b - a), options)
         if progress is not None:
             progress(b)
     return out
+
+
+def _segment(fun, method, a, b, y, times, rows, out, max_step, resolution, options):
+    """Integrate from a to b, filling out[rows] at times[rows]; the state at b.
+
+    A trial step may go where the model does not hold (a nozzle gap below zero, a loop without
+    solution) although the solution does not. Then the integration restarts from the last state
+    where the model held, with steps of at most an eighth of the way to the failure, checking
+    the model at every accepted state, until it passes the failure (then long steps again) or
+    has pinned it down to `resolution`: then the model's own error stops the run at its time."""
+    import scipy.integrate
+
+    solver_class = getattr(scipy.integrate, method)
+    batch_shape = out.shape[1:]
+    row_times = times[rows]
+    filled = 0  # rows[:filled] are written
+    t, bad = a, None  # bad: the earliest time the model is known to fail, while in trouble
+    # States accepted since the last one known to hold (the first): a solver evaluates the model
+    # only at its trial points, so the state it accepted last may itself be outside the model.
+    accepted = [(t, y)]
+    while t < b:
+        limit = max_step if bad is None else min(max_step, (bad - t) / 8, b - t)
+        first = {} if bad is None else {"first_step": limit}  # no trial beyond the limit
+        solver = None
+        try:
+            solver = solver_class(fun, t, y, b, max_step=limit, **first, **options)
+            accepted = [(t, y)]
+            while solver.status == "running":
+                message = solver.step()
+                if solver.status == "failed":
+                    break
+                statistics["steps"] += 1
+                if bad is not None:
+                    fun(solver.t, solver.y)
+                if filled < len(rows) and row_times[filled] <= solver.t:
+                    dense = solver.dense_output()
+                    while filled < len(rows) and row_times[filled] <= solver.t:
+                        at = row_times[filled]
+                        state = solver.y if at == solver.t else dense(at)
+                        out[rows[filled]] = state.reshape(batch_shape[::-1]).T  # members: rows
+                        filled += 1
+                t, y = solver.t, solver.y
+                accepted.append((t, y))
+                if len(accepted) > 32:
+                    del accepted[1]
+                if bad is not None and t > bad:
+                    bad = None
+                    break  # past the trouble: long steps again
+        except ModelError as exc:
+            if exc.time is None:
+                raise
+            if solver is None and exc.time <= t:  # the state restarted from does not hold
+                accepted.pop()
+                if not accepted:
+                    raise
+            t, y = accepted[-1]
+            if exc.time - t <= resolution:
+                raise
+            bad = exc.time if bad is None else min(bad, exc.time)
+            filled = int(np.searchsorted(row_times, t, side="right"))
+            continue
+        if solver.status == "failed":
+            raise ModelError(f"the integrator ({method}) failed: {message}", None, solver.t)
+    return y

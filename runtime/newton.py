@@ -197,7 +197,7 @@ def _fail(why, names, x, r, block, place, t):
     r = np.asarray(r, dtype=float).reshape(len(names), -1)
     worst = int(np.argmax(np.nanmax(np.abs(np.nan_to_num(r, nan=np.inf)), axis=0))) if r.size else 0
     values = ", ".join(f"{n} = {x[i, worst]:.6g}" for i, n in enumerate(names))
-    residual = float(np.nanmax(np.abs(r[:, worst]))) if r.size else float("nan")
+    residual = float(np.max(np.abs(r[:, worst]))) if r.size else float("nan")
     if isinstance(place, list):  # one place per residual: point at the worst one
         row = int(np.argmax(np.nan_to_num(np.abs(r[:, worst]), nan=np.inf))) if r.size else 0
         place = place[row] if place else None

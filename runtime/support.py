@@ -19,29 +19,41 @@ class BlockInfo:
 
 
 def solve_block(system, env, start, info: BlockInfo, t, checks=None, floats=None):
-    """Solve a loop block by Newton from its last solution (kept in `start`, a one-item list).
+    """Solve a loop block by Newton from its last solution, kept in `start` (a list: the last
+    solution, then the spec's start values, which are tried when the last solution, left by a
+    wild trial step of an integrator, is no start any more).
 
     When the iteration fails, `checks(values)` runs the assertions on the block's variables at
-    the last iterate first: a model whose assumptions break (a flapper that closes a nozzle)
-    stops with its own message rather than with the failure it caused."""
-    holder = {}
+    its iterates, the last first: where the only solution lies outside what the model assumes
+    (a flapper pressed onto a nozzle), the run stops with the model's own message rather than
+    with the failure it caused."""
+    iterates = []
 
     def residuals_and_jacobian(x, variant=system):
         residuals, jacobian, scales, values = variant(x, env)
-        holder["values"] = values
+        iterates.append(values)
         return residuals, jacobian, scales
 
     with_floats = None if floats is None else (lambda x: residuals_and_jacobian(x, floats))
 
+    def from_(x0):
+        return newton.solve(residuals_and_jacobian, x0, info.tears, info.number, info.places, t,
+                            floats=with_floats)
+
     try:
-        x = newton.solve(residuals_and_jacobian, start[0], info.tears, info.number, info.places,
-                         t, floats=with_floats)
+        try:
+            x = from_(start[0])
+        except ModelError:
+            if len(start) < 2 or np.array_equal(start[0], start[1]):
+                raise
+            x = from_(start[1])
     except ModelError:
-        if checks is not None and "values" in holder:
-            checks(*holder["values"])
+        if checks is not None:
+            for values in reversed(iterates):
+                checks(*values)
         raise
     start[0] = x
-    return holder["values"]
+    return iterates[-1]
 
 
 def host(module: str, func: str, directory: str):

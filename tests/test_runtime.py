@@ -239,9 +239,13 @@ def test_generated_functions_work_on_floats_and_arrays(cli, write, tmp_path):
 
 # ---- runs that fail -----------------------------------------------------------------------------
 
-def test_failed_assertion_stops_the_run_with_place_and_time(cli, write, tmp_path):
+@pytest.mark.parametrize("method", ["method = rk4; step = 0.01;", "method = rk45;",
+                                    "method = bdf;", "method = radau;", "method = lsoda;"])
+def test_failed_assertion_stops_the_run_with_place_and_time(cli, write, tmp_path, method):
+    # the adaptive methods reject trial steps where the model does not hold; a trajectory that
+    # really leaves it still stops there, with the model's own message
     path = write("a.spec", "component A {\n var x;\n der(x) = 1;\n assert x < 0.5 \"x ran away\";\n"
-                 " simulate { stop = 1; method = rk4; step = 0.01; }\n}\n")
+                 f" simulate {{ stop = 1; {method} }}\n}}\n")
     out = tmp_path / "a.csv"
     r = cli("run", path, "--out", out)
     assert r.code == 1

@@ -78,15 +78,16 @@ def test_the_network_conserves_flow(settled):
     assert np.min(q1) > 0
 
 
-def test_fixed_step_rk4_and_the_implicit_method_agree(cli, tmp_path):
-    rk4 = run(cli, tmp_path, CASES, component="RampRK4")
+@pytest.mark.parametrize("explicit", ["RampRK4", "RampRK45"])
+def test_explicit_methods_and_the_implicit_method_agree(cli, tmp_path, explicit):
+    other = run(cli, tmp_path, CASES, component=explicit)
     implicit = run(cli, tmp_path, CASES, component="RampImplicit")
     for member in ("Uamp=2", "Uamp=8"):
-        z_rk4, z_imp = rk4[f"sv.z[{member}]"], implicit[f"sv.z[{member}]"]
-        stroke = np.max(np.abs(z_rk4))
-        assert np.max(np.abs(z_rk4 - z_imp)) < 0.01 * stroke
-        h_rk4, h_imp = rk4[f"sv.h[{member}]"], implicit[f"sv.h[{member}]"]
-        assert np.max(np.abs(h_rk4 - h_imp)) < 0.01 * np.max(np.abs(h_rk4))
+        z_other, z_imp = other[f"sv.z[{member}]"], implicit[f"sv.z[{member}]"]
+        stroke = np.max(np.abs(z_other))
+        assert np.max(np.abs(z_other - z_imp)) < 0.01 * stroke
+        h_other, h_imp = other[f"sv.h[{member}]"], implicit[f"sv.h[{member}]"]
+        assert np.max(np.abs(h_other - h_imp)) < 0.01 * np.max(np.abs(h_other))
 
 
 # ---- what the paper says of its figures ----------------------------------------------------------

@@ -45,6 +45,18 @@ component RampImplicit extends Fig4 {
     }
 }
 
+/// The same with the explicit adaptive method and no step limit: its trial steps of the stiff
+/// torque motor go where the flapper would close a nozzle, and are rejected.
+component RampRK45 extends Fig4 {
+    simulate {
+        stop = 0.014;
+        output = 1e-4;
+        method = rk45;
+        record = (sv.U, sv.h, sv.z);
+        sweep Uamp = [2, 8];
+    }
+}
+
 /// At rest: no input at all.
 component Rest extends Fig4 {
     param Uamp = 0 [V];
