@@ -278,8 +278,11 @@ def prune(steps, targets, system: System) -> list:
     needed = set(targets)
     kept = []
     for step in reversed(steps):
-        outs = {index[n] for n in outputs_of(step)}
-        if outs & needed:
+        if isinstance(step, Assign):  # most steps: no sets built for them
+            if index[step.target] in needed:
+                kept.append(step)
+                needed.update(step.equation.variables)
+        elif any(index[n] in needed for n in outputs_of(step)):
             kept.append(step)
             needed |= step_inputs(step, system)
     kept.reverse()
@@ -301,10 +304,16 @@ def _mark_static(steps, system: System, dynamic_inputs: set[int]):
             uses_time = bool(step.subplans)  # a subtask's plan is rebuilt at every call
         elif isinstance(step, Check):
             uses_time = step.assertion.cond.has(TIME)
-        static = not uses_time and not (step_inputs(step, system) & dynamic)
+        if uses_time:
+            static = False
+        elif isinstance(step, Assign):
+            target = index[step.target]
+            static = not any(v in dynamic for v in step.equation.variables if v != target)
+        else:
+            static = not (step_inputs(step, system) & dynamic)
         if not static:
-            dynamic |= {index[n] for n in outputs_of(step)}
-        out.append(_with_static(step, static))
+            dynamic.update(index[n] for n in outputs_of(step))
+        out.append(_with_static(step, static) if static else step)  # planned as dynamic
     return out
 
 
