@@ -53,7 +53,7 @@ class EquationTemplate:
         key = (solved_for or "", wrt)
         if key not in self._partials:
             expr = self.residual if solved_for is None else self.solution(solved_for)
-            self._partials[key] = sp.diff(expr, symbol(wrt))
+            self._partials[key] = _almost_everywhere(sp.diff(expr, symbol(wrt)))
         return self._partials[key]
 
     @property
@@ -411,3 +411,10 @@ def parameter_order(params: dict[str, FlatParam]) -> list[str]:
 
 def _param_deps(p: FlatParam) -> list[str]:
     return sorted(s.name for s in p.value.free_symbols) if p.value is not None else []
+
+
+def _almost_everywhere(derivative: sp.Expr) -> sp.Expr:
+    """A derivative as Newton needs it: of sign() and abs() the pointwise one (the Dirac delta at
+    the jump is 0 everywhere else), of min() and max() the step written with sign()."""
+    return derivative.replace(sp.DiracDelta, lambda *args: sp.S.Zero).replace(
+        sp.Heaviside, lambda arg, *rest: (1 + sp.sign(arg)) / 2)

@@ -30,19 +30,24 @@ def _call_text(step: Call) -> str:
     return f"{', '.join(r.outputs)} := {r.template.module}.{r.template.func}({args})"
 
 
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"
+
+
 def text(plan: Plan, system: System) -> str:
     lines = []
     n_blocks = sum(1 for s in plan.steps if isinstance(s, Block))
     n_steps = len(plan.steps)
     head = f"plan for `{system.root.name}`"
     head += " (dynamics)" if plan.problem == "dynamics" else f": {plan.problem}"
-    lines.append(f"{head}: {n_steps} steps, {n_blocks} loop block{'s' if n_blocks != 1 else ''}")
+    lines.append(f"{head}: {_count(n_steps, 'step')}, {_count(n_blocks, 'loop block')}")
     if plan.problem == "dynamics":
-        lines.append(f"given: time, {len(system.states)} states ({', '.join(plan.inputs) or 'none'}),"
-                     f" {len(system.params)} parameters")
+        lines.append(f"given: time, {_count(len(system.states), 'state')} "
+                     f"({', '.join(plan.inputs) or 'none'}), "
+                     f"{_count(len(system.params), 'parameter')}")
     else:
         lines.append(f"given: {', '.join(plan.inputs) or 'nothing'}; "
-                     f"{len(system.params)} parameters")
+                     f"{_count(len(system.params), 'parameter')}")
     lines.append(f"wanted: {', '.join(plan.targets)}")
     lines.append("")
     _steps(plan.steps, lines, "", system)

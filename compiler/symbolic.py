@@ -26,12 +26,14 @@ def der_name(name: str) -> str:
 
 
 class Source(sp.Function):
-    """A time source: kept as a call in expressions, evaluated by the runtime."""
+    """A time source: kept as a call in expressions, evaluated by the runtime. Its derivatives
+    matter where its argument is a variable of a loop block (`ramp(y, 0, 4)`): they are the
+    slopes, almost everywhere; those with respect to the corner times are taken as 0."""
 
     nargs = None
 
     def fdiff(self, argindex=1):
-        return sp.S.Zero  # piecewise linear in time: their slopes never enter a Jacobian
+        return sp.S.Zero
 
 
 class step(Source):
@@ -41,9 +43,25 @@ class step(Source):
 class ramp(Source):
     nargs = 3
 
+    def fdiff(self, argindex=1):
+        return ramp_slope(*self.args) if argindex == 1 else sp.S.Zero
+
+
+class ramp_slope(Source):
+    """The slope of ramp(t, t0, t1): 1/(t1 - t0) between its corners, else 0."""
+
+    nargs = 3
+
 
 class trapezoid(Source):
     nargs = 5
+
+    def fdiff(self, argindex=1):
+        if argindex != 1:
+            return sp.S.Zero
+        t, t0, rise, hold, fall = self.args
+        t2 = t0 + rise + hold
+        return ramp_slope(t, t0, t0 + rise) - ramp_slope(t, t2, t2 + fall)
 
 
 class sine(Source):

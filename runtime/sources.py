@@ -26,6 +26,15 @@ def ramp(t, t0, t1):
     return (t - t0) / (t1 - t0)
 
 
+def ramp_slope(t, t0, t1):
+    """d ramp(t, t0, t1) / dt: 1/(t1 - t0) from t0 until t1, 0 elsewhere (and for a step)."""
+    if _is_array(t, t0, t1):
+        t, t0, t1 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (t, t0, t1)))
+        inside = (t >= t0) & (t < t1)
+        return np.where(inside, 1.0 / np.where(inside, t1 - t0, 1.0), 0.0)
+    return 1.0 / (t1 - t0) if t0 <= t < t1 else 0.0
+
+
 def trapezoid(t, t0, rise, hold, fall):
     """0, up to 1 during `rise`, 1 for `hold`, down to 0 during `fall`, then 0."""
     up = ramp(t, t0, t0 + rise)

@@ -87,6 +87,32 @@ def test_a_single_nonlinear_equation_is_solved_numerically(cli, write):
     assert compute(cli, path)["x"] == pytest.approx(1)
 
 
+@pytest.mark.parametrize("law,check", [
+    # min/max differentiate to steps, a real cube root (sign*abs) to a Dirac delta: the loop's
+    # Jacobian takes them almost everywhere
+    ("x = 3 - max(y, 1) - 0.1*x^3;", lambda x, y: x + max(y, 1) + 0.1 * x**3 - 3),
+    ("x + y^3 = 2 + 0*min(x, y);", lambda x, y: x + y**3 - 2),
+    ("x = 2 - ramp(y, 0, 4) - 0.1*x^3;", lambda x, y: x + min(max(y / 4, 0), 1) + 0.1 * x**3 - 2),
+])
+def test_loops_through_functions_with_kinks(cli, write, law, check):
+    path = write("k.spec", f"component K {{\n var x, y;\n {law}\n y = 2*x - sin(y);\n"
+                 " goal -> x, y;\n}\n")
+    out = compute(cli, path)
+    assert check(out["x"], out["y"]) == pytest.approx(0, abs=1e-9)
+    assert out["y"] == pytest.approx(2 * out["x"] - math.sin(out["y"]))
+
+
+def test_spec_names_that_look_like_generated_ones(cli, write):
+    # the loop's code names partial derivatives d_<var>_<k> and p_<var>_<var>; spec variables
+    # of those names keep their own values
+    path = write("c.spec", "component C {\n var x, y, d_y_0, p_y_x, z;\n x + y^3 = 2;\n"
+                 " y = x^2 + 0.1*d_y_0;\n d_y_0 = 3;\n p_y_x = 1;\n z = x*p_y_x;\n"
+                 " goal -> z, x, y;\n}\n")
+    out = compute(cli, path)
+    assert out["x"] + out["y"] ** 3 == pytest.approx(2)
+    assert out["y"] == pytest.approx(out["x"] ** 2 + 0.3) and out["z"] == out["x"]
+
+
 def test_inheritance_with_overrides_and_precedence(cli, write):
     path = write("m.spec", """
         component A {
