@@ -6,6 +6,8 @@ import json
 import os
 
 import sympy as sp
+from sympy.printing.precedence import PRECEDENCE
+from sympy.printing.str import StrPrinter
 
 from .flatten import System
 from .plan import Assign, Block, Call, Check, Plan, outputs_of
@@ -15,8 +17,45 @@ def _place(span) -> str:
     return f"{os.path.basename(span.file)}:{span.line}" if span else ""
 
 
+class _SpecPrinter(StrPrinter):
+    """Expressions as the spec language writes them: `abs`, `min`, `if c then a else b`, `^`."""
+
+    def _print_Pow(self, expr, rational=False):
+        return super()._print_Pow(expr, rational).replace("**", "^")
+
+    def _print_Abs(self, expr):
+        return f"abs({self._print(expr.args[0])})"
+
+    def _print_Min(self, expr):
+        return f"min({', '.join(self._print(a) for a in expr.args)})"
+
+    def _print_Max(self, expr):
+        return f"max({', '.join(self._print(a) for a in expr.args)})"
+
+    def _print_Piecewise(self, expr):
+        *branches, (last, last_cond) = expr.args
+        out = self._print(last)
+        if last_cond != sp.true:  # no branch holds: NaN, as the generated code says
+            out = f"(if {self._print(last_cond)} then {out} else nan)"
+        for value, cond in reversed(branches):
+            out = f"(if {self._print(cond)} then {self._print(value)} else {out})"
+        return out
+
+    def _print_And(self, expr):
+        return " and ".join(self.parenthesize(a, PRECEDENCE["And"]) for a in expr.args)
+
+    def _print_Or(self, expr):
+        return " or ".join(self.parenthesize(a, PRECEDENCE["Or"]) for a in expr.args)
+
+    def _print_Not(self, expr):
+        return f"not {self.parenthesize(expr.args[0], PRECEDENCE['Not'])}"
+
+
+_PRINTER = _SpecPrinter({"order": "none"})
+
+
 def _expr(expr: sp.Expr) -> str:
-    return sp.sstr(expr, order="none").replace("**", "^")
+    return _PRINTER.doprint(expr)
 
 
 def _residual_text(eq) -> str:
