@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from .diagnostics import SpecError, render
@@ -62,6 +63,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("polesynth: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # `polesynth plan ... | head`: the reader has what it wanted
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so that Python's final flush cannot fail again
+        return 0
     except Exception as exc:  # a bug of ours: say so plainly, without a traceback
         print(f"polesynth: internal error: {type(exc).__name__}: {exc}\n"
               "This is a bug in polesynth; please report it with the spec that caused it.",
