@@ -501,15 +501,16 @@ def _simulate_code(system: System, simulate: ast.Simulate | None, e: Emitter):
     settings = []
     for s in simulate.settings:
         if s.name in ("method", "init"):
-            settings.append((s.name, repr(s.value.dotted)))
+            settings.append((s.name, repr(s.value.dotted), place_of(s.span)))
         elif s.name == "record":
             continue
         else:
-            settings.append((s.name, e.code(convert(s.value))))
+            settings.append((s.name, e.code(convert(s.value)), place_of(s.span)))
     sweeps = []
     for sw in simulate.sweeps:
         args = ", ".join(e.code(convert(a)) for a in sw.args)
-        sweeps.append((sw.target.dotted, sw.kind, f"({args},)" if args else "()"))
+        sweeps.append((sw.target.dotted, sw.kind, f"({args},)" if args else "()",
+                       place_of(sw.span)))
     return settings, sweeps
 
 

@@ -29,33 +29,37 @@ class Settings:
     seed: int
 
 
-def _scalar(name, value) -> float:
-    array = np.asarray(value, dtype=float)
-    if array.ndim and np.ptp(array) != 0:
-        raise ModelError(f"the setting `{name}` must be the same for every member of a sweep")
-    return float(array.ravel()[0]) if array.ndim else float(array)
-
-
 def read_settings(model, p) -> Settings:
     raw = {**DEFAULTS, **model.settings(p)}
+    places = getattr(model, "SETTING_PLACES", {})
+
+    def fail(message, name):
+        raise ModelError(message, places.get(name))
+
+    def scalar(name) -> float:
+        array = np.asarray(raw[name], dtype=float)
+        if array.ndim and np.ptp(array) != 0:
+            fail(f"the setting `{name}` must be the same for every member of a sweep", name)
+        return float(array.ravel()[0]) if array.ndim else float(array)
+
     if "stop" not in raw:
         raise ModelError("the component has no `simulate` block with a `stop` time")
-    start, stop = _scalar("start", raw["start"]), _scalar("stop", raw["stop"])
+    start, stop = scalar("start"), scalar("stop")
     if not stop > start:
-        raise ModelError(f"`stop` ({stop:g}) must be after `start` ({start:g})")
-    step = _scalar("step", raw["step"]) if "step" in raw else None
+        fail(f"`stop` ({stop:g}) must be after `start` ({start:g})", "stop")
+    step = scalar("step") if "step" in raw else None
     if step is not None and not step > 0:
-        raise ModelError(f"`step` must be positive, not {step:g}")
+        fail(f"`step` must be positive, not {step:g}", "step")
     if raw["method"] in ("euler", "rk4") and step is None:
-        raise ModelError(f"method `{raw['method']}` needs a `step`")
-    output = _scalar("output", raw["output"]) if "output" in raw else (stop - start) / 1000
+        fail(f"method `{raw['method']}` needs a `step`", "method")
+    output = scalar("output") if "output" in raw else (stop - start) / 1000
     if not output > 0:
-        raise ModelError(f"`output` must be positive, not {output:g}")
-    rtol, atol = _scalar("rtol", raw["rtol"]), _scalar("atol", raw["atol"])
+        fail(f"`output` must be positive, not {output:g}", "output")
+    rtol, atol = scalar("rtol"), scalar("atol")
     if not (rtol > 0 and atol > 0):
-        raise ModelError("`rtol` and `atol` must be positive")
+        fail("`rtol` and `atol` must be positive", "rtol" if not rtol > 0 else "atol")
     return Settings(start, stop, raw["method"], step, rtol, atol, output, raw["init"],
-                    int(_scalar("seed", raw["seed"])))
+                    int(scalar("seed")))
 
 
 def output_times(s: Settings) -> np.ndarray:

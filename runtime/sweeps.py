@@ -34,24 +34,25 @@ def expand(sweeps, seed: int = 0) -> Members:
     rng = np.random.default_rng(int(seed))
     axes: list[tuple[list[str], np.ndarray, bool]] = []  # (names, values (n, k), random?)
     random_groups: dict[int, int] = {}
-    for name, kind, args in sweeps:
+    for name, kind, args, place in sweeps:
         if kind == "list":
             values = np.array([float(a) for a in args])
             axes.append(([name], values[:, None], False))
             continue
-        n = _count(name, args[2])
+        n = _count(name, args[2], place)
         if kind == "linspace":
             axes.append(([name], np.linspace(float(args[0]), float(args[1]), n)[:, None], False))
             continue
         if kind == "normal":
             sd = float(args[1])
             if sd < 0:
-                raise ModelError(f"sweep of `{name}`: the standard deviation must not be negative")
+                raise ModelError(f"sweep of `{name}`: the standard deviation must not be negative",
+                                 place)
             sample = rng.normal(float(args[0]), sd, n)
         else:
             lo, hi = float(args[0]), float(args[1])
             if hi < lo:
-                raise ModelError(f"sweep of `{name}`: uniform({lo:g}, {hi:g}) has hi < lo")
+                raise ModelError(f"sweep of `{name}`: uniform({lo:g}, {hi:g}) has hi < lo", place)
             sample = rng.uniform(lo, hi, n)
         if n in random_groups:
             names, values, _ = axes[random_groups[n]]
@@ -76,9 +77,9 @@ def expand(sweeps, seed: int = 0) -> Members:
     return Members(values, labels, monte_carlo)
 
 
-def _count(name, n) -> int:
+def _count(name, n, place) -> int:
     value = float(n)
     if not value.is_integer() or value < 1:
         raise ModelError(f"sweep of `{name}`: the number of samples must be a whole number of "
-                         f"at least 1, not {value:g}")
+                         f"at least 1, not {value:g}", place)
     return int(value)

@@ -254,6 +254,24 @@ def test_failed_assertion_stops_the_run_with_place_and_time(cli, write, tmp_path
     assert not out.exists()
 
 
+@pytest.mark.parametrize("simulate,setting,line_col,message", [
+    ("stop = T; method = rk4; step = T/10;", "T=-1", (5, 13), "`stop` (-1) must be after"),
+    ("stop = 1; method = rk4; step = T/10;", "T=-1", (5, 37), "`step` must be positive"),
+    ("stop = 1; sweep k = normal(1, T, 3);", "T=-1", (5, 29),
+     "sweep of `k`: the standard deviation must not be negative"),
+    ("stop = 1; sweep k = linspace(0, 1, T);", "T=2.5", (5, 29),
+     "the number of samples must be a whole number"),
+])
+def test_settings_that_depend_on_parameters_are_checked_at_their_place(
+        cli, write, simulate, setting, line_col, message):
+    path = write("s.spec", "component S {\n param T = 1;\n param k = 1;\n var x; der(x) = -k*x;\n"
+                 f" simulate {{ {simulate} }}\n}}\n")
+    r = cli("run", path, "--set", setting)
+    assert r.code == 1
+    line, col, msg = first(r)
+    assert (line, col) == line_col and msg.startswith(message)
+
+
 def test_assertion_on_parameters_is_checked_before_the_run(cli, write):
     path = write("a.spec", "component A {\n param d = 1;\n var x;\n assert d > 0 \"d must be positive\";\n"
                  " der(x) = d;\n simulate { stop = 1; }\n}\n")
