@@ -260,7 +260,7 @@ def test_failed_assertion_stops_the_run_with_place_and_time(cli, write, tmp_path
     ("stop = 1; sweep k = normal(1, T, 3);", "T=-1", (5, 29),
      "sweep of `k`: the standard deviation must not be negative"),
     ("stop = 1; sweep k = linspace(0, 1, T);", "T=2.5", (5, 29),
-     "the number of samples must be a whole number"),
+     "sweep of `k`: the number of samples must be a whole number"),
 ])
 def test_settings_that_depend_on_parameters_are_checked_at_their_place(
         cli, write, simulate, setting, line_col, message):
