@@ -207,7 +207,7 @@ def _pole_pairs(program, ctype, eq: ast.Equation) -> list[tuple[str, str]] | Non
 # ---- the flat system -------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class FlatParam:
     name: str
     kind: str  # "param" or "const"
@@ -217,7 +217,7 @@ class FlatParam:
     span: Span
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class FlatVar:
     name: str
     unit: str | None
@@ -225,7 +225,7 @@ class FlatVar:
     span: Span
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class FlatEquation:
     template: EquationTemplate
     names: tuple[str, ...]  # the qualified names of template.symbols, in order

@@ -11,7 +11,7 @@ from .diagnostics import Diagnostic, Span
 from .flatten import Assertion, FlatEquation, FlatRelation
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Assign:
     """`target := expr`, the equation solved for one of its variables."""
 

@@ -275,16 +275,21 @@ def step_inputs(step, system: System) -> set[int]:
 def prune(steps, targets, system: System) -> list:
     """The steps that some target needs, in their order."""
     index = system.index
-    needed = set(targets)
+    needed = bytearray(len(system.variables))  # by variable id: no hashing in the hot loop
+    for v in targets:
+        needed[v] = 1
     kept = []
     for step in reversed(steps):
         if isinstance(step, Assign):  # most steps: no sets built for them
-            if index[step.target] in needed:
+            variables = step.equation.variables
+            if needed[variables[step.position]]:
                 kept.append(step)
-                needed.update(step.equation.variables)
-        elif any(index[n] in needed for n in outputs_of(step)):
+                for v in variables:
+                    needed[v] = 1
+        elif any(needed[index[n]] for n in outputs_of(step)):
             kept.append(step)
-            needed |= step_inputs(step, system)
+            for v in step_inputs(step, system):
+                needed[v] = 1
     kept.reverse()
     return kept
 
@@ -292,7 +297,9 @@ def prune(steps, targets, system: System) -> list:
 def _mark_static(steps, system: System, dynamic_inputs: set[int]):
     """A step is static when it depends on parameters only: it is computed once per run."""
     index = system.index
-    dynamic = set(dynamic_inputs)
+    dynamic = bytearray(len(system.variables))  # by variable id
+    for v in dynamic_inputs:
+        dynamic[v] = 1
     out = []
     for step in steps:
         uses_time = False
@@ -307,12 +314,17 @@ def _mark_static(steps, system: System, dynamic_inputs: set[int]):
         if uses_time:
             static = False
         elif isinstance(step, Assign):
-            target = index[step.target]
-            static = not any(v in dynamic for v in step.equation.variables if v != target)
+            variables = step.equation.variables
+            target = variables[step.position]
+            static = not any(dynamic[v] for v in variables if v != target)
         else:
-            static = not (step_inputs(step, system) & dynamic)
+            static = not any(dynamic[v] for v in step_inputs(step, system))
         if not static:
-            dynamic.update(index[n] for n in outputs_of(step))
+            if isinstance(step, Assign):
+                dynamic[step.equation.variables[step.position]] = 1
+            else:
+                for n in outputs_of(step):
+                    dynamic[index[n]] = 1
         out.append(_with_static(step, static) if static else step)  # planned as dynamic
     return out
 
