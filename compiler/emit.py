@@ -200,23 +200,7 @@ class Emitter:
                 self.aliases[s.target] = code
             else:
                 body.line(f"{self.ident(s.target)} = {code}", comment_of(s.span))
-            local_target = s.equation.template.variables[s.position]
-            terms = self._chain(s.equation, local_target, gradient, body, self.ident(s.target),
-                                named)
-            if all(len(parts) == 1 and (parts[0] in named or parts[0] == "1")
-                   for parts in terms.values()):
-                # an alias, or a copy of one gradient: reuse it instead of naming it again
-                gradient[s.target] = {k: parts[0] for k, parts in terms.items()}
-            elif terms:
-                gradient[s.target] = {}
-                written: dict[str, str] = {}  # two tears often reach a variable the same way
-                for k, parts in sorted(terms.items()):
-                    total = _sum(parts)
-                    if total not in written:
-                        written[total] = self.fresh(f"d_{self.ident(s.target)}_{k}")
-                        body.line(f"{written[total]} = {total}")
-                    gradient[s.target][k] = written[total]
-                    named.add(written[total])
+            self._forward(s, gradient, body, named, "d")
         residuals, jacobian, scales = [], [], []
         for i, eq in enumerate(block.residuals):
             template = eq.template
@@ -267,6 +251,83 @@ class Emitter:
                  f"{fn}, {env_tuple}, START_{n}, BLOCK_{n}, {t}, {check_fn}, {float_fn})")
         places = ", ".join(place_of(e.span) for e in block.residuals)
         self.blocks.append(f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, [{places}])")
+
+    def _forward(self, s: Assign, gradient, body: _Writer, named: set[str], letter: str) -> None:
+        """gradient[s.target]: its derivatives by the seeds, from those of what it reads
+        (forward mode), each written to `body` as `<letter>_<target>_<seed>`."""
+        local_target = s.equation.template.variables[s.position]
+        terms = self._chain(s.equation, local_target, gradient, body, self.ident(s.target), named)
+        if all(len(parts) == 1 and (parts[0] in named or parts[0] == "1")
+               for parts in terms.values()):
+            # an alias, or a copy of one gradient: reuse it instead of naming it again
+            gradient[s.target] = {k: parts[0] for k, parts in terms.items()}
+        elif terms:
+            gradient[s.target] = {}
+            written: dict[str, str] = {}  # two seeds often reach a variable the same way
+            for k, parts in sorted(terms.items()):
+                total = _sum(parts)
+                if total not in written:
+                    written[total] = self.fresh(f"{letter}_{self.ident(s.target)}_{k}")
+                    body.line(f"{written[total]} = {total}")
+                named.add(written[total])
+                gradient[s.target][k] = written[total]
+
+    def jacobian(self, steps, states: list[str], budget: int) -> str | None:
+        """The body of `want == "jacobian"` in evaluate: d der(x)/dx by forward mode over the
+        dynamic steps, through each loop block by the implicit function theorem (the tears
+        move with the states so that the residuals stay 0). None where a host function takes
+        part (it has no derivatives) or where the code would exceed `budget` lines: then the
+        integrator takes differences."""
+        n = len(states)
+        body = _Writer(2)
+        gradient: dict[str, dict[int, str]] = {s: {j: "1"} for j, s in enumerate(states)}
+        named: set[str] = set()
+        for step in steps:
+            if isinstance(step, Call):
+                return None
+            if isinstance(step, Assign):
+                self._forward(step, gradient, body, named, "j")
+            elif isinstance(step, Block):
+                self._through_block(step, gradient, body, named, n)
+            if len(body.lines) > budget:
+                return None
+        rows = ["[" + ", ".join(gradient.get(f"der({s})", {}).get(j, "0.0") for j in range(n))
+                + "]" for s in states]
+        body.line(f"return [{', '.join(rows)}]")
+        return body.text()
+
+    def _through_block(self, block: Block, gradient, body: _Writer, named: set[str],
+                       n: int) -> None:
+        """The gradients of a block's unknowns by the states: through its explicit steps with
+        the tears as extra seeds (columns n..), then d(tears)/dx = -(dr/dtears)^-1 dr/dx."""
+        tears = list(block.tears)
+        inner = dict(gradient)
+        for k, v in enumerate(tears):
+            inner[v] = {n + k: "1"}
+        for s in block.steps:
+            self._forward(s, inner, body, named, "b")
+        by_tears, by_states = [], []
+        for i, eq in enumerate(block.residuals):
+            terms = self._chain(eq, None, inner, body, f"block{block.number}_residual{i}", named)
+            by_tears.append([_sum(terms.get(n + k, [])) for k in range(len(tears))])
+            by_states.append([_sum(terms.get(j, [])) for j in range(n)])
+        moves = self.fresh(f"j_block{block.number}_tears")
+        body.line(f"{moves} = rt.tear_sensitivity({_nested(by_tears)}, {_nested(by_states)})")
+        for name in tears + [s.target for s in block.steps]:
+            own = inner.get(name, {})
+            total: dict[int, list[str]] = {}
+            for j in range(n):
+                parts = [own[j]] if j in own else []
+                parts += [_product(own[n + k], f"{moves}[{k}][{j}]")
+                          for k in range(len(tears)) if n + k in own]
+                if parts:
+                    total[j] = parts
+            if total:
+                gradient[name] = {}
+                for j, parts in total.items():
+                    g = self.fresh(f"j_{self.ident(name)}_{j}")
+                    body.line(f"{g} = {_sum(parts)}")
+                    gradient[name][j] = g
 
     def _chain(self, eq: FlatEquation, local_target: str | None, gradient, body: _Writer,
                prefix: str, named: set[str]) -> dict[int, list[str]]:
@@ -362,6 +423,10 @@ def _product(partial: str, gradient: str) -> str:
     return f"({partial})*{gradient}"
 
 
+def _nested(rows: list[list[str]]) -> str:
+    return "[" + ", ".join("[" + ", ".join(row) + "]" for row in rows) + "]"
+
+
 def _sum(terms: list[str]) -> str:
     if not terms:
         return "0.0"
@@ -437,6 +502,10 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         e.steps(static_steps, static, in_time=False)
         dynamic = _Writer(1)
         e.steps(dynamic_steps, dynamic, in_time=True)
+    jacobian_code = None
+    if goal_outputs is None and system.states:
+        size = len(dynamic.lines) + sum(f.count("\n") for f in e.functions)
+        jacobian_code = e.jacobian(dynamic_steps, list(system.states), 10 * size + 1000)
 
     used_params = sorted(system.params)
     dynamic_text = dynamic.text() + " " + " ".join(e.ident(f"der({s})") for s in system.states) \
@@ -489,6 +558,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         places=list(e.places.items()),
         functions=e.functions,
         evaluate_env=evaluate_env,
+        jacobian_code=jacobian_code,
     )
 
 

@@ -11,20 +11,24 @@ from .errors import ModelError
 
 SCIPY_METHODS = {"rk45": "RK45", "bdf": "BDF", "radau": "Radau", "lsoda": "LSODA"}
 
-statistics = {"evaluations": 0, "steps": 0}
+statistics = {"evaluations": 0, "steps": 0, "jacobians": 0}
 
 
-def integrate(rhs, x0, times, corners, method, step=None, rtol=1e-6, atol=1e-9, progress=None):
+def integrate(rhs, x0, times, corners, method, step=None, rtol=1e-6, atol=1e-9, progress=None,
+              jacobian=None):
     """x at each of `times` (the first is the start), as an array (len(times), n, batch).
 
-    `rhs(t, x)` gives der(x) for x of shape (n, batch) as an array of the same shape.
+    `rhs(t, x)` gives der(x) for x of shape (n, batch) as an array of the same shape;
+    `jacobian(t, x)`, where given, d der(x)/dx as an array (n, n, batch), for the implicit
+    methods (without it they take finite differences).
     """
     x0 = np.array(x0, dtype=float)
     if x0.shape[0] == 0:  # no states: only the outputs change, with the time
         return np.zeros((len(times),) + x0.shape)
     if method in ("euler", "rk4"):
         return _fixed(rhs, x0, times, corners, method, step, progress)
-    return _adaptive(rhs, x0, times, corners, SCIPY_METHODS[method], step, rtol, atol, progress)
+    return _adaptive(rhs, x0, times, corners, SCIPY_METHODS[method], step, rtol, atol, progress,
+                     jacobian)
 
 
 def _fixed(rhs, x, times, corners, method, h, progress):
@@ -57,7 +61,7 @@ def _fixed(rhs, x, times, corners, method, h, progress):
     return out
 
 
-def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress):
+def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, jacobian):
     n, batch = x0.shape
     start, stop = times[0], times[-1]
     edges = [start] + sorted(c for c in set(corners) if start < c < stop) + [stop]
@@ -76,6 +80,9 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress):
         options["jac_sparsity"] = block_diag([np.ones((n, n))] * batch)
     elif method == "LSODA" and batch > 1:
         options["lband"] = options["uband"] = n - 1
+    if jacobian is not None and method != "RK45":
+        options["jac"] = _jacobian_for(jacobian, method, n, batch)
+        options.pop("jac_sparsity", None)
     spacing = np.min(np.diff(times)) if len(times) > 1 else stop - start
 
     out = np.empty((len(times), n, batch))
@@ -90,6 +97,35 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress):
         if progress is not None:
             progress(b)
     return out
+
+
+def _jacobian_for(jacobian, method, n, batch):
+    """d der/dy of the whole batch in the form each solver takes: dense for one member; for
+    several, block-diagonal sparse (BDF, Radau) or packed banded (LSODA, bands n - 1)."""
+    from scipy.sparse import bsr_matrix
+
+    def dense_blocks(t, y):
+        statistics["jacobians"] += 1
+        blocks = np.empty((n, n, batch))
+        for i, row in enumerate(jacobian(t, y.reshape(batch, n).T)):
+            for j, entry in enumerate(row):
+                blocks[i, j] = entry
+        return blocks
+
+    if batch == 1:
+        return lambda t, y: dense_blocks(t, y)[:, :, 0]
+    if method == "LSODA":
+        def banded(t, y):
+            blocks = dense_blocks(t, y)
+            packed = np.zeros((2 * n - 1, n * batch))
+            for i in range(n):
+                for j in range(n):
+                    packed[n - 1 + i - j, j::n] = blocks[i, j]
+            return packed
+        return banded
+    structure = (np.arange(batch), np.arange(batch + 1))
+    return lambda t, y: bsr_matrix((dense_blocks(t, y).transpose(2, 0, 1), *structure),
+                                   shape=(n * batch, n * batch))
 
 
 def _segment(fun, method, a, b, y, times, rows, out, max_step, resolution, options):

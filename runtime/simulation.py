@@ -134,10 +134,15 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
             _explain_nonfinite(model, evaluate, t, x)
         return out
 
+    jacobian = None
+    if getattr(model, "HAS_JACOBIAN", False):
+        def jacobian(t, x):
+            return evaluate(t, as_input(x), "jacobian")
+
     if s.init == "steady":
         x0 = steady_state(rhs, x0, s.start, model.STATES, s.atol)
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
-                                 progress)
+                                 progress, jacobian)
     return _record(model, evaluate, times, states, batch, as_input)
 
 

@@ -56,6 +56,24 @@ def solve_block(system, env, start, info: BlockInfo, t, checks=None, floats=None
     return iterates[-1]
 
 
+def tear_sensitivity(by_tears, by_states):
+    """How a loop block's tears move with the states, -(dr/dtears)^-1 dr/dx, as nested lists
+    [tear][state] of floats or arrays (batch,): the residuals stay 0 as the states move."""
+    entries = [np.asarray(v, dtype=float) for row in by_tears + by_states for v in row]
+    batch = np.broadcast_shapes(*(v.shape for v in entries))
+    nt, n = len(by_tears), len(by_states[0]) if by_states else 0
+    a = np.empty(batch + (nt, nt))
+    b = np.empty(batch + (nt, n))
+    for i, row in enumerate(by_tears):
+        for k, v in enumerate(row):
+            a[..., i, k] = v
+    for i, row in enumerate(by_states):
+        for j, v in enumerate(row):
+            b[..., i, j] = v
+    moves = -np.linalg.solve(a, b)
+    return [[moves[..., k, j] for j in range(n)] for k in range(nt)]
+
+
 def host(module: str, func: str, directory: str):
     try:
         return load_function(module, func, directory)

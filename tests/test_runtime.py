@@ -216,6 +216,29 @@ def test_generated_module_runs_without_the_compiler(cli, write, tmp_path):
     assert done.stdout.split()[0] == "-4.0"
 
 
+@pytest.mark.parametrize("method", ["bdf", "radau", "lsoda"])
+def test_implicit_methods_with_and_without_the_generated_jacobian(cli, write, tmp_path, method):
+    # a stiff pair through a loop: the Jacobian comes from the generated code; with a host
+    # function on the path there is none, and the integrator takes differences
+    write("hosts.py", "def double(v):\n    return 2*v\n")
+    body = ("param k = 1000;\n var x, y, a, b, c;\n init x = 1;\n init y = 1;\n"
+            " der(x) = -k*a;\n a = x + 0.1*(c - a);\n c = a^3/(2*a^2);\n der(y) = -b;\n")
+    analytic = write("a.spec", f"component A {{\n {body} b = 2*y;\n"
+                     f" simulate {{ stop = 1; output = 0.25; method = {method}; }}\n}}\n")
+    hosted = write("h.spec", f"component H {{\n {body} y -> b {{hosts.double}};\n"
+                   f" simulate {{ stop = 1; output = 0.25; method = {method}; }}\n}}\n")
+    for path, has in ((analytic, True), (hosted, False)):
+        model = tmp_path / f"{path.stem}_model.py"
+        assert cli("compile", path, "-o", model).code == 0
+        assert f"HAS_JACOBIAN = {has}" in model.read_text()
+        out = tmp_path / f"{path.stem}.csv"
+        assert cli("run", path, "--out", out).code == 0
+        header, data = read_csv(out)
+        t = data[:, 0]
+        assert np.allclose(data[:, header.index("y")], np.exp(-2 * t), rtol=1e-4, atol=1e-7)
+        assert np.allclose(data[:, header.index("x")], np.exp(-1000 / 1.05 * t), atol=1e-6)
+
+
 def test_generated_functions_work_on_floats_and_arrays(cli, write, tmp_path):
     path = write("osc.spec", OSCILLATOR.format(settings=""))
     model = tmp_path / "osc_model.py"

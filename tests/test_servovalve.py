@@ -90,6 +90,44 @@ def test_explicit_methods_and_the_implicit_method_agree(cli, tmp_path, explicit)
         assert np.max(np.abs(h_other - h_imp)) < 0.01 * np.max(np.abs(h_other))
 
 
+def central_differences(f, t, x):
+    x = np.asarray(x, dtype=float)
+    columns = []
+    for j in range(len(x)):
+        h = 1e-6 * max(abs(x[j]), 1e-6)
+        up, down = x.copy(), x.copy()
+        up[j] += h
+        down[j] -= h
+        columns.append((np.array(f(t, list(up))) - np.array(f(t, list(down)))) / (2 * h))
+    return np.column_stack(columns)
+
+
+def test_the_jacobian_of_the_derivatives_through_the_loop_agrees_with_differences():
+    # the implicit methods take d der(x)/dx from the generated code: forward mode through the
+    # loop block, whose tears move with the states; for a batch, member by member
+    from polesynth.compiler.api import load
+
+    module = load(str(FIGS / "fig4_step.spec")).module
+    assert module.HAS_JACOBIAN
+    t = 0.005
+    single = module.bind(module.parameters({"Uamp": 8.0}))
+    x = np.array(module.initial_state(module.parameters({})), dtype=float)
+    for _ in range(500):  # 1 ms away from rest: the flapper moves, the nozzle flows differ
+        x = x + 2e-6 * np.array(single(t, list(x)), dtype=float)
+
+    amplitudes = np.array([2.0, 5.0, 8.0])
+    batch = module.bind(module.parameters({"Uamp": amplitudes}))
+    rows = batch(t, np.tile(x[:, None], (1, 3)), "jacobian")
+    analytic = np.array([[np.broadcast_to(v, (3,)) for v in row] for row in rows], dtype=float)
+    for k, amplitude in enumerate(amplitudes):
+        member = module.bind(module.parameters({"Uamp": amplitude}))
+        expected = central_differences(member, t, x)
+        assert np.allclose(np.array(member(t, list(x), "jacobian"), dtype=float), analytic[..., k],
+                           rtol=1e-9, atol=0)
+        scale = np.abs(expected).max(axis=1, keepdims=True)
+        assert np.all(np.abs(analytic[..., k] - expected) <= 1e-5 * scale)
+
+
 # ---- what the paper says of its figures ----------------------------------------------------------
 
 @pytest.fixture(scope="module")
