@@ -60,13 +60,14 @@ def methods(quick: bool):
         r = model.run()
         seconds = time.perf_counter() - began
         results[name] = r
-        label = name.lower() + {"Rk4": " (step 5e-6 s)", "Rk45": " (largest step 1e-5 s)"}.get(
-            name, "")
+        label = name.lower() + {"Rk4": " (step 5e-6 s)"}.get(name, "")
         rows.append((label, f"{seconds:.2f}",
                      f"{seconds / 0.06:.1f}", integrate.statistics["evaluations"],
-                     newton.statistics["solves"], newton.statistics["iterations"]))
+                     integrate.statistics["jacobians"], newton.statistics["solves"],
+                     newton.statistics["iterations"]))
     return table(rows, ("method", "seconds (both curves)", "seconds per simulated second",
-                        "derivative evaluations", "loop solves", "Newton iterations")), results
+                        "derivative evaluations", "Jacobian evaluations", "loop solves",
+                        "Newton iterations")), results
 
 
 def yardstick(results, quick: bool):

@@ -134,10 +134,8 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
             _explain_nonfinite(model, evaluate, t, x)
         return out
 
-    jacobian = None
-    if getattr(model, "HAS_JACOBIAN", False):
-        def jacobian(t, x):
-            return evaluate(t, as_input(x), "jacobian")
+    jacobian = ((lambda t, x: evaluate(t, as_input(x), "jacobian"))
+                if getattr(model, "HAS_JACOBIAN", False) else None)
 
     if s.init == "steady":
         x0 = steady_state(rhs, x0, s.start, model.STATES, s.atol)

@@ -17,7 +17,7 @@ component Fig4Radau extends Fig4 {
 }
 
 component Fig4Rk45 extends Fig4 {
-    simulate { stop = 0.06; output = 1e-4; method = rk45; step = 1e-5;
+    simulate { stop = 0.06; output = 1e-4; method = rk45;
                record = (sv.U, sv.h, sv.z); sweep Uamp = [2, 8]; }
 }
 
