@@ -51,10 +51,9 @@ class _ToAst(Transformer):
         return Span(self.file, a[0], a[1], b[0], b[1])
 
     def doc(self, line: int, string: Token | None = None) -> str:
-        parts = [self.docs.get(line, "")]
-        if string is not None:
-            parts.append(string[1:-1])
-        return "\n".join(p for p in parts if p)
+        above = self.docs.get(line, "")
+        after = string[1:-1] if string is not None else ""
+        return f"{above}\n{after}" if above and after else above or after
 
     def expression(self, node, *children):
         depth = 1 + max((self.depth.get(id(c), 0) for c in children), default=0)
