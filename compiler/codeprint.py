@@ -51,14 +51,15 @@ class Names:
 class ModelPrinter(PythonCodePrinter):
     """Prints with numpy functions, so that every expression works on arrays of a batch."""
 
-    def __init__(self, names: Names):
+    def __init__(self, names: Names, aliases: dict[str, str] | None = None):
         super().__init__({"fully_qualified_modules": False, "allow_unknown_functions": True})
         self.names = names
+        self.aliases = aliases if aliases is not None else {}  # spec name -> the code it reads
 
     def _print_Symbol(self, s):
         if s.name == "time":
             return "t"
-        return self.names[s.name]
+        return self.aliases.get(s.name) or self.names[s.name]
 
     def _print_Function(self, e):
         name = type(e).__name__

@@ -78,15 +78,15 @@ class Emitter:
         self.keep = set(keep)  # names that must stay variables of their own
         everything = list(system.params) + [v.name for v in system.variables]
         self.names = Names(everything)
-        self.printer = ModelPrinter(self.names)
+        # `a := b` is not written out: a's uses read b (Modelica's alias elimination)
+        self.aliases: dict[str, str] = {}
+        self.printer = ModelPrinter(self.names, self.aliases)
         self.hosts: dict[tuple, str] = {}
         self.blocks: list[str] = []  # module-level constants for the blocks
         self.subtask_counter = 0
         self.places: dict[str, str] = {}  # identifier -> place of the step computing it
         self.functions: list[str] = []  # module-level functions of the loop blocks
         self.placeholders: dict[int, PlaceholderPrinter] = {}
-        # `a := b` is not written out: a's uses read b (Modelica's alias elimination)
-        self.aliases: dict[str, str] = {}
         self._known: set[str] | None = None
 
     def code(self, expr: sp.Expr) -> str:

@@ -295,6 +295,21 @@ def test_settings_that_depend_on_parameters_are_checked_at_their_place(
     assert (line, col) == line_col and msg.startswith(message)
 
 
+def test_assertion_on_a_variable_that_is_an_alias_of_another(cli, write, tmp_path):
+    # `y = x` makes y an alias: the generated code reads x wherever y is used, checks too
+    spec = ("component AL {{\n var x, y, z;\n init z = 1;\n der(z) = -y;\n y = x;\n"
+            " x = 2*z;\n assert y < {limit} \"y too big\";\n"
+            " simulate {{ stop = 1; record = (y); }}\n}}\n")
+    fine = write("fine.spec", spec.format(limit=5))
+    out = tmp_path / "fine.csv"
+    assert cli("run", fine, "--out", out).code == 0
+    header, data = read_csv(out)
+    assert np.allclose(data[:, 1], 2 * np.exp(-2 * data[:, 0]), rtol=1e-4)
+    r = cli("run", write("bad.spec", spec.format(limit=1)))
+    line, col, msg = first(r)
+    assert r.code == 1 and line == 7 and msg.startswith("assertion failed: y too big at t = 0")
+
+
 def test_assertion_on_parameters_is_checked_before_the_run(cli, write):
     path = write("a.spec", "component A {\n param d = 1;\n var x;\n assert d > 0 \"d must be positive\";\n"
                  " der(x) = d;\n simulate { stop = 1; }\n}\n")
