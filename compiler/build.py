@@ -59,7 +59,7 @@ def generate(program: Program, ctype: ComponentType, problem: Problem):
     plan = plan_problem(system, problem)
     record = record_list(system, ctype.simulate) if not problem.is_goal else []
     source = emit_module(system, plan, record, ctype.simulate,
-                         problem.outputs if problem.is_goal else None)
+                         problem.outputs if problem.is_goal else None, problem.inputs)
     return source, plan, system
 
 

@@ -489,8 +489,10 @@ def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
 
 
 def emit_module(system: System, plan: Plan, record: list[str] | None = None,
-                simulate: ast.Simulate | None = None, goal_outputs: list[str] | None = None) -> str:
-    """The source of a standalone module for `plan` (dynamics, or a goal if goal_outputs)."""
+                simulate: ast.Simulate | None = None, goal_outputs: list[str] | None = None,
+                goal_inputs: list[str] = ()) -> str:
+    """The source of a standalone module for `plan` (dynamics, or a goal if goal_outputs, with
+    the inputs the goal names)."""
     e = Emitter(system, plan, keep=_subtask_names(plan))
     if goal_outputs is not None:  # computed once: one function, every step in it
         static, dynamic = _Writer(1), _Writer(1)
@@ -525,7 +527,10 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     settings, sweeps = _simulate_code(system, simulate, e)
     units = {v.name: v.unit for v in system.variables if v.unit}
     units.update({p.name: p.unit for p in system.params.values() if p.unit})
-    goal_inputs = [n for n in plan.inputs if n not in states] if goal_outputs is not None else []
+    if goal_outputs is not None:  # a state the goal names is an input too, not only its init
+        goal_inputs = [n for n in plan.inputs if n not in states or n in goal_inputs]
+    else:
+        goal_inputs = []
     return _TEMPLATES.get_template("model.py.j2").render(
         version=__version__,
         component=system.root.name,

@@ -198,7 +198,8 @@ def _explain_nonfinite(model, evaluate, t, x):
 
 def compute(model, values: dict) -> dict[str, float]:
     """A goal module on the numbers: `values` holds parameters and goal inputs. States hold
-    their init values; the time is the `start` of the simulate block (or 0)."""
+    their init values unless the goal names them as inputs and `values` gives them; the time is
+    the `start` of the simulate block (or 0)."""
     with np.errstate(all="ignore"):
         p = model.parameters({n: v for n, v in values.items() if n in model.SETTABLE})
         inputs = dict(zip(model.STATES, model.initial_state(p)))
@@ -207,7 +208,7 @@ def compute(model, values: dict) -> dict[str, float]:
                 inputs[name] = values[name]
             elif name in p:
                 inputs[name] = p[name]
-            else:
+            elif name not in inputs:  # a state keeps its init value
                 raise ModelError(f"goal input `{name}` needs a value: --set {name}=...")
         outputs = model.bind(p)(model.settings(p).get("start", 0.0), inputs)
         results = {}

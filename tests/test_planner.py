@@ -102,6 +102,13 @@ def test_loops_through_functions_with_kinks(cli, write, law, check):
     assert out["y"] == pytest.approx(2 * out["x"] - math.sin(out["y"]))
 
 
+def test_a_goal_may_name_a_state_as_input(cli, write):
+    path = write("g.spec", "component G {\n param k = 3;\n var z, y;\n init z = 1;\n"
+                 " der(z) = -y;\n y = k*z;\n goal z -> y;\n}\n")
+    assert compute(cli, path, "--set", "z=2")["y"] == pytest.approx(6)
+    assert compute(cli, path)["y"] == pytest.approx(3)  # not given: its init value
+
+
 def test_spec_names_that_look_like_generated_ones(cli, write):
     # the loop's code names partial derivatives d_<var>_<k> and p_<var>_<var>; spec variables
     # of those names keep their own values
