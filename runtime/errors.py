@@ -6,8 +6,9 @@ from __future__ import annotations
 class ModelError(Exception):
     """A run that cannot go on. `place` is (file, line, column) in the spec, or None."""
 
-    def __init__(self, message: str, place=None, time=None):
+    def __init__(self, message: str, place=None, time=None, member=None):
         self.message, self.place, self.time = message, place, time
+        self.member = member  # which member of a batch, where the error concerns one
         super().__init__(self.describe())
 
     def describe(self) -> str:

@@ -201,8 +201,5 @@ def _fail(why, names, x, r, block, place, t):
     if isinstance(place, list):  # one place per residual: point at the worst one
         row = int(np.argmax(np.nan_to_num(np.abs(r[:, worst]), nan=np.inf))) if r.size else 0
         place = place[row] if place else None
-    member = f" (member {worst} of the batch)" if x.shape[1] > 1 else ""
-    raise ModelError(
-        f"loop block {block} {why}{member}: {values}; largest residual {residual:.3g}",
-        place, t,
-    )
+    raise ModelError(f"loop block {block} {why}: {values}; largest residual {residual:.3g}",
+                     place, t, worst if x.shape[1] > 1 else None)

@@ -102,13 +102,30 @@ def _run(model, given, began, progress):
         progress.span(s.start, s.stop, batch)
     corners = [float(c) for c in np.ravel(model.corners(p))] if model.corners(p) else []
     if batch <= SCALAR_BATCH:
-        runs = [_simulate(model, _member(p, k), s, times, corners, progress, 1, scalar=True)
-                for k in range(batch)]
+        runs = []
+        for k in range(batch):
+            try:
+                runs.append(_simulate(model, _member(p, k), s, times, corners, progress, 1,
+                                      scalar=True))
+            except ModelError as exc:
+                raise _for_member(exc, members, k) from None
         series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
     else:
-        series = _simulate(model, p, s, times, corners, progress, batch, scalar=False)
+        try:
+            series = _simulate(model, p, s, times, corners, progress, batch, scalar=False)
+        except ModelError as exc:
+            raise (exc if exc.member is None else _for_member(exc, members, exc.member)) from None
     return Results(model.COMPONENT, times, series, members, model.UNITS,
                    clock.perf_counter() - began, s.method)
+
+
+def _for_member(exc: ModelError, members: Members, k: int) -> ModelError:
+    """The error, saying which member of a family or study it concerns."""
+    if members.size == 1:
+        return exc
+    label = members.labels[k]
+    which = f"member {label}" if label.startswith("#") else label
+    return ModelError(f"{exc.message} (for {which})", exc.place, exc.time, k)
 
 
 def _member(p: dict, k: int) -> dict:
@@ -183,7 +200,7 @@ def steady_state(rhs, x0, t, names, atol):
         return newton.solve(system, x0, list(names), "steady state", None, t, 1e-3 * atol)
     except ModelError as exc:
         raise ModelError("init = steady: " + exc.message.replace("loop block steady state ", ""),
-                         None, t) from None
+                         None, t, exc.member) from None
 
 
 def _explain_nonfinite(model, evaluate, t, x):

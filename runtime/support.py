@@ -142,5 +142,6 @@ def missing(name: str, place):
 def check(condition, message, place, t):
     """An assertion of the spec: stop the run with its message where it fails."""
     if not np.all(condition):
+        failing = np.flatnonzero(~np.asarray(condition, dtype=bool))
         raise ModelError(f"assertion failed: {message}" if message else "assertion failed",
-                         place, t)
+                         place, t, int(failing[0]) if np.ndim(condition) else None)

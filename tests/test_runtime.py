@@ -295,6 +295,19 @@ def test_settings_that_depend_on_parameters_are_checked_at_their_place(
     assert (line, col) == line_col and msg.startswith(message)
 
 
+@pytest.mark.parametrize("sweep,label", [("[0.2, 0.4, 0.7]", "(for limit=0.4)"),
+                                         ("linspace(0.1, 0.9, 9)", "(for limit=0.4)"),
+                                         ("uniform(0.4, 0.45, 12)", "(for member #")])
+def test_an_error_in_a_family_names_the_member(cli, write, sweep, label):
+    # member by member (up to 8) and batched alike: which member broke the assertion
+    path = write("f.spec", "component F {\n param limit = 1;\n var x;\n der(x) = 1;\n"
+                 " assert x < 0.5 + (limit - 0.4)^2*100 \"x ran away\";\n"
+                 f" simulate {{ stop = 1; sweep limit = {sweep}; }}\n}}\n")
+    r = cli("run", path)
+    line, col, msg = first(r)
+    assert r.code == 1 and line == 5 and msg.startswith(f"assertion failed: x ran away {label}")
+
+
 def test_assertion_on_a_variable_that_is_an_alias_of_another(cli, write, tmp_path):
     # `y = x` makes y an alias: the generated code reads x wherever y is used, checks too
     spec = ("component AL {{\n var x, y, z;\n init z = 1;\n der(z) = -y;\n y = x;\n"
