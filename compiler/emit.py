@@ -360,13 +360,16 @@ class Emitter:
 
     def parameters(self) -> list[str]:
         out = []
+        printed: dict[sp.Expr, str] = {}  # defaults are of parameters only: no alias in them
         for name in parameter_order(self.system.params):
             p = self.system.params[name]
             ident = self.ident(name)
             if p.value is None:
                 default = f"rt.missing({name!r}, {place_of(p.span)})"
             else:
-                default = self.code(p.value)
+                if p.value not in printed:
+                    printed[p.value] = self.code(p.value)
+                default = printed[p.value]
             if p.kind == "const":
                 line = f"{ident} = {default}"
             else:
