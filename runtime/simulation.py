@@ -155,7 +155,11 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
                 if getattr(model, "HAS_JACOBIAN", False) else None)
 
     if s.init == "steady":
-        x0 = steady_state(rhs, x0, s.start, model.STATES, s.atol)
+        try:
+            x0 = steady_state(rhs, x0, s.start, model.STATES, s.atol, jacobian)
+        except ModelError as exc:  # at the `init = steady` setting, unless it is the model's own
+            place = exc.place or getattr(model, "SETTING_PLACES", {}).get("init")
+            raise ModelError(exc.message, place, exc.time, exc.member) from None
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress, jacobian)
     return _record(model, evaluate, times, states, batch, as_input)
@@ -176,30 +180,37 @@ def _record(model, evaluate, times, states, batch, as_input):
     return series
 
 
-def steady_state(rhs, x0, t, names, atol):
-    """Solve der(x) = 0 for the states, from x0, by Newton with a finite-difference Jacobian.
-    A state has settled when its Newton step is below a thousandth of the integrator's `atol`:
-    states that are 0 at rest (velocities) give no relative scale of their own."""
+def steady_state(rhs, x0, t, names, atol, jacobian=None):
+    """Solve der(x) = 0 for the states, from x0, by Newton with the model's Jacobian of the
+    derivatives (else finite differences). A state has settled when its Newton step is below a
+    thousandth of the integrator's `atol`: states that are 0 at rest (velocities) give no
+    relative scale of their own."""
     n = x0.shape[0]
     scale = np.maximum(np.abs(x0), 1e-8)
 
-    def system(x):
-        x = np.asarray(x, dtype=float)
-        f0 = rhs(t, x)
-        jacobian = [[None] * n for _ in range(n)]
+    def differences(x, f0):
+        columns = [[None] * n for _ in range(n)]
         for j in range(n):
             h = 1e-7 * np.maximum(np.abs(x[j]), scale[j])
             shifted = x.copy()
             shifted[j] = x[j] + h
             column = (rhs(t, shifted) - f0) / h
             for i in range(n):
-                jacobian[i][j] = column[i]
-        return list(f0), jacobian, None
+                columns[i][j] = column[i]
+        return columns
+
+    def system(x):
+        x = np.asarray(x, dtype=float)
+        f0 = rhs(t, x)
+        return list(f0), (jacobian(t, x) if jacobian else differences(x, f0)), None
 
     try:
         return newton.solve(system, x0, list(names), "steady state", None, t, 1e-3 * atol)
     except ModelError as exc:
-        raise ModelError("init = steady: " + exc.message.replace("loop block steady state ", ""),
+        if not exc.message.startswith("loop block steady state"):
+            raise  # the model's own complaint, at its place
+        raise ModelError("init = steady: no steady state found: Newton's method "
+                         + exc.message.replace("loop block steady state ", ""),
                          None, t, exc.member) from None
 
 

@@ -187,6 +187,15 @@ def test_steady_initialisation(cli, write, tmp_path):
     assert np.allclose(data[:, 1], 1.5)
 
 
+def test_no_steady_state_is_an_error_at_the_setting(cli, write):
+    path = write("s.spec", "component S {\n var x;\n init x = 1;\n der(x) = 1 + x^2;\n"
+                 " simulate { stop = 1; init = steady; }\n}\n")
+    r = cli("run", path)
+    line, col, msg = first(r)
+    assert r.code == 1 and (line, col) == (5, 23)
+    assert msg.startswith("init = steady: no steady state found") and "x = " in msg
+
+
 def test_plot_is_written(cli, write, tmp_path):
     path = write("decay.spec", DECAY.format(settings="sweep tau = [0.5, 1];"))
     for name in ("p.png", "p.svg"):
