@@ -93,9 +93,7 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, j
             continue
         rows = np.nonzero((times > a) & (times <= b))[0]
         y = _segment(fun, method, a, b, y, times, rows, out, max_step or np.inf,
-                     1e-4 * min(spacing, b - a), options)
-        if progress is not None:
-            progress(b)
+                     1e-4 * min(spacing, b - a), options, progress)
     return out
 
 
@@ -128,7 +126,7 @@ def _jacobian_for(jacobian, method, n, batch):
                                    shape=(n * batch, n * batch))
 
 
-def _segment(fun, method, a, b, y, times, rows, out, max_step, resolution, options):
+def _segment(fun, method, a, b, y, times, rows, out, max_step, resolution, options, progress):
     """Integrate from a to b, filling out[rows] at times[rows]; the state at b.
 
     A trial step may go where the model does not hold (a nozzle gap below zero, a loop without
@@ -167,6 +165,8 @@ def _segment(fun, method, a, b, y, times, rows, out, max_step, resolution, optio
                         state = solver.y if at == solver.t else dense(at)
                         out[rows[filled]] = state.reshape(batch_shape[::-1]).T  # members: rows
                         filled += 1
+                        if progress is not None:
+                            progress(at)
                 t, y = solver.t, solver.y
                 accepted.append((t, y))
                 if len(accepted) > 32:

@@ -375,6 +375,29 @@ def test_an_exception_in_a_host_function(cli, write, tmp_path):
     assert not (tmp_path / "h.csv").exists()
 
 
+@pytest.mark.parametrize("method", ["rk4; step = 0.01", "lsoda", "bdf"])
+def test_the_progress_bar_moves_with_the_time(write, method):
+    import io
+
+    from polesynth.compiler.api import load
+    from polesynth.runtime.progress import Progress
+    from polesynth.runtime.simulation import run
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    path = write("p.spec", DECAY.format(settings=f"method = {method};"))
+    stream = Terminal()
+    bar = Progress("Decay", stream)
+    bar.DELAY = 0.0
+    with bar:
+        run(load(str(path)).module, {}, progress=bar)
+    shown = [frame for frame in stream.getvalue().split("\r") if "%" in frame]
+    assert len(shown) >= 40  # one per recorded sample
+    assert "100.0%" in shown[-1] and stream.getvalue().endswith("\r\033[K")
+
+
 def test_python_api(tmp_path):
     from polesynth.compiler.api import load
 
