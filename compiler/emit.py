@@ -275,10 +275,13 @@ class Emitter:
     def jacobian(self, steps, states: list[str], budget: int) -> str | None:
         """The body of `want == "jacobian"` in evaluate: d der(x)/dx by forward mode over the
         dynamic steps, through each loop block by the implicit function theorem (the tears
-        move with the states so that the residuals stay 0). None where a host function takes
-        part (it has no derivatives) or where the code would exceed `budget` lines: then the
-        integrator takes differences."""
+        move with the states so that the residuals stay 0), as {(row, column): value} for the
+        entries that are not 0. None where a host function takes part (it has no derivatives),
+        where the code would exceed `budget` lines or the states are too many for the dense
+        matrices of the integrators: then they take differences."""
         n = len(states)
+        if n > MAX_JACOBIAN_STATES:
+            return None
         body = _Writer(2)
         gradient: dict[str, dict[int, str]] = {s: {j: "1"} for j, s in enumerate(states)}
         named: set[str] = set()
@@ -291,9 +294,9 @@ class Emitter:
                 self._through_block(step, gradient, body, named, n)
             if len(body.lines) > budget:
                 return None
-        rows = ["[" + ", ".join(gradient.get(f"der({s})", {}).get(j, "0.0") for j in range(n))
-                + "]" for s in states]
-        body.line(f"return [{', '.join(rows)}]")
+        entries = [f"({i}, {j}): {g}" for i, s in enumerate(states)
+                   for j, g in sorted(gradient.get(f"der({s})", {}).items())]
+        body.line(f"return {{{', '.join(entries)}}}")
         return body.text()
 
     def _through_block(self, block: Block, gradient, body: _Writer, named: set[str],
@@ -306,20 +309,27 @@ class Emitter:
             inner[v] = {n + k: "1"}
         for s in block.steps:
             self._forward(s, inner, body, named, "b")
-        by_tears, by_states = [], []
-        for i, eq in enumerate(block.residuals):
-            terms = self._chain(eq, None, inner, body, f"block{block.number}_residual{i}", named)
-            by_tears.append([_sum(terms.get(n + k, [])) for k in range(len(tears))])
-            by_states.append([_sum(terms.get(j, [])) for j in range(n)])
+        residual_terms = [
+            self._chain(eq, None, inner, body, f"block{block.number}_residual{i}", named)
+            for i, eq in enumerate(block.residuals)]
+        # only the states the residuals depend on move the tears: a large model has many more
+        moving = sorted({j for terms in residual_terms for j in terms if j < n})
+        by_tears = [[_sum(terms.get(n + k, [])) for k in range(len(tears))]
+                    for terms in residual_terms]
+        by_states = [[_sum(terms.get(j, [])) for j in moving] for terms in residual_terms]
         moves = self.fresh(f"j_block{block.number}_tears")
-        body.line(f"{moves} = rt.tear_sensitivity({_nested(by_tears)}, {_nested(by_states)})")
+        if moving:
+            body.line(f"{moves} = rt.tear_sensitivity({_nested(by_tears)}, "
+                      f"{_nested(by_states)})  # by the states {moving}")
         for name in tears + [s.target for s in block.steps]:
             own = inner.get(name, {})
             total: dict[int, list[str]] = {}
-            for j in range(n):
+            for j in sorted({j for j in own if j < n} | set(moving)):
                 parts = [own[j]] if j in own else []
-                parts += [_product(own[n + k], f"{moves}[{k}][{j}]")
-                          for k in range(len(tears)) if n + k in own]
+                if j in moving:
+                    c = moving.index(j)
+                    parts += [_product(own[n + k], f"{moves}[{k}][{c}]")
+                              for k in range(len(tears)) if n + k in own]
                 if parts:
                     total[j] = parts
             if total:
@@ -424,6 +434,9 @@ def _product(partial: str, gradient: str) -> str:
     if partial.isidentifier():
         return f"{partial}*{gradient}"
     return f"({partial})*{gradient}"
+
+
+MAX_JACOBIAN_STATES = 1000
 
 
 def _nested(rows: list[list[str]]) -> str:

@@ -19,8 +19,8 @@ def integrate(rhs, x0, times, corners, method, step=None, rtol=1e-6, atol=1e-9, 
     """x at each of `times` (the first is the start), as an array (len(times), n, batch).
 
     `rhs(t, x)` gives der(x) for x of shape (n, batch) as an array of the same shape;
-    `jacobian(t, x)`, where given, d der(x)/dx as an array (n, n, batch), for the implicit
-    methods (without it they take finite differences).
+    `jacobian(t, x)`, where given, d der(x)/dx as {(i, j): entry} (the entries not 0, each a
+    float or an array (batch,)), for the implicit methods (without it they take differences).
     """
     x0 = np.array(x0, dtype=float)
     if x0.shape[0] == 0:  # no states: only the outputs change, with the time
@@ -104,10 +104,9 @@ def _jacobian_for(jacobian, method, n, batch):
 
     def dense_blocks(t, y):
         statistics["jacobians"] += 1
-        blocks = np.empty((n, n, batch))
-        for i, row in enumerate(jacobian(t, y.reshape(batch, n).T)):
-            for j, entry in enumerate(row):
-                blocks[i, j] = entry
+        blocks = np.zeros((n, n, batch))
+        for (i, j), entry in jacobian(t, y.reshape(batch, n).T).items():
+            blocks[i, j] = entry
         return blocks
 
     if batch == 1:

@@ -115,14 +115,19 @@ def test_the_jacobian_of_the_derivatives_through_the_loop_agrees_with_difference
     for _ in range(500):  # 1 ms away from rest: the flapper moves, the nozzle flows differ
         x = x + 2e-6 * np.array(single(t, list(x)), dtype=float)
 
+    def dense(entries, members=()):
+        matrix = np.zeros((len(x), len(x)) + members)
+        for (i, j), v in entries.items():  # the entries that are not 0
+            matrix[i, j] = v
+        return matrix
+
     amplitudes = np.array([2.0, 5.0, 8.0])
     batch = module.bind(module.parameters({"Uamp": amplitudes}))
-    rows = batch(t, np.tile(x[:, None], (1, 3)), "jacobian")
-    analytic = np.array([[np.broadcast_to(v, (3,)) for v in row] for row in rows], dtype=float)
+    analytic = dense(batch(t, np.tile(x[:, None], (1, 3)), "jacobian"), (3,))
     for k, amplitude in enumerate(amplitudes):
         member = module.bind(module.parameters({"Uamp": amplitude}))
         expected = central_differences(member, t, x)
-        assert np.allclose(np.array(member(t, list(x), "jacobian"), dtype=float), analytic[..., k],
+        assert np.allclose(dense(member(t, list(x), "jacobian")), analytic[..., k],
                            rtol=1e-9, atol=0)
         scale = np.abs(expected).max(axis=1, keepdims=True)
         assert np.all(np.abs(analytic[..., k] - expected) <= 1e-5 * scale)
