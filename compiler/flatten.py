@@ -42,6 +42,7 @@ class EquationTemplate:
     _code: dict[tuple, str] = field(default_factory=dict)
 
     _partials: dict[tuple[str, str], sp.Expr] = field(default_factory=dict)
+    _awkward: dict[str, bool] = field(default_factory=dict)
 
     def solution(self, local: str) -> sp.Expr | None:
         if local not in self._solutions:
@@ -55,6 +56,16 @@ class EquationTemplate:
             expr = self.residual if solved_for is None else self.solution(solved_for)
             self._partials[key] = _almost_everywhere(sp.diff(expr, symbol(wrt)))
         return self._partials[key]
+
+    def awkward(self, variable: str) -> bool:
+        """The solution for `variable` has a kink or a root (abs, sign, if, a fractional power):
+        it is explicit, but Newton and the integrators like a plain one better."""
+        if variable not in self._awkward:
+            solved = self.solution(variable)
+            self._awkward[variable] = solved is not None and (
+                solved.has(sp.Abs, sp.sign, sp.Piecewise)
+                or any(not p.exp.is_integer for p in solved.atoms(sp.Pow)))
+        return self._awkward[variable]
 
     @property
     def uses_time(self) -> bool:

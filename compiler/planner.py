@@ -48,6 +48,11 @@ class _Incidence:
         position = eq.variables.index(v)
         return eq.template.solution(eq.template.variables[position]) is not None
 
+    def awkward(self, e: int, v: int) -> bool:
+        """Whether the solution for v has a kink or a root, which another equation may avoid."""
+        eq = self.system.equations[e]
+        return eq.template.awkward(eq.template.variables[eq.variables.index(v)])
+
 
 def incidence(system: System) -> _Incidence:
     cached = getattr(system, "_incidence", None)
@@ -225,7 +230,7 @@ class _Synthesis:
         names = [v.name for v in self.system.variables]
         assignments, tears, residuals = tear_block(
             equations, variables, lambda e: self.inc.eq_vars[e], self.inc.solvable, names,
-            self.hints, self.has_init,
+            self.hints, self.has_init, self.inc.awkward,
         )
         steps = []
         for e, v in assignments:

@@ -13,10 +13,13 @@ import heapq
 from collections import deque
 
 
-def tear_block(equations, variables, eq_vars, solvable, var_names, hints, has_init):
+def tear_block(equations, variables, eq_vars, solvable, var_names, hints, has_init,
+               awkward=lambda e, v: False):
     """
     equations: ids of the block's equations; variables: ids of its unknowns.
-    eq_vars(e) -> the variable ids of equation e; solvable(e, v) -> bool (explicitly).
+    eq_vars(e) -> the variable ids of equation e; solvable(e, v) -> bool (explicitly);
+    awkward(e, v) -> whether that solution has a kink or a root (abs, sign, a cube root): where
+    another equation ready at the same time computes the same variable plainly, that one does.
     Returns (assignments [(e, v)], tears [v], residuals [e]).
     """
     unknown = set(variables)
@@ -61,6 +64,10 @@ def tear_block(equations, variables, eq_vars, solvable, var_names, hints, has_in
             v = the_unknown(e)
             if v is None or not solvable(e, v):
                 continue
+            if awkward(e, v) and any(
+                    other != e and other not in used and count[other] == 1
+                    and solvable(other, v) and not awkward(other, v) for other in eqs_of[v]):
+                continue  # that one, waiting in the queue too, computes v plainly
             used.add(e)
             touch(e)
             assignments.append((e, v))

@@ -102,6 +102,18 @@ def test_loops_through_functions_with_kinks(cli, write, law, check):
     assert out["y"] == pytest.approx(2 * out["x"] - math.sin(out["y"]))
 
 
+def test_tearing_prefers_a_plain_solution_to_a_root(cli, write):
+    # after tearing x and y, z could come from the first equation (a real cube root, with a
+    # kink at 0) or from the last (linear in z): the last is used, the first is a residual
+    path = write("m.spec", "component M {\n var x, y, z;\n x + sin(y) + z^3 = 1;\n"
+                 " exp(x) + y^3 + sin(z) = 2;\n x^3 + cos(y) + z = 1.5;\n goal -> x, y, z;\n}\n")
+    r = cli("plan", path)
+    assert r.code == 0 and "z := 1.5 - x^3 - cos(y)" in r.out
+    out = compute(cli, path)
+    assert out["x"] + math.sin(out["y"]) + out["z"] ** 3 == pytest.approx(1)
+    assert out["x"] ** 3 + math.cos(out["y"]) + out["z"] == pytest.approx(1.5)
+
+
 def test_a_goal_may_name_a_state_as_input(cli, write):
     path = write("g.spec", "component G {\n param k = 3;\n var z, y;\n init z = 1;\n"
                  " der(z) = -y;\n y = k*z;\n goal z -> y;\n}\n")
