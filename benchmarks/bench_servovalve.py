@@ -50,7 +50,7 @@ def methods(quick: bool):
     from polesynth.runtime import integrate, newton
 
     rows, results = [], {}
-    names = ["Lsoda", "Bdf", "Radau", "Rk45"] + ([] if quick else ["Rk4"])
+    names = ["Lsoda", "Bdf", "Radau", "Rk45"] + ([] if quick else ["Rk4", "Euler"])
     for name in names:
         model = load(str(VARIANTS), f"Fig4{name}")
         for stats in (integrate.statistics, newton.statistics):
@@ -60,7 +60,7 @@ def methods(quick: bool):
         r = model.run()
         seconds = time.perf_counter() - began
         results[name] = r
-        label = name.lower() + {"Rk4": " (step 5e-6 s)"}.get(name, "")
+        label = name.lower() + {"Rk4": " (step 5e-6 s)", "Euler": " (step 2e-6 s)"}.get(name, "")
         rows.append((label, f"{seconds:.2f}",
                      f"{seconds / 0.06:.1f}", integrate.statistics["evaluations"],
                      integrate.statistics["jacobians"], newton.statistics["solves"],

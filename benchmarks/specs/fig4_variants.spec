@@ -21,6 +21,11 @@ component Fig4Rk45 extends Fig4 {
                record = (sv.U, sv.h, sv.z); sweep Uamp = [2, 8]; }
 }
 
+component Fig4Euler extends Fig4 {
+    simulate { stop = 0.06; output = 1e-4; method = euler; step = 2e-6;
+               record = (sv.U, sv.h, sv.z); sweep Uamp = [2, 8]; }
+}
+
 component Fig4Rk4 extends Fig4 {
     simulate { stop = 0.06; output = 1e-4; method = rk4; step = 5e-6;
                record = (sv.U, sv.h, sv.z); sweep Uamp = [2, 8]; }
