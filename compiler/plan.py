@@ -21,6 +21,11 @@ class Assign:
     static: bool  # depends on parameters only: computed once per run
 
     @property
+    def variable(self) -> int:
+        """The target's variable id."""
+        return self.equation.variables[self.position]
+
+    @property
     def expr(self) -> sp.Expr:
         return self.equation.solution(self.position)
 

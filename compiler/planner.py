@@ -43,15 +43,19 @@ class _Incidence:
             for v in vs:
                 self.var_rels[v].append(i)
 
-    def solvable(self, e: int, v: int) -> bool:
+    def _local(self, e: int, v: int):
+        """Equation e's template and v's name in it."""
         eq = self.system.equations[e]
-        position = eq.variables.index(v)
-        return eq.template.solution(eq.template.variables[position]) is not None
+        return eq.template, eq.template.variables[eq.variables.index(v)]
+
+    def solvable(self, e: int, v: int) -> bool:
+        template, local = self._local(e, v)
+        return template.solution(local) is not None
 
     def awkward(self, e: int, v: int) -> bool:
         """Whether the solution for v has a kink or a root, which another equation may avoid."""
-        eq = self.system.equations[e]
-        return eq.template.awkward(eq.template.variables[eq.variables.index(v)])
+        template, local = self._local(e, v)
+        return template.awkward(local)
 
 
 def incidence(system: System) -> _Incidence:
@@ -286,10 +290,9 @@ def prune(steps, targets, system: System) -> list:
     kept = []
     for step in reversed(steps):
         if isinstance(step, Assign):  # most steps: no sets built for them
-            variables = step.equation.variables
-            if needed[variables[step.position]]:
+            if needed[step.variable]:
                 kept.append(step)
-                for v in variables:
+                for v in step.equation.variables:
                     needed[v] = 1
         elif any(needed[index[n]] for n in outputs_of(step)):
             kept.append(step)
@@ -316,20 +319,17 @@ def _mark_static(steps, system: System, dynamic_inputs: set[int]):
             uses_time = bool(step.subplans)  # a subtask's plan is rebuilt at every call
         elif isinstance(step, Check):
             uses_time = step.assertion.cond.has(TIME)
-        if uses_time:
-            static = False
-        elif isinstance(step, Assign):
-            variables = step.equation.variables
-            target = variables[step.position]
-            static = not any(dynamic[v] for v in variables if v != target)
+        if isinstance(step, Assign):  # most steps: no sets built for them
+            target = step.variable
+            outputs = (target,)
+            inputs = [v for v in step.equation.variables if v != target]
         else:
-            static = not any(dynamic[v] for v in step_inputs(step, system))
+            outputs = [index[n] for n in outputs_of(step)]
+            inputs = step_inputs(step, system)
+        static = not uses_time and not any(dynamic[v] for v in inputs)
         if not static:
-            if isinstance(step, Assign):
-                dynamic[step.equation.variables[step.position]] = 1
-            else:
-                for n in outputs_of(step):
-                    dynamic[index[n]] = 1
+            for v in outputs:
+                dynamic[v] = 1
         out.append(_with_static(step, static) if static else step)  # planned as dynamic
     return out
 

@@ -97,6 +97,14 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, j
     return out
 
 
+def jacobian_matrix(entries, n: int, members: int) -> np.ndarray:
+    """d der(x)/dx as an array (n, n, members), from its entries that are not 0."""
+    matrix = np.zeros((n, n, members))
+    for (i, j), entry in entries.items():
+        matrix[i, j] = entry
+    return matrix
+
+
 def _jacobian_for(jacobian, method, n, batch):
     """d der/dy of the whole batch in the form each solver takes: dense for one member; for
     several, block-diagonal sparse (BDF, Radau) or packed banded (LSODA, bands n - 1)."""
@@ -104,10 +112,7 @@ def _jacobian_for(jacobian, method, n, batch):
 
     def dense_blocks(t, y):
         statistics["jacobians"] += 1
-        blocks = np.zeros((n, n, batch))
-        for (i, j), entry in jacobian(t, y.reshape(batch, n).T).items():
-            blocks[i, j] = entry
-        return blocks
+        return jacobian_matrix(jacobian(t, y.reshape(batch, n).T), n, batch)
 
     if batch == 1:
         return lambda t, y: dense_blocks(t, y)[:, :, 0]

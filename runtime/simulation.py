@@ -199,16 +199,12 @@ def steady_state(rhs, x0, t, names, atol, jacobian=None):
                 columns[i][j] = column[i]
         return columns
 
-    def analytic(x):
-        columns = [[0.0] * n for _ in range(n)]
-        for (i, j), entry in jacobian(t, x).items():
-            columns[i][j] = entry
-        return columns
-
     def system(x):
         x = np.asarray(x, dtype=float)
         f0 = rhs(t, x)
-        return list(f0), (analytic(x) if jacobian else differences(x, f0)), None
+        if jacobian is None:
+            return list(f0), differences(x, f0), None
+        return list(f0), integrate.jacobian_matrix(jacobian(t, x), n, x.shape[1]), None
 
     try:
         return newton.solve(system, x0, list(names), "steady state", None, t, 1e-3 * atol)
