@@ -21,9 +21,19 @@ class Model:
     def __init__(self, path: str, component: str | None = None):
         self.path = path
         self.component = component
-        compiled = compile_model(path, component, "run")
-        self.module = compiled.module
-        self.warnings = compiled.warnings
+        self._compiled = None
+
+    @property
+    def module(self):
+        """The generated module of the dynamics, compiled when first needed (a component with
+        only goals has none, and is used through `compute`)."""
+        if self._compiled is None:
+            self._compiled = compile_model(self.path, self.component, "run")
+        return self._compiled.module
+
+    @property
+    def warnings(self):
+        return self.module and self._compiled.warnings
 
     @property
     def parameters(self) -> dict[str, float]:

@@ -159,6 +159,11 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None):
     with compiling():
         program, reporter = load_program(file)
         ctype = program.component(component)
+        if mode == "run" and ctype.simulate is None:
+            raise error(f"component `{ctype.name}` has no `simulate` block, so there is nothing "
+                        "to run; add one (`simulate { stop = ...; }`)"
+                        + (" or solve a goal with `polesynth compute`" if ctype.goals else ""),
+                        ctype.decl.span)
         problem = choose_problem(program, ctype, goal) if mode == "compute" else DYNAMICS
         source, plan, _ = generate(program, ctype, problem)
     return source, reporter.warnings() + plan.warnings, list(program.files.files)
@@ -174,7 +179,8 @@ def choose_problem(program: Program, ctype: ComponentType, goal: str | None) -> 
         raise error(f"component `{ctype.name}` has no `goal`; give one with --goal \"a, b -> c\"",
                     ctype.decl.span)
     raise error(f"component `{ctype.name}` has {len(ctype.goals)} goals; choose one with --goal",
-                ctype.decl.span, notes=[("a goal", g.span) for g in ctype.goals])
+                ctype.decl.span,
+                notes=[(f"a goal: --goal \"{goal_problem(g).text}\"", g.span) for g in ctype.goals])
 
 
 def _from_cache(directory: str, key: str) -> Compiled | None:

@@ -6,6 +6,7 @@ import argparse
 import os
 import sys
 
+from . import __version__
 from .diagnostics import SpecError, render
 
 
@@ -15,6 +16,7 @@ def _parser() -> argparse.ArgumentParser:
         description="Compile declarative .spec models, synthesize their computation plans, "
         "and run them.",
     )
+    parser.add_argument("--version", action="version", version=f"polesynth {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     def command(name: str, help: str) -> argparse.ArgumentParser:

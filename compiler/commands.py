@@ -30,10 +30,7 @@ def front_end(args) -> tuple[Program, ComponentType]:
 
 def model_error(exc: ModelError) -> SpecError:
     """A failed run, as a diagnostic at its place in the spec."""
-    from .diagnostics import Span
-
-    span = Span(exc.place[0], exc.place[1], exc.place[2]) if exc.place else None
-    return SpecError(Diagnostic("error", exc.describe(), span))
+    return SpecError(Diagnostic("error", exc.describe(), _span(exc.place)))
 
 
 # ---- check -------------------------------------------------------------------------------------
@@ -65,7 +62,7 @@ def plan(args) -> int:
     program, ctype = front_end(args)
     problem = _plan_problem(program, ctype, args.goal)
     with compiling():
-        system = flatten(program, ctype)
+        system = flatten(program, ctype, import_hosts=False)
         if args.why_not:
             return _why_not(system, problem, args.why_not)
         the_plan = plan_problem(system, problem)
@@ -185,12 +182,29 @@ def _check_sets(module, values: dict, goal_inputs=()):
             raise error(f"--set {name}: no parameter{' or goal input' if goal_inputs else ''} "
                         f"named `{name}` in `{module.COMPONENT}`"
                         + did_you_mean(name, settable))
-    missing = [n for n in module.REQUIRED if n not in values]
+    missing = [_unset(name, *places) for name, places in module.REQUIRED.items()
+               if name not in values]
     if missing:
-        raise error("parameter" + ("s " if len(missing) > 1 else " ")
-                    + ", ".join(f"`{n}`" for n in missing)
-                    + " has no default and no value; give "
-                    + ("them" if len(missing) > 1 else "it") + " one with --set NAME=VALUE")
+        raise SpecError(missing)
+
+
+def _unset(name: str, declared, instance) -> Diagnostic:
+    """A parameter that nothing gives a value, at its declaration (and at the instance that
+    could give it one)."""
+    local = name.rpartition(".")[2]
+    notes = []
+    if instance is not None:
+        owner = name.rpartition(".")[0]
+        notes.append((f"the instance `{owner}` gives it none: write `({local} = ...)` after "
+                      f"its name", _span(instance)))
+    return Diagnostic("error", f"parameter `{name}` has no default and no value; give it one "
+                      f"with --set {name}=VALUE", _span(declared), tuple(notes))
+
+
+def _span(place):
+    from .diagnostics import Span
+
+    return Span(place[0], place[1], place[2]) if place else None
 
 
 def compute(args) -> int:

@@ -550,6 +550,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     return _TEMPLATES.get_template("model.py.j2").render(
         version=__version__,
         component=system.root.name,
+        title=plot_title(system.root.decl.doc),
         spec=system.root.file,
         problem=plan.problem,
         is_goal=goal_outputs is not None,
@@ -559,7 +560,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         parameters=e.parameters(),
         settable=[n for n in system.params if system.params[n].kind == "param"],
         constants=[n for n in system.params if system.params[n].kind == "const"],
-        required=[n for n, p in system.params.items() if p.value is None],
+        required={n: (place_of(p.span), place_of(p.instance))
+                  for n, p in system.params.items() if p.value is None},
         param_idents=[(n, e.ident(n)) for n in used_params],
         states=[(s, e.ident(s)) for s in states],
         derivatives=[e.ident(f"der({s})") for s in states],
@@ -581,6 +583,14 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         evaluate_env=evaluate_env,
         jacobian_code=jacobian_code,
     )
+
+
+def plot_title(doc: str, width: int = 64) -> str:
+    """The first line of a documentation comment; a long one up to its last full sentence."""
+    line = doc.strip().splitlines()[0].strip() if doc.strip() else ""
+    if len(line) > width and ". " in line[:width]:
+        line = line[: line[:width].rindex(". ") + 1]
+    return line
 
 
 def _simulate_code(system: System, simulate: ast.Simulate | None, e: Emitter):

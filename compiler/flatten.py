@@ -15,7 +15,7 @@ import sympy as sp
 from . import builtins
 from . import syntax as ast
 from .diagnostics import Span, error
-from ..runtime.hosts import HostError, load_function
+from ..runtime.hosts import HostError, find_module, load_function
 from .resolve import ComponentType, Program, lookup
 from .symbolic import TIME, ToSympy, der_name, solve_for, symbol
 
@@ -226,6 +226,7 @@ class FlatParam:
     unit: str | None
     doc: str
     span: Span
+    instance: Span | None = None  # the instance declaration that gives it no value, if any
 
 
 @dataclass(frozen=True, slots=True)
@@ -296,7 +297,10 @@ def rename(expr: sp.Expr, prefix: str) -> sp.Expr:
     return expr.xreplace(mapping)
 
 
-def flatten(program: Program, root: ComponentType) -> System:
+def flatten(program: Program, root: ComponentType, import_hosts: bool = True) -> System:
+    """The flat system of `root`. Host modules are imported (their top level runs) only with
+    `import_hosts`; without it, only their existence is checked, as inspecting a spec must not
+    run its code."""
     templates: dict[str, TypeTemplates] = {}
 
     def of(ctype: ComponentType) -> TypeTemplates:
@@ -314,16 +318,18 @@ def flatten(program: Program, root: ComponentType) -> System:
     tears: set[str] = set()
     der_of: set[str] = set()
 
-    # (type, prefix, values given from outside: param path -> (value in qualified names, span))
-    stack = [(root, "", {})]
+    # (type, prefix, values given from outside: param path -> (value in qualified names, span),
+    #  the span of the instance declaration)
+    stack = [(root, "", {}, None)]
     while stack:
-        ctype, prefix, given = stack.pop()
+        ctype, prefix, given, instance_span = stack.pop()
         t = of(ctype)
         for name, p in t.params.items():
             q = prefix + name
             value = given[name][0] if name in given else (
                 rename(p.default, prefix) if p.default is not None else None)
-            params[q] = FlatParam(q, p.kind, value, p.unit, p.doc, p.span)
+            params[q] = FlatParam(q, p.kind, value, p.unit, p.doc, p.span,
+                                  instance_span if value is None else None)
         for name, v in t.variables.items():
             q = prefix + name
             index[q] = len(variables)
@@ -360,7 +366,7 @@ def flatten(program: Program, root: ComponentType) -> System:
             for path, value in given.items():
                 if path.startswith(name + "."):
                     below[path[len(name) + 1:]] = value
-            children.append((inner, f"{prefix}{name}.", below))
+            children.append((inner, f"{prefix}{name}.", below, inst.span))
         stack.extend(reversed(children))
 
     for state in sorted(der_of):
@@ -376,11 +382,11 @@ def flatten(program: Program, root: ComponentType) -> System:
     ]
     system = System(root, program, params, variables, index, sorted(der_of), equations,
                     relations, asserts, inits, tears)
-    _check_relations(system)
+    _check_relations(system, import_hosts)
     return system
 
 
-def _check_relations(system: System) -> None:
+def _check_relations(system: System, import_hosts: bool) -> None:
     checked = set()
     for r in system.relations:
         t = r.template
@@ -388,7 +394,10 @@ def _check_relations(system: System) -> None:
             continue
         checked.add(id(t))
         try:
-            load_function(t.module, t.func, t.directory)
+            if import_hosts:
+                load_function(t.module, t.func, t.directory)
+            else:
+                find_module(t.module, t.directory)
         except HostError as exc:
             raise error(str(exc), t.span) from None
 

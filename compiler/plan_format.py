@@ -172,11 +172,35 @@ def to_json(plan: Plan, system: System) -> str:
     return json.dumps(data, indent=2) + "\n"
 
 
+def _dot_string(*lines: str) -> str:
+    """A DOT string of several lines: quotes and backslashes escaped, `\\n` between lines."""
+    escaped = (line.replace("\\", "\\\\").replace('"', '\\"') for line in lines)
+    return '"' + "\\n".join(escaped) + '"'
+
+
+def _short(text: str, width: int = 60) -> str:
+    return text if len(text) <= width else text[: width - 3] + "..."
+
+
+def _dot_label(number: int, step) -> tuple[str, ...]:
+    """What a step computes, as the text format writes it, in a few short lines."""
+    if isinstance(step, Block):
+        eqs = len(step.equations)
+        return (f"{number}: block {step.number}, {_count(eqs, 'equation')}",
+                _short(f"tears: {', '.join(step.tears)}"))
+    if isinstance(step, Check):
+        return (f"{number}: " + _short(f"check {_expr(step.assertion.cond)}"),)
+    if isinstance(step, Call):
+        return (f"{number}: " + _short(_call_text(step)),)
+    return (f"{number}: " + _short(f"{step.target} := {_expr(step.expr)}"),)
+
+
 def to_dot(plan: Plan, system: System) -> str:
-    """Variables as ellipses, steps as boxes, edges along the data flow."""
+    """Variables as ellipses, steps as boxes (what they compute, their place as a tooltip),
+    edges along the data flow."""
     from .planner import step_inputs
 
-    lines = [f"digraph {json.dumps(system.root.name)} {{", "  rankdir=LR;",
+    lines = [f"digraph {_dot_string(system.root.name)} {{", "  rankdir=LR;",
              "  node [fontname=\"Helvetica\", fontsize=10];"]
     seen = set()
 
@@ -184,20 +208,19 @@ def to_dot(plan: Plan, system: System) -> str:
         if name not in seen:
             seen.add(name)
             shape = "doublecircle" if name in plan.targets else "ellipse"
-            lines.append(f"  {json.dumps(name)} [shape={shape}];")
-        return json.dumps(name)
+            lines.append(f"  {_dot_string(name)} [shape={shape}];")
+        return _dot_string(name)
 
     for i, step in enumerate(plan.steps, start=1):
         node = f"\"step {i}\""
-        if isinstance(step, Block):
-            label = f"block {step.number}\\ntears: {', '.join(step.tears)}"
-            lines.append(f"  {node} [shape=box, style=filled, fillcolor=\"#ffe7c2\", "
-                         f"label={json.dumps(label)}];")
-        elif isinstance(step, Check):
-            lines.append(f"  {node} [shape=octagon, label=\"check {_place(step.span)}\"];")
-        else:
-            label = f"{i}: {_place(step.span)}"
-            lines.append(f"  {node} [shape=box, label={json.dumps(label)}];")
+        look = {Block: 'shape=box, style=filled, fillcolor="#ffe7c2"',
+                Check: "shape=octagon"}.get(type(step), "shape=box")
+        places = [e.span for e in step.equations] if isinstance(step, Block) else [step.span]
+        shown = list(dict.fromkeys(_place(p) for p in places if p))
+        more = f" and {len(shown) - 8} more" if len(shown) > 10 else ""
+        tooltip = _dot_string(", ".join(shown[:8] if more else shown) + more)
+        lines.append(f"  {node} [{look}, label={_dot_string(*_dot_label(i, step))}, "
+                     f"tooltip={tooltip}];")
         for v in sorted(step_inputs(step, system)):
             lines.append(f"  {var(system.variables[v].name)} -> {node};")
         for name in outputs_of(step):

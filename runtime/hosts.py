@@ -7,6 +7,7 @@ import difflib
 import importlib
 import importlib.util
 import os
+import sys
 
 
 class HostError(Exception):
@@ -40,6 +41,28 @@ def load_module(module: str, directory: str):
             from None
     _loaded[key] = loaded
     return loaded
+
+
+def find_module(module: str, directory: str) -> None:
+    """Check that a host module exists, without running any of its code (as `check` and `plan`
+    must not): HostError if it does not."""
+    from importlib.machinery import PathFinder
+
+    if os.path.isfile(os.path.join(directory, *module.split(".")) + ".py"):
+        return
+    search = None
+    for depth, part in enumerate(module.split(".")):
+        name = ".".join(module.split(".")[: depth + 1])
+        found = sys.modules.get(name)
+        spec = found.__spec__ if found is not None else PathFinder.find_spec(name, search)
+        if spec is None and name in sys.builtin_module_names:
+            return
+        if spec is None:
+            raise HostError(
+                f"host module `{module}` not found: there is no `{module.replace('.', '/')}.py` "
+                "beside the spec, and no such module on the Python path"
+            )
+        search = spec.submodule_search_locations
 
 
 def load_function(module: str, func: str, directory: str):

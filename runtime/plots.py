@@ -36,7 +36,7 @@ def plot(results: Results, path: str) -> None:
                 values.shape[1] > MAX_CURVES:
             ax.legend(fontsize="small", loc="best")
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(results.component)
+    fig.suptitle(f"{results.component}: {results.title}" if results.title else results.component)
     fig.tight_layout()
     directory = os.path.dirname(os.path.abspath(path))
     os.makedirs(directory, exist_ok=True)

@@ -21,6 +21,7 @@ class Results:
     units: dict[str, str]
     seconds: float
     method: str
+    title: str = ""  # the first line of the component's documentation
 
     def column_names(self, name: str) -> list[str]:
         if self.members.size == 1 and not self.members.labels[0]:

@@ -116,7 +116,7 @@ def _run(model, given, began, progress):
         except ModelError as exc:
             raise (exc if exc.member is None else _for_member(exc, members, exc.member)) from None
     return Results(model.COMPONENT, times, series, members, model.UNITS,
-                   clock.perf_counter() - began, s.method)
+                   clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""))
 
 
 def _for_member(exc: ModelError, members: Members, k: int) -> ModelError:

@@ -177,7 +177,30 @@ def test_parameter_without_value_is_an_error_in_a_run(cli, write):
                  "  simulate { stop = 1; }\n}\n")
     r = cli("run", path)
     assert r.code == 1 and "`n` has no default and no value" in r.err
+    assert first(r) == (2, 9, "parameter `n` has no default and no value; give it one with "
+                              "--set n=VALUE")
+    assert_caret(r, "  param n;", 9)
     assert cli("run", path, "--set", "n=1").code == 0
+
+
+def test_instance_parameter_without_value_points_at_the_instance_too(cli, write):
+    path = write("m.spec", """\
+        component Inner {
+          param k;
+          var x;
+          der(x) = -k*x;
+        }
+        component Top {
+          Inner a;
+          simulate { stop = 1; }
+        }
+        """)
+    for command in (["run"], ["compute", "--goal", "a.x -> a.k"]):
+        r = cli(*command[:1], path, *command[1:])
+        assert r.code == 1
+        assert first(r)[:2] == (2, 9) and "`a.k` has no default" in first(r)[2]
+        assert "m.spec:7:9: note: the instance `a` gives it none: write `(k = ...)`" in r.err
+        assert_caret(r, "  Inner a;", 9)
 
 
 # ---- imports ------------------------------------------------------------------------------------
