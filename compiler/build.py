@@ -47,7 +47,7 @@ def plan_problem(system, problem: Problem):
 
     if problem.is_goal:
         return plan_goal(system, problem.inputs, problem.outputs, problem.text, problem.span)
-    return plan_dynamics(system, record_list(system, system.root.simulate))
+    return plan_dynamics(system, record_list(system, system.simulate))
 
 
 def generate(program: Program, ctype: ComponentType, problem: Problem):
@@ -57,8 +57,8 @@ def generate(program: Program, ctype: ComponentType, problem: Problem):
 
     system = flatten(program, ctype)
     plan = plan_problem(system, problem)
-    record = record_list(system, ctype.simulate) if not problem.is_goal else []
-    source = emit_module(system, plan, record, ctype.simulate,
+    record = record_list(system, system.simulate) if not problem.is_goal else []
+    source = emit_module(system, plan, record, system.simulate,
                          problem.outputs if problem.is_goal else None, problem.inputs)
     return source, plan, system
 
@@ -171,10 +171,12 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None):
 
 def choose_problem(program: Program, ctype: ComponentType, goal: str | None) -> Problem:
     """The goal given on the command line, else the component's only `goal`."""
+    from .elaborate import root_variant
+
     if goal is not None:
         return parse_goal(program, ctype, goal)
     if len(ctype.goals) == 1:
-        return goal_problem(ctype.goals[0])
+        return goal_problem(root_variant(program, ctype).goals[0])
     if not ctype.goals:
         raise error(f"component `{ctype.name}` has no `goal`; give one with --goal \"a, b -> c\"",
                     ctype.decl.span)

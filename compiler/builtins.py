@@ -18,9 +18,16 @@ FUNCTIONS: dict[str, tuple[int, int | None]] = {
 SOURCES: dict[str, tuple[int, int]] = {
     "step": (2, 2),        # step(t, t0)
     "ramp": (3, 3),        # ramp(t, t0, t1)
-    "trapezoid": (5, 5),   # trapezoid(t, t0, rise, hold, fall)
+    "trapezoid": (5, 6),   # trapezoid(t, t0, rise, hold, fall[, period])
     "sine": (3, 3),        # sine(t, f, phase)
+    "pulse": (4, 4),       # pulse(t, width, period, t0)
+    "sawtooth": (3, 3),    # sawtooth(t, period, t0)
 }
+
+# Functions of arrays and files: interp(x, xs, ys), table(t, "file.csv", "column")
+TABLES: dict[str, tuple[int, int]] = {"interp": (3, 3), "table": (3, 3)}
+
+REDUCTIONS = ("sum", "prod", "min", "max")
 
 CONSTANTS: dict[str, float] = {"pi": math.pi, "e": math.e}
 
@@ -33,7 +40,7 @@ SETTINGS = ("start", "stop", "method", "step", "rtol", "atol", "output", "record
 
 
 def arity(name: str) -> tuple[int, int | None] | None:
-    return FUNCTIONS.get(name) or SOURCES.get(name)
+    return FUNCTIONS.get(name) or SOURCES.get(name) or TABLES.get(name)
 
 
 def arity_text(least: int, most: int | None) -> str:

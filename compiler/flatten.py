@@ -14,8 +14,10 @@ import sympy as sp
 
 from . import builtins
 from . import syntax as ast
-from .diagnostics import Span, error
+from .diagnostics import Reporter, Span, error
 from ..runtime.hosts import HostError, find_module, load_function
+from .connections import ConnectionSet, Joined, join
+from .elaborate import Variant, root_variant as elaborated
 from .resolve import ComponentType, Program, lookup
 from .symbolic import TIME, ToSympy, der_name, solve_for, symbol
 
@@ -123,56 +125,108 @@ class ParamTemplate:
 
 @dataclass
 class TypeTemplates:
-    ctype: ComponentType
-    params: dict[str, ParamTemplate]
+    variant: Variant
+    params: dict[str, ParamTemplate]  # by element name
     variables: dict[str, ast.Var]
-    equations: list[tuple[EquationTemplate, tuple[str, ...] | None, Span]]  # (template, alias, span)
+    # (template, local names of its symbols (None: the template's own), span, where it came
+    # from when not from an equation as written: a connection set, an unconnected flow pole)
+    equations: list[tuple[EquationTemplate, tuple[str, ...] | None, Span, str]]
     relations: list[RelationTemplate]
     asserts: list[Assertion]
     inits: list[tuple[str, sp.Expr, Span]]
     tears: list[str]
     modifiers: dict[str, list[tuple[str, sp.Expr, Span]]]  # instance -> (param path, value)
-    convert: ToSympy
+    joined: Joined
+
+    @property
+    def ctype(self) -> ComponentType:
+        return self.variant.ctype
 
 
 def _variables_of(expr: sp.Expr, is_var) -> tuple[str, ...]:
     return tuple(sorted(s.name for s in expr.free_symbols if is_var(s.name)))
 
 
-def build_templates(program: Program, ctype: ComponentType) -> TypeTemplates:
-    def name_of(path: ast.Path) -> str | None:
+# A flow sum's template, by the signs of its terms.
+_FLOW_SUMS: dict[tuple[int, ...], EquationTemplate] = {}
+
+
+def _flow_sum(signs: tuple[int, ...]) -> EquationTemplate:
+    if signs not in _FLOW_SUMS:
+        names = [f"f{k:06d}" for k in range(len(signs))]
+        residual = sp.Add(*[sign * symbol(n) for sign, n in zip(signs, names)])
+        _FLOW_SUMS[signs] = EquationTemplate(residual, tuple(names), tuple(names), Span("", 0, 0))
+    return _FLOW_SUMS[signs]
+
+
+ZERO = EquationTemplate(symbol("a"), ("a",), ("a",), Span("", 0, 0))
+
+
+def build_templates(program: Program, variant: Variant, reporter,
+                    shared: dict[tuple, EquationTemplate]) -> TypeTemplates:
+    """The templates of one variant; `shared` holds the symbolic templates of unrolled
+    equations, one per equation and shape of its expansion, for every variant of a flatten."""
+    ctype = variant.ctype
+
+    def local(path: ast.Path) -> str | None:
         if len(path.parts) == 1 and path.parts[0] in builtins.CONSTANTS \
                 and ctype.member(path.parts[0]) is None:
             return None
         return path.dotted
 
-    convert = ToSympy(name_of, ctype.functions)
+    convert = ToSympy(local, ctype.functions)
 
-    def is_var(local: str) -> bool:
-        if local.startswith("der("):
+    def is_var(name: str) -> bool:
+        if name.startswith("der("):
             return True
-        if local == "time":
+        if name == "time":
             return False
-        return lookup(program, ctype, _path(local)).kind == "var"
+        return lookup(program, ctype, _path(name)).kind == "var"
 
     params = {}
-    for name, p in ctype.params.items():
-        params[name] = ParamTemplate(name, "param", convert(p.default) if p.default else None,
+    for name, (p, default) in variant.params.items():
+        params[name] = ParamTemplate(name, "param", convert(default) if default else None,
                                      p.unit.text if p.unit else None, p.doc, p.span)
     for name, k in ctype.consts.items():
         params[name] = ParamTemplate(name, "const", convert(k.value),
                                      k.unit.text if k.unit else None, k.doc, k.span)
 
-    equations: list[tuple[EquationTemplate, tuple[str, ...] | None, Span]] = []
-    for eq in ctype.equations:
-        pairs = _pole_pairs(program, ctype, eq)
+    equations: list = []
+    for eq, key, names in variant.equations:
+        pairs = _pole_pairs(variant, eq)
         if pairs is not None:
-            equations.extend((ALIAS, pair, eq.span) for pair in pairs)
+            equations.extend((ALIAS, pair, eq.span, "") for pair in pairs)
             continue
-        residual = convert(eq.lhs) - convert(eq.rhs)
-        template = EquationTemplate(residual, _variables_of(residual, is_var),
-                                    _symbols_of(residual), eq.span)
-        equations.append((template, None, eq.span))
+        template = shared.get(key)
+        if template is None:
+            slots = {name: f"%{k}" for k, name in enumerate(names)}
+
+            def slot(path: ast.Path) -> str | None:
+                name = local(path)
+                return slots.get(name, name) if name is not None else None
+
+            placeholder = ToSympy(slot, ctype.functions)
+            residual = placeholder(eq.lhs) - placeholder(eq.rhs)
+            template = EquationTemplate(
+                residual, _variables_of(residual, lambda n: is_var(_unslot(n, names))),
+                _symbols_of(residual), eq.span)
+            shared[key] = template
+        equations.append((template, tuple(_unslot(n, names) for n in template.symbols),
+                          eq.span, ""))
+
+    joined = join(variant, program, reporter)
+    for a, b, joined_set in joined.equal:
+        equations.append((ALIAS, (a, b), joined_set.span, joined_set.text))
+    for terms, joined_set in joined.sums:
+        template = _flow_sum(tuple(sign for sign, _ in terms))
+        equations.append((template, tuple(name for _, name in terms), joined_set.span,
+                          joined_set.text))
+    for name, pole, span in joined.unconnected:
+        prefix = name.rpartition(".")[0] + "."
+        for member, flow in zip(pole.members, pole.flows):
+            if flow:
+                equations.append((ZERO, (prefix + member,), span,
+                                  f"flow pole {name}, connected to nothing"))
 
     directory = os.path.dirname(os.path.abspath(ctype.file))
     relations = [
@@ -183,36 +237,44 @@ def build_templates(program: Program, ctype: ComponentType) -> TypeTemplates:
                   for s in r.subtasks),
             r.module, r.func, r.scalar, directory, r.span,
         )
-        for r in ctype.relations
+        for r in variant.relations
     ]
     asserts = []
-    for a in ctype.asserts:
+    for a in variant.asserts:
         cond = convert(a.cond)
         asserts.append(Assertion(cond, _variables_of(cond, is_var), a.message, a.span))
-    inits = [(i.target.dotted, convert(i.value), i.span) for i in ctype.inits]
-    tears = [p.dotted for t in ctype.tears for p in t.names]
+    inits = [(i.target.dotted, convert(i.value), i.span) for i in variant.inits]
     modifiers = {
-        name: [(m.target.dotted, convert(m.value), m.span) for m in inst.modifiers]
-        for name, inst in ctype.instances.items()
+        name: [(target, convert(value), span) for target, value, span in element.modifiers]
+        for name, element in variant.instances.items()
     }
-    return TypeTemplates(ctype, params, dict(ctype.vars), equations, relations, asserts, inits,
-                         tears, modifiers, convert)
+    return TypeTemplates(variant, params, dict(variant.vars), equations, relations, asserts,
+                         inits, list(variant.tears), modifiers, joined)
+
+
+def _unslot(name: str, names: tuple[str, ...]) -> str:
+    """The local name of a template symbol: `%k` is the k-th name an equation reads."""
+    if name.startswith("%"):
+        return names[int(name[1:])]
+    if name.startswith("der(%"):
+        return der_name(names[int(name[5:-1])])
+    return name
 
 
 def _path(dotted: str) -> ast.Path:
     return ast.Path(tuple(dotted.split(".")), Span("", 0, 0))
 
 
-def _pole_pairs(program, ctype, eq: ast.Equation) -> list[tuple[str, str]] | None:
+def _pole_pairs(variant: Variant, eq: ast.Equation) -> list[tuple[str, str]] | None:
     """For an equation of two poles, the local names it equates member by member; else None."""
     poles = []
     for side in (eq.lhs, eq.rhs):
-        found = lookup(program, ctype, side) if isinstance(side, ast.Path) else None
-        if found is None or found.kind != "pole":
+        found = variant.pole(side.dotted) if isinstance(side, ast.Path) else None
+        if found is None:
             return None
-        poles.append(found.decl)
-    return [(".".join(eq.lhs.parts[:-1] + left.parts), ".".join(eq.rhs.parts[:-1] + right.parts))
-            for left, right in zip(poles[0].members, poles[1].members)]
+        poles.append(found)
+    (left_prefix, left), (right_prefix, right) = poles
+    return [(left_prefix + a, right_prefix + b) for a, b in zip(left.members, right.members)]
 
 
 # ---- the flat system -------------------------------------------------------------------------
@@ -243,6 +305,7 @@ class FlatEquation:
     names: tuple[str, ...]  # the qualified names of template.symbols, in order
     variables: tuple[int, ...]  # variable ids, in the order of template.variables
     span: Span
+    origin: str = ""  # what it came from, when not an equation as written: `connect(a, b)`
 
     def qualified(self, local: str) -> str:
         return self.names[self.template.symbols.index(local)]
@@ -285,6 +348,13 @@ class System:
     asserts: list[Assertion]
     inits: dict[str, tuple[sp.Expr, Span]]
     tears: set[str]
+    variant: Variant  # the root, elaborated: its goals and `simulate` with concrete names
+    connections: list[tuple[str, ConnectionSet]]  # (prefix of the component, its set)
+    unconnected: list[tuple[str, Span]]  # flow poles connected to nothing: their flows are 0
+
+    @property
+    def simulate(self) -> ast.Simulate | None:
+        return self.variant.simulate
 
     def var(self, name: str) -> FlatVar:
         return self.variables[self.index[name]]
@@ -301,12 +371,15 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
     """The flat system of `root`. Host modules are imported (their top level runs) only with
     `import_hosts`; without it, only their existence is checked, as inspecting a spec must not
     run its code."""
-    templates: dict[str, TypeTemplates] = {}
+    reporter = Reporter()
+    root_variant = elaborated(program, root)
+    templates: dict[int, TypeTemplates] = {}
+    shared: dict[tuple, EquationTemplate] = {}
 
-    def of(ctype: ComponentType) -> TypeTemplates:
-        if ctype.name not in templates:
-            templates[ctype.name] = build_templates(program, ctype)
-        return templates[ctype.name]
+    def of(variant: Variant) -> TypeTemplates:
+        if id(variant) not in templates:
+            templates[id(variant)] = build_templates(program, variant, reporter, shared)
+        return templates[id(variant)]
 
     params: dict[str, FlatParam] = {}
     variables: list[FlatVar] = []
@@ -317,13 +390,15 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
     inits: dict[str, tuple[sp.Expr, Span]] = {}
     tears: set[str] = set()
     der_of: set[str] = set()
+    connections: list[tuple[str, ConnectionSet]] = []
+    unconnected: list[tuple[str, Span]] = []
 
-    # (type, prefix, values given from outside: param path -> (value in qualified names, span),
-    #  the span of the instance declaration)
-    stack = [(root, "", {}, None)]
+    # (variant, prefix, values given from outside: param path -> (value in qualified names,
+    #  span), the span of the instance declaration)
+    stack = [(root_variant, "", {}, None)]
     while stack:
-        ctype, prefix, given, instance_span = stack.pop()
-        t = of(ctype)
+        variant, prefix, given, instance_span = stack.pop()
+        t = of(variant)
         for name, p in t.params.items():
             q = prefix + name
             value = given[name][0] if name in given else (
@@ -334,13 +409,14 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             q = prefix + name
             index[q] = len(variables)
             variables.append(FlatVar(q, v.unit.text if v.unit else None, v.doc, v.span))
-        for eq, pair, span in t.equations:
-            names = tuple(prefix + n for n in pair) if pair else tuple(
-                qualify(prefix, n) for n in eq.symbols)
+        for eq, names, span, origin in t.equations:
+            names = tuple(qualify(prefix, n) for n in (names or eq.symbols))
             for name in names:
                 if name.startswith("der("):
                     der_of.add(name[4:-1])
-            equations.append(FlatEquation(eq, names, (), span))  # ids filled in below
+            equations.append(FlatEquation(eq, names, (), span, origin))  # ids filled in below
+        connections.extend((prefix, c) for c in t.joined.sets)
+        unconnected.extend((prefix + name, span) for name, _, span in t.joined.unconnected)
         for r in t.relations:
             relations.append(FlatRelation(
                 r,
@@ -357,8 +433,7 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             inits[prefix + target] = (rename(value, prefix), span)
         tears.update(prefix + n for n in t.tears)
         children = []
-        for name, inst in ctype.instances.items():
-            inner = program.types[inst.type_name]
+        for name, element in variant.instances.items():
             below = {}
             for path, value, span in t.modifiers[name]:
                 below[path] = (rename(value, prefix), span)
@@ -366,8 +441,18 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             for path, value in given.items():
                 if path.startswith(name + "."):
                     below[path[len(name) + 1:]] = value
-            children.append((inner, f"{prefix}{name}.", below, inst.span))
+            children.append((element.variant, f"{prefix}{name}.", below, element.decl.span))
         stack.extend(reversed(children))
+
+    # The component that is run has nothing outside: its own flow poles carry no flow.
+    for name, pole in root_variant.poles.items():
+        if pole.has_flow:
+            unconnected.append((name, pole.decl.span))
+            for member, flow in zip(pole.members, pole.flows):
+                if flow:
+                    equations.append(FlatEquation(ZERO, (member,), (), pole.decl.span,
+                                                  f"flow pole {name} of the component run"))
+    reporter.raise_if_errors()
 
     for state in sorted(der_of):
         d = der_name(state)
@@ -377,11 +462,11 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
         variables.append(FlatVar(d, unit, f"time derivative of {state}", base.span))
     equations = [
         FlatEquation(e.template, e.names,
-                     tuple(index[e.qualified(n)] for n in e.template.variables), e.span)
+                     tuple(index[e.qualified(n)] for n in e.template.variables), e.span, e.origin)
         for e in equations
     ]
     system = System(root, program, params, variables, index, sorted(der_of), equations,
-                    relations, asserts, inits, tears)
+                    relations, asserts, inits, tears, root_variant, connections, unconnected)
     _check_relations(system, import_hosts)
     return system
 

@@ -26,7 +26,8 @@ class Problem:
 
 DYNAMICS = Problem("dynamics", [], [], None)
 
-_NAME = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
+_PART = r"[A-Za-z_][A-Za-z0-9_]*(\[[1-9][0-9]*\])?"
+_NAME = re.compile(rf"^{_PART}(\.{_PART})*$")
 
 
 def goal_problem(goal: ast.Goal) -> Problem:

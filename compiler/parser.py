@@ -14,6 +14,7 @@ from lark import Lark, Token, Transformer
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from . import syntax as ast
+from .builtins import REDUCTIONS
 from .diagnostics import Diagnostic, SpecError, Span
 
 MAX_EXPRESSION_DEPTH = 400
@@ -22,6 +23,14 @@ KEYWORDS = frozenset(
     "import component extends param const var pole fn init goal tear assert simulate sweep der "
     "time if then else and or not".split()
 )
+# Reserved since version 2: a v1 spec that used one as a name is told so.
+NEW_KEYWORDS = frozenset(
+    "package for in connect flow discrete when reinit initial state noEvent sample terminate"
+    .split()
+)
+# Of those, the words that no rule of the grammar uses yet: the lexer reports them as names.
+_UNUSED_KEYWORDS = NEW_KEYWORDS - {"package", "for", "in", "connect", "flow"}
+
 
 _TOKEN_WORDS = {
     "NAME": "a name",
@@ -29,8 +38,18 @@ _TOKEN_WORDS = {
     "STRING": "a string",
     "COMPARE": "a comparison",
     "MULOP": "`*` or `/`",
+    "_LSUB": "`[`",
+    "_LBRACK": "`[`",
+    "_COLON": "`:`",
     "$END": "the end of the file",
 }
+
+
+class _Size:
+    """The `[n]` of a declaration, until the declaration takes it."""
+
+    def __init__(self, expr):
+        self.expr = expr
 
 
 class _ToAst(Transformer):
@@ -75,7 +94,22 @@ class _ToAst(Transformer):
         imports = tuple(i for i in items if isinstance(i, ast.Import))
         functions = tuple(i for i in items if isinstance(i, ast.FnDecl))
         components = tuple(i for i in items if isinstance(i, ast.Component))
-        return ast.SpecFile(self.file, imports, functions, components)
+        packages = [(k, i) for k, i in enumerate(items) if isinstance(i, tuple)]
+        package = ""
+        for k, (name, span) in packages:
+            if k != 0 or package:
+                self.errors.append(Diagnostic(
+                    "error", "`package` is the file's first statement, and there is only one",
+                    span))
+            else:
+                package = name
+        return ast.SpecFile(self.file, imports, functions, components, package)
+
+    def package_stmt(self, c):
+        path = c[1]
+        if path.is_indexed:
+            self.errors.append(Diagnostic("error", "a package name has no index", path.span))
+        return path.dotted, self.span(c[0])
 
     def import_stmt(self, c):
         return ast.Import(c[1][1:-1], self.span(c[0], c[1]))
@@ -85,7 +119,7 @@ class _ToAst(Transformer):
         extends = extends_span = None
         body = c[2:]
         if body and isinstance(body[0], Token) and body[0].type == "EXTENDS":
-            extends, extends_span = str(body[1]), self.span(body[1])
+            extends, extends_span = self._type_name(body[1]), body[1].span
             body = body[2:]
         statements = []
         for item in body:
@@ -98,48 +132,67 @@ class _ToAst(Transformer):
     # ---- declarations ---------------------------------------------------------------------
 
     def _decl_parts(self, rest):
-        default = unit = string = None
+        default = unit = string = size = None
         for item in rest:
             if isinstance(item, ast.Unit):
                 unit = item
+            elif isinstance(item, _Size):
+                size = item.expr
             elif isinstance(item, Token) and item.type == "STRING":
                 string = item
             else:
                 default = item
-        return default, unit, string
+        return default, unit, string, size
+
+    def size(self, c):
+        return _Size(c[0])
 
     def param_decl(self, c):
-        default, unit, string = self._decl_parts(c[2:])
-        return ast.Param(str(c[1]), default, unit, self.doc(c[0].line, string), self.span(c[1]))
+        default, unit, string, size = self._decl_parts(c[2:])
+        return ast.Param(str(c[1]), default, unit, self.doc(c[0].line, string), self.span(c[1]),
+                         size)
 
     def const_decl(self, c):
-        value, unit, string = self._decl_parts(c[2:])
+        value, unit, string, _ = self._decl_parts(c[2:])
         return ast.Const(str(c[1]), value, unit, self.doc(c[0].line, string), self.span(c[1]))
 
     def var_decl(self, c):
         line = c[0].line
         return [
-            ast.Var(name, unit, self.doc(line) if not string else string, span)
-            for name, unit, string, span in c[1:]
+            ast.Var(name, unit, self.doc(line) if not string else string, span, size)
+            for name, unit, string, span, size in c[1:]
         ]
 
     def var_item(self, c):
-        _, unit, string = self._decl_parts(c[1:])
-        return (str(c[0]), unit, string[1:-1] if string else "", self.span(c[0]))
+        _, unit, string, size = self._decl_parts(c[1:])
+        return (str(c[0]), unit, string[1:-1] if string else "", self.span(c[0]), size)
 
     def pole_decl(self, c):
-        return ast.Pole(str(c[1]), tuple(c[2:]), self.doc(c[0].line), self.span(c[1]))
+        members = c[2:]
+        flows = tuple(flow for flow, _ in members)
+        return ast.Pole(str(c[1]), tuple(path for _, path in members), self.doc(c[0].line),
+                        self.span(c[1]), flows if any(flows) else ())
+
+    def pole_member(self, c):
+        return (len(c) == 2, c[-1])
+
+    def _type_name(self, path: ast.Path) -> str:
+        if path.is_indexed:
+            self.errors.append(Diagnostic("error", "a component type has no index", path.span))
+        return ".".join(path.parts)
 
     def instance_decl(self, c):
-        type_name, name = c[0], c[1]
-        modifiers = tuple(c[2]) if len(c) > 2 else ()
+        type_path, name = c[0], c[1]
+        size = next((i.expr for i in c[2:] if isinstance(i, _Size)), None)
+        modifiers = next((tuple(i) for i in c[2:] if isinstance(i, list)), ())
         return ast.Instance(
-            str(type_name),
-            self.span(type_name),
+            self._type_name(type_path),
+            type_path.span,
             str(name),
             modifiers,
-            self.doc(type_name.line),
+            self.doc(type_path.span.line),
             self.span(name),
+            size,
         )
 
     def instance_args(self, c):
@@ -147,6 +200,10 @@ class _ToAst(Transformer):
 
     def modifier(self, c):
         return ast.Modifier(c[0], c[1], c[0].span)
+
+    def array(self, c):
+        items = tuple(c)
+        return ast.ArrayLit(items, _join(items[0].span, items[-1].span))
 
     def fn_decl(self, c):
         name, params, body = c[1], c[2:-1], c[-1]
@@ -198,6 +255,25 @@ class _ToAst(Transformer):
 
     def init_stmt(self, c):
         return ast.Init(c[1], c[2], self.span(c[0], c[2].span and c[1]))
+
+    def connect_stmt(self, c):
+        poles = tuple(c[1:])
+        span = _join(self.span(c[0]), poles[-1].span)
+        if len(poles) < 2:
+            self.errors.append(Diagnostic(
+                "error", "`connect` joins two or more poles: `connect(a, b, ...)`", span))
+        return ast.Connect(poles, span)
+
+    def for_stmt(self, c):
+        keyword, index, _in, (lo, hi) = c[:4]
+        body = []
+        for item in c[4:]:
+            body.extend(item if isinstance(item, list) else [item])
+        return ast.For(str(index), lo, hi, tuple(body), self.span(keyword, index),
+                       self.span(index))
+
+    def range(self, c):
+        return c[0], c[1]
 
     def relation(self, c):
         items = list(c)
@@ -332,15 +408,43 @@ class _ToAst(Transformer):
         return ast.Number(value, str(token), self.span(token))
 
     def path(self, c):
-        return ast.Path(tuple(str(t) for t in c), self.span(c[0], c[-1]))
+        parts = tuple(str(name) for name, _, _ in c)
+        indices = tuple(index for _, index, _ in c)
+        last_end = c[-1][2]
+        span = Span(self.file, c[0][0].line, c[0][0].column, *last_end)
+        return ast.Path(parts, span, indices if any(i is not None for i in indices) else ())
+
+    def path_part(self, c):
+        name = c[0]
+        if len(c) == 1:
+            return name, None, (name.end_line, name.end_column)
+        index = c[1]
+        # the span runs to the `]` after the index, which the grammar does not keep
+        return name, index, (index.span.end_line, index.span.end_column + 1)
+
+    def string(self, c):
+        return ast.StringLit(c[0][1:-1], self.span(c[0]))
+
+    def reduction(self, c):
+        path, body, _for, index, _in, (lo, hi) = c
+        op = path.dotted
+        span = _join(path.span, hi.span)
+        if op not in REDUCTIONS:
+            self.errors.append(Diagnostic(
+                "error", f"`{op}(... for {index} in ...)` is not a reduction; the reductions are "
+                + ", ".join(f"`{r}`" for r in REDUCTIONS), path.span))
+        node = ast.Reduction(op, body, str(index), lo, hi, span)
+        return self.expression(node, body, lo, hi)
 
     def time(self, c):
         return ast.Time(self.span(c[0]))
 
     def call(self, c):
         name, args = c[0], c[1:]
-        end = args[-1].span if args else self.span(name)
-        node = ast.Call(str(name), tuple(args), _join(self.span(name), end))
+        if name.is_indexed:
+            self.errors.append(Diagnostic("error", "a function name has no index", name.span))
+        end = args[-1].span if args else name.span
+        node = ast.Call(".".join(name.parts), tuple(args), _join(name.span, end))
         return self.expression(node, *args)
 
     def der(self, c):
@@ -388,9 +492,20 @@ def _collect_docs(text: str) -> dict[int, str]:
     return docs
 
 
+def _reserved_name(token: Token) -> Token:
+    """A name that version 2 reserves for what the grammar does not parse yet."""
+    if token.value in _UNUSED_KEYWORDS:
+        _transformer.errors.append(Diagnostic(
+            "error", f"`{token}` is a reserved word since version 2 of the language and cannot "
+            "be used as a name; rename it",
+            Span(_transformer.file, token.line, token.column, token.end_line, token.end_column)))
+    return token
+
+
 _GRAMMAR = (FsPath(__file__).parent / "grammar.lark").read_text()
 _transformer = _ToAst()
-_lark = Lark(_GRAMMAR, parser="lalr", lexer="basic", transformer=_transformer)
+_lark = Lark(_GRAMMAR, parser="lalr", lexer="basic", transformer=_transformer,
+             lexer_callbacks={"NAME": _reserved_name})
 _TERMINAL_PATTERNS = {t.name: t.pattern for t in _lark.terminals}
 
 
@@ -475,19 +590,37 @@ def _syntax_error(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
             "`(if c then a else b)`",
             span,
         )
+    if value in NEW_KEYWORDS and "NAME" in expected:
+        return Diagnostic(
+            "error", f"`{value}` is a reserved word since version 2 of the language and cannot "
+            "be used as a name; rename it", span)
     if value in KEYWORDS and "NAME" in expected:
         return Diagnostic(
             "error", f"`{value}` is a reserved keyword and cannot be used as a name", span
         )
-    want = _expected_list(expected)
     previous = _token_before(text, token.start_pos)
+    if token.type == "_LSUB":
+        if previous is not None and previous.type == "NUMBER":
+            return Diagnostic(
+                "error", "a `[` right after a number opens an index; put a space before a "
+                f"unit: `{previous} [...]`", span)
+        return Diagnostic(
+            "error", "unexpected `[`: a `[` right after a name is an index or a size; put a "
+            "space before a unit (`x [m]`)", span)
+    if token.type == "_LBRACK" and previous is not None and token.start_pos > 0 \
+            and text[token.start_pos - 1].isspace() \
+            and (previous.type in ("NAME", "NUMBER") or str(previous) in ("]", ")")):
+        return Diagnostic(
+            "error", "unexpected `[` after a space: an index attaches to its name with no space "
+            "(`x[i]`); a unit stands only after a declaration (`var x [m];`)", span)
+    want = _expected_list(expected)
     if "SEMICOLON" in expected and previous is not None and previous.end_line < token.line:
         # A missing `;` is best shown where it belongs, at the end of the previous line.
         span = Span(
             file, previous.end_line, previous.end_column, previous.end_line, previous.end_column + 1
         )
         return Diagnostic("error", f"expected `;` after `{previous}`", span)
-    shown = f"keyword `{value}`" if value in KEYWORDS else f"`{value}`"
+    shown = f"keyword `{value}`" if value in KEYWORDS | NEW_KEYWORDS else f"`{value}`"
     message = f"unexpected {shown}" + (f"; expected {want}" if want else "")
     return Diagnostic("error", message, span)
 

@@ -14,14 +14,14 @@ from . import builtins
 from . import syntax as ast
 from .diagnostics import Reporter, Span, did_you_mean, error
 from .loader import LoadedFiles
-from .units import Dim, DimensionChecker, dimension_of
+from .units import Dim, DimensionChecker, dimension_of, looks_like_unit
 
 MEMBER_KINDS = ("param", "const", "var", "pole", "instance")
 
 
 @dataclass
 class ComponentType:
-    name: str
+    name: str  # qualified: `hydraulics.Resistor`; in the root package the short name
     decl: ast.Component
     file: str
     params: dict[str, ast.Param] = field(default_factory=dict)
@@ -36,6 +36,8 @@ class ComponentType:
     asserts: list[ast.Assert] = field(default_factory=list)
     goals: list[ast.Goal] = field(default_factory=list)
     tears: list[ast.Tear] = field(default_factory=list)
+    connects: list[ast.Connect] = field(default_factory=list)
+    loops: list[ast.For] = field(default_factory=list)
     simulate: ast.Simulate | None = None
 
     def member(self, name: str):
@@ -54,26 +56,43 @@ class ComponentType:
     def member_names(self) -> list[str]:
         return [*self.params, *self.consts, *self.vars, *self.poles, *self.instances]
 
+    @property
+    def short(self) -> str:
+        return self.name.rpartition(".")[2]
+
 
 @dataclass
 class Program:
     files: LoadedFiles
-    types: dict[str, ComponentType]
+    types: dict[str, ComponentType]  # by qualified name
     dims: dict[int, Dim | None]  # id(declaration) -> dimension of its unit
+    instance_types: dict[int, str] = field(default_factory=dict)  # id(Instance) -> qualified
 
     def component(self, name: str | None) -> ComponentType:
-        """The component a command works on: by name, or the last one of the main file."""
+        """The component a command works on: by its short (when unique) or qualified name, or
+        the last one of the main file."""
         main = self.files.files[self.files.main]
         if name is None:
             if not main.components:
                 raise error(f"`{self.files.main}` declares no component")
-            return self.types[main.components[-1].name]
-        if name not in self.types:
-            raise error(
-                f"no component named `{name}` in `{self.files.main}` or its imports"
-                + did_you_mean(name, self.types)
-            )
-        return self.types[name]
+            return self.types[main.qualified(main.components[-1].name)]
+        if name in self.types:
+            return self.types[name]
+        matches = sorted(q for q in self.types if q.rpartition(".")[2] == name)
+        if len(matches) == 1:
+            return self.types[matches[0]]
+        if matches:
+            raise error(f"`{name}` is declared in several packages; write one of "
+                        + ", ".join(f"`{m}`" for m in matches))
+        raise error(
+            f"no component named `{name}` in `{self.files.main}` or its imports"
+            + did_you_mean(name, list(self.types) + [q.rpartition(".")[2] for q in self.types])
+        )
+
+    def type_of(self, inst: ast.Instance) -> ComponentType | None:
+        """The component type of an instance, as its file's packages and imports resolve it."""
+        name = self.instance_types.get(id(inst))
+        return self.types.get(name) if name is not None else None
 
     def dim(self, decl) -> Dim | None:
         return self.dims.get(id(decl))
@@ -91,10 +110,16 @@ class UnknownName(Exception):
         self.message, self.span = message, span
 
 
+def base_name(part: str) -> str:
+    """The declared name of a path part: `s` of `s[3]`."""
+    return part.partition("[")[0]
+
+
 def lookup(program: Program, ctype: ComponentType, path: ast.Path) -> Resolved:
-    """What a dotted path names, seen from inside `ctype`; UnknownName if nothing."""
+    """What a dotted path names, seen from inside `ctype`; UnknownName if nothing. Indices are
+    not looked at: `s[3].p` names what `s.p` names, an element."""
     owner = ctype
-    found = owner.member(path.parts[0])
+    found = owner.member(base_name(path.parts[0]))
     if found is None:
         raise UnknownName(
             f"unknown name `{path.parts[0]}`" + did_you_mean(path.parts[0], _visible(owner)),
@@ -102,10 +127,11 @@ def lookup(program: Program, ctype: ComponentType, path: ast.Path) -> Resolved:
         )
     for index, part in enumerate(path.parts[1:], start=1):
         kind, decl = found
+        part = base_name(part)
         prefix = ".".join(path.parts[:index])
         if kind != "instance":
             raise UnknownName(f"`{prefix}` is a {_kind_word(kind)}; it has no member `{part}`", path.span)
-        inner = program.types.get(decl.type_name)
+        inner = program.type_of(decl)
         if inner is None:
             raise UnknownName(f"`{prefix}` has an unknown type", path.span)
         owner = inner
@@ -136,31 +162,94 @@ def _kind_word(kind: str) -> str:
 # ---- building the component types ------------------------------------------------------------
 
 
+class _Scope:
+    """What a component type's or a file-level function's name means in one file: its own
+    package first, then the packages of the files it imports; a qualified name always."""
+
+    def __init__(self, files: LoadedFiles, path: str, file_functions):
+        self.path = path
+        self.package = files.files[path].package
+        self.own: dict[str, str] = {}  # short name -> qualified, in the file's own package
+        self.other: dict[str, list[str]] = {}  # short name -> qualified, in other packages
+        self.visible: set[str] = set()  # qualified names
+        self.functions: dict[str, ast.FnDecl] = {}
+        self.ambiguous_functions: dict[str, list[str]] = {}
+        order = files.visible_files(path)
+        for p in order:
+            f = files.files[p]
+            for c in f.components:
+                q = f.qualified(c.name)
+                self.visible.add(q)
+                if f.package == self.package:
+                    self.own.setdefault(c.name, q)
+                elif q not in self.other.setdefault(c.name, []):
+                    self.other[c.name].append(q)
+        by_short: dict[str, list[str]] = {}
+        for p in reversed(order):  # nearest last, so that a file's own functions win
+            f = files.files[p]
+            for name, fn in file_functions[p].items():
+                q = f.qualified(name)
+                self.functions[q] = fn
+                if f.package == self.package:
+                    self.functions[name] = fn
+                elif q not in by_short.setdefault(name, []):
+                    by_short[name].append(q)
+        for name, qualified in by_short.items():
+            if name in self.functions and self.functions[name] in [self.functions[q]
+                                                                   for q in qualified]:
+                continue
+            if name in self.functions:
+                continue  # the file's own package wins
+            if len(qualified) == 1:
+                self.functions[name] = self.functions[qualified[0]]
+            else:
+                self.ambiguous_functions[name] = sorted(qualified)
+
+    def type(self, name: str, span, declared, reporter: Reporter, where: str = "") -> str | None:
+        """The qualified name of a type name as written here, or None (and an error)."""
+        if name in self.own:
+            return self.own[name]
+        candidates = self.other.get(name, [])
+        if len(candidates) == 1:
+            return candidates[0]
+        if candidates:
+            reporter.error(
+                f"`{name}` is declared in {len(candidates)} imported packages; write its "
+                "qualified name: " + ", ".join(f"`{q}`" for q in sorted(candidates)), span)
+            return None
+        if name in self.visible:
+            return name
+        hidden = [q for q in declared if q == name or q.rpartition(".")[2] == name]
+        if hidden:
+            where = declared[hidden[0]][1]
+            reporter.error(
+                f"component type `{name}` is declared in `{where}`, which this file does not "
+                "import; add an `import` of it", span)
+            return None
+        known = sorted(self.own) + sorted(self.other) + sorted(self.visible)
+        reporter.error(f"unknown component type `{name}`{where}" + did_you_mean(name, known),
+                       span)
+        return None
+
+
 def resolve(files: LoadedFiles, reporter: Reporter) -> Program:
-    declared: dict[str, tuple[ast.Component, str]] = {}
+    declared: dict[str, tuple[ast.Component, str]] = {}  # qualified name -> (declaration, file)
     for path, spec in files.files.items():
         for comp in spec.components:
-            if comp.name in declared:
-                first = declared[comp.name][0]
+            qualified = spec.qualified(comp.name)
+            if qualified in declared:
+                first = declared[qualified][0]
+                where = f" in package `{spec.package}`" if spec.package else ""
                 reporter.error(
-                    f"component `{comp.name}` is declared twice",
+                    f"component `{comp.name}` is declared twice{where}",
                     comp.span,
                     notes=[("first declared here", first.span)],
                 )
                 continue
-            declared[comp.name] = (comp, path)
+            declared[qualified] = (comp, path)
 
     file_functions = {path: _file_functions(spec, reporter) for path, spec in files.files.items()}
-    visible_types: dict[str, set[str]] = {}
-    visible_functions: dict[str, dict[str, ast.FnDecl]] = {}
-    for path in files.files:
-        order = files.visible_files(path)
-        visible_types[path] = {c.name for p in order for c in files.files[p].components}
-        functions: dict[str, ast.FnDecl] = {}
-        for p in reversed(order):  # nearest last, so that a file's own functions win
-            functions.update(file_functions[p])
-        visible_functions[path] = functions
-
+    scopes = {path: _Scope(files, path, file_functions) for path in files.files}
     program = Program(files, {}, {})
 
     def build(name: str) -> ComponentType | None:
@@ -168,22 +257,17 @@ def resolve(files: LoadedFiles, reporter: Reporter) -> Program:
             return program.types[name]
         comp, path = declared[name]
         ctype = ComponentType(name, comp, path)
-        ctype.functions.update(visible_functions[path])
+        ctype.functions.update(scopes[path].functions)
         building.append(name)
         if comp.extends is not None:
-            if comp.extends in building:
-                cycle = building[building.index(comp.extends):] + [comp.extends]
+            base_name_ = scopes[path].type(comp.extends, comp.extends_span, declared, reporter,
+                                           " after `extends`")
+            if base_name_ in building:
+                cycle = building[building.index(base_name_):] + [base_name_]
                 reporter.error("`extends` cycle: " + " -> ".join(f"`{c}`" for c in cycle),
                                comp.extends_span)
-            elif comp.extends not in declared:
-                reporter.error(
-                    f"unknown component type `{comp.extends}` after `extends`"
-                    + did_you_mean(comp.extends, declared),
-                    comp.extends_span,
-                )
-            elif _check_visible(comp.extends, comp.extends_span, path, declared, visible_types,
-                                reporter):
-                base = build(comp.extends)
+            elif base_name_ is not None:
+                base = build(base_name_)
                 if base is not None:
                     _inherit(ctype, base)
         building.pop()
@@ -195,12 +279,20 @@ def resolve(files: LoadedFiles, reporter: Reporter) -> Program:
     for name in declared:
         build(name)
 
+    for ctype in program.types.values():  # each instance's type, where it is declared
+        scope = scopes[ctype.file]
+        for stmt in ctype.decl.body:
+            if isinstance(stmt, ast.Instance):
+                qualified = scope.type(stmt.type_name, stmt.type_span, declared, reporter)
+                if qualified is not None:
+                    program.instance_types[id(stmt)] = qualified
+
     for ctype in program.types.values():
         for table in (ctype.params, ctype.consts, ctype.vars):
             for decl in table.values():
                 if id(decl) not in program.dims:
                     program.dims[id(decl)] = dimension_of(decl.unit, reporter) if decl.unit else None
-        _Checker(program, ctype, visible_types[ctype.file], declared, reporter).run()
+        _Checker(program, ctype, scopes[ctype.file], reporter).run()
     _check_containment(program, reporter)
     return program
 
@@ -212,35 +304,24 @@ def _check_containment(program: Program, reporter: Reporter) -> None:
     def visit(name: str, path: list[tuple[str, ast.Instance]]) -> None:
         state[name] = 1
         for inst in program.types[name].instances.values():
-            if inst.type_name not in program.types or inst.type_name == name:
+            inner = program.instance_types.get(id(inst))
+            if inner is None or inner == name:
                 continue
-            if state.get(inst.type_name) == 1:
-                names = [n for n, _ in path] + [name, inst.type_name]
-                start = names.index(inst.type_name)
+            if state.get(inner) == 1:
+                names = [n for n, _ in path] + [name, inner]
+                start = names.index(inner)
                 reporter.error(
                     "components contain each other: "
                     + " -> ".join(f"`{n}`" for n in names[start:]),
                     inst.type_span,
                 )
-            elif inst.type_name not in state:
-                visit(inst.type_name, path + [(name, inst)])
+            elif inner not in state:
+                visit(inner, path + [(name, inst)])
         state[name] = 2
 
     for name in program.types:
         if name not in state:
             visit(name, [])
-
-
-def _check_visible(type_name, span, path, declared, visible_types, reporter) -> bool:
-    if type_name in visible_types[path]:
-        return True
-    where = declared[type_name][1]
-    reporter.error(
-        f"component type `{type_name}` is declared in `{where}`, which this file does not import; "
-        f"add an `import` of it",
-        span,
-    )
-    return False
 
 
 def _file_functions(spec: ast.SpecFile, reporter: Reporter) -> dict[str, ast.FnDecl]:
@@ -255,7 +336,8 @@ def _file_functions(spec: ast.SpecFile, reporter: Reporter) -> dict[str, ast.FnD
 
 _STATEMENT_LISTS = {
     ast.Equation: "equations", ast.Init: "inits", ast.Relation: "relations",
-    ast.Assert: "asserts", ast.Goal: "goals", ast.Tear: "tears",
+    ast.Assert: "asserts", ast.Goal: "goals", ast.Tear: "tears", ast.Connect: "connects",
+    ast.For: "loops",
 }
 
 
@@ -321,15 +403,22 @@ _DYNAMIC = frozenset({"param", "const", "var"})
 _STATIC = frozenset({"param", "const"})
 
 
+_CONST = frozenset({"const"})
+
+# Where a whole array (a name without an index) may stand instead of a number.
+_WHOLE_ARRAY_WHERE = ("a parameter's default", "a parameter value", "an argument of `interp`",
+                      "`record`")
+
+
 class _Checker:
-    def __init__(self, program, ctype, visible_types, declared, reporter):
+    def __init__(self, program, ctype, scope: _Scope, reporter):
         self.program = program
         self.ctype = ctype
-        self.visible_types = visible_types
-        self.declared = declared
+        self.scope = scope
         self.reporter = reporter
         self.own = set(map(id, ctype.decl.body))
         self.dimensions = DimensionChecker(self._unit_of, reporter)
+        self.indices: frozenset[str] = frozenset()  # the `for` indices in scope
 
     def owned(self, stmt) -> bool:
         """Inherited statements were checked in their own component; check each place once."""
@@ -339,50 +428,117 @@ class _Checker:
         c = self.ctype
         self._check_functions()
         for p in c.params.values():
-            if self.owned(p) and p.default is not None:
-                self.expr(p.default, _STATIC, "a parameter's default")
+            if self.owned(p):
+                self._size(p)
+                if p.default is not None:
+                    self.value(p.default, _STATIC, "a parameter's default")
         for k in c.consts.values():
             if self.owned(k):
-                self.expr(k.value, frozenset({"const"}), "a constant", allow_time=False)
+                self.expr(k.value, _CONST, "a constant", allow_time=False)
+        for v in c.vars.values():
+            if self.owned(v):
+                self._size(v)
         for pole in c.poles.values():
             if self.owned(pole):
                 for m in pole.members:
                     self.name(m, frozenset({"var"}), "a pole")
         for inst in c.instances.values():
             if self.owned(inst):
+                self._size(inst)
                 self._instance(inst)
-        for eq in c.equations:
-            if self.owned(eq):
-                self._equation(eq)
-        for init in c.inits:
-            if self.owned(init):
-                self.name(init.target, frozenset({"var"}), "`init`")
-                self.expr(init.value, _STATIC, "an `init` value")
-        for rel in c.relations:
-            if self.owned(rel):
-                self._relation(rel)
-        for a in c.asserts:
-            if self.owned(a):
-                self.expr(a.cond, _DYNAMIC, "an assertion")
+        for stmt in c.equations + c.inits + c.relations + c.asserts + c.tears + c.connects \
+                + c.loops:
+            if self.owned(stmt):
+                self.statement(stmt)
         for goal in c.goals:
             if self.owned(goal):
                 self.goal(goal.inputs, goal.outputs)
-        for tear in c.tears:
-            if self.owned(tear):
-                for n in tear.names:
-                    self.name(n, frozenset({"var"}), "`tear`")
         if c.simulate is not None and self.owned(c.simulate):
             self._simulate(c.simulate)
 
+    def statement(self, stmt) -> None:
+        """A statement of behaviour, in a component or in a `for`."""
+        if isinstance(stmt, ast.Equation):
+            self._equation(stmt)
+        elif isinstance(stmt, ast.Init):
+            self.name(stmt.target, frozenset({"var"}), "`init`")
+            self.expr(stmt.value, _STATIC, "an `init` value")
+        elif isinstance(stmt, ast.Relation):
+            self._relation(stmt)
+        elif isinstance(stmt, ast.Assert):
+            self.expr(stmt.cond, _DYNAMIC, "an assertion")
+        elif isinstance(stmt, ast.Tear):
+            for n in stmt.names:
+                self.name(n, frozenset({"var"}), "`tear`")
+        elif isinstance(stmt, ast.Connect):
+            self._connect(stmt)
+        elif isinstance(stmt, ast.For):
+            self._loop(stmt)
+        else:
+            what = {ast.Param: "a `param`", ast.Const: "a `const`", ast.Var: "a `var`",
+                    ast.Pole: "a `pole`", ast.Instance: "an instance", ast.FnDecl: "a `fn`",
+                    ast.Goal: "a `goal`", ast.Simulate: "a `simulate` block"}[type(stmt)]
+            self.reporter.error(
+                f"{what} cannot stand inside `for`: declare it before the loop (arrays are "
+                "declared with a size: `var x[N];`)", stmt.span)
+
+    def _loop(self, loop: ast.For) -> None:
+        for bound in (loop.lo, loop.hi):
+            self.expr(bound, _CONST, "the range of `for`", allow_time=False)
+        if loop.index in self.indices:
+            self.reporter.error(f"`{loop.index}` is already the index of an enclosing `for`; "
+                                "choose another name", loop.index_span)
+        elif self.ctype.member(loop.index) is not None or loop.index in builtins.CONSTANTS:
+            self.reporter.error(f"the index `{loop.index}` hides a name of `{self.ctype.short}`;"
+                                " choose another name", loop.index_span)
+        outer = self.indices
+        self.indices = outer | {loop.index}
+        try:
+            for stmt in loop.body:
+                self.statement(stmt)
+        finally:
+            self.indices = outer
+
+    def _size(self, decl) -> None:
+        """`[n]` of a declaration: a constant expression of `const`s and integer literals."""
+        if decl.size is None:
+            return
+        names = [n for n in ast.walk(decl.size) if isinstance(n, ast.Path)]
+        bad = [n for n in names if self._kind(n) != "const"]
+        if not bad:
+            self.expr(decl.size, _CONST, "an array size", allow_time=False)
+            return
+        text = ast.text_of(decl.size)
+        if all(self._kind(n) is None for n in bad) and _reads_as_unit(decl.size):
+            self.reporter.error(
+                f"`{decl.name}[{text}]`: a unit is written after a space: "
+                f"`{decl.name} [{text}]` (a `[` right after a name is an array size)",
+                decl.size.span)
+        elif any(self._kind(n) == "param" for n in bad):
+            first = next(n for n in bad if self._kind(n) == "param")
+            self.reporter.error(
+                f"array sizes must be const: `{first.dotted}` is a parameter, known only at the "
+                "run; declare it with `const`", first.span)
+        else:
+            self.expr(decl.size, _CONST, "an array size", allow_time=False)
+
+    def _kind(self, path: ast.Path) -> str | None:
+        try:
+            return lookup(self.program, self.ctype, path).kind
+        except UnknownName:
+            return None
+
     # ---- names and expressions ---------------------------------------------------------------
 
-    def name(self, path: ast.Path, allowed, where: str) -> Resolved | None:
+    def name(self, path: ast.Path, allowed, where: str, locals_=frozenset()) -> Resolved | None:
         try:
             found = lookup(self.program, self.ctype, path)
         except UnknownName as exc:
             if len(path.parts) == 1 and path.parts[0] in builtins.CONSTANTS and "const" in allowed:
                 return None
             self.reporter.error(exc.message, exc.span)
+            return None
+        if not self._indexing(path, where in _WHOLE_ARRAY_WHERE, locals_):
             return None
         if found.kind not in allowed:
             self.reporter.error(
@@ -393,18 +549,81 @@ class _Checker:
             return None
         return found
 
+    def _indexing(self, path: ast.Path, whole: bool, locals_) -> bool:
+        """Every array part of a path has an index (the last may go without where a whole array
+        may stand), no other part has one, and the indices are constant expressions."""
+        owner, ok = self.ctype, True
+        for k, part in enumerate(path.parts):
+            found = owner.member(part) if owner is not None else None
+            if found is None:
+                return ok
+            kind, decl = found
+            index = path.index(k)
+            size = getattr(decl, "size", None)
+            shown = ".".join(path.parts[: k + 1])
+            if index is not None:
+                if size is None:
+                    self.reporter.error(f"`{shown}` is not an array; it takes no index",
+                                        index.span)
+                    ok = False
+                else:
+                    self.expr(index, _CONST, "an index", allow_time=False, locals_=locals_)
+            elif size is not None and not (whole and k == len(path.parts) - 1):
+                n = ast.text_of(size)
+                self.reporter.error(
+                    f"`{shown}` is an array of {n}; give an index (`{shown}[1]`)"
+                    + (f" or use a reduction (`sum({shown}[i] for i in 1:{n})`)"
+                       if kind in ("param", "var") else ""),
+                    path.span)
+                ok = False
+            owner = self.program.type_of(decl) if kind == "instance" else None
+        return ok
+
+    def value(self, e, allowed, where: str) -> None:
+        """A value where an array may stand: an array literal, or an expression."""
+        if isinstance(e, ast.ArrayLit):
+            for item in e.items:
+                if isinstance(item, ast.ArrayLit):
+                    self.reporter.error("arrays have one dimension: an element of an array "
+                                        "literal is a number", item.span)
+                else:
+                    self.expr(item, allowed, where)
+        else:
+            self.expr(e, allowed, where)
+
     def expr(self, e, allowed, where: str, allow_time: bool = True, locals_=frozenset()) -> None:
-        stack = [e]
+        stack = [(e, locals_ | self.indices)]
         while stack:
-            node = stack.pop()
+            node, names = stack.pop()
             if isinstance(node, ast.Path):
-                if len(node.parts) == 1 and node.parts[0] in locals_:
+                if len(node.parts) == 1 and node.parts[0] in names:
                     continue
                 if len(node.parts) == 1 and node.parts[0] in builtins.CONSTANTS \
                         and self.ctype.member(node.parts[0]) is None:
                     continue
-                self.name(node, allowed, where)
-            elif isinstance(node, ast.Time):
+                self.name(node, allowed, where, names)
+                continue  # its indices were checked with it
+            if isinstance(node, ast.ArrayLit):
+                self.reporter.error(
+                    "an array literal `[...]` stands only as the value of an array parameter "
+                    "or as an argument of `interp`", node.span)
+                continue
+            if isinstance(node, ast.StringLit):
+                self.reporter.error("a string stands only as an argument of `table`",
+                                    node.span)
+                continue
+            if isinstance(node, ast.Reduction):
+                stack.append((node.lo, names))
+                stack.append((node.hi, names))
+                if node.index in names or self.ctype.member(node.index) is not None:
+                    self.reporter.error(f"the index `{node.index}` hides another name; choose "
+                                        "another", node.span)
+                stack.append((node.body, names | {node.index}))
+                continue
+            if isinstance(node, ast.Call) and node.func in builtins.TABLES:
+                self._table_call(node, allowed, where, names)
+                continue
+            if isinstance(node, ast.Time):
                 if not allow_time or "var" not in allowed:
                     self.reporter.error(f"`time` cannot be used in {where}", node.span)
             elif isinstance(node, ast.Der):
@@ -415,16 +634,51 @@ class _Checker:
                         "`der` takes a variable, not an expression; introduce a variable for it",
                         node.arg.span,
                     )
-                    stack.append(node.arg)
+                    stack.append((node.arg, names))
                 else:
-                    self.name(node.arg, frozenset({"var"}), "`der`")
+                    self.name(node.arg, frozenset({"var"}), "`der`", names)
             else:
                 if isinstance(node, ast.Call):
                     self._call(node)
-                stack.extend(ast.children(node))
+                stack.extend((c, names) for c in ast.children(node))
 
-    def _call(self, call: ast.Call) -> None:
+    def _table_call(self, call: ast.Call, allowed, where: str, names) -> None:
+        """interp(x, xs, ys): xs and ys array literals or array parameters; table(t, "file",
+        "column"): two strings (the file is looked at when flattening)."""
+        if not self._call(call):
+            return
+        first, *rest = call.args
+        self.expr(first, allowed, where, locals_=names)
+        if call.func == "table":
+            for arg in rest:
+                if not isinstance(arg, ast.StringLit):
+                    self.reporter.error(
+                        "`table(t, \"file.csv\", \"column\")` takes the file and the column as "
+                        "strings", arg.span)
+            return
+        for arg in rest:
+            if isinstance(arg, ast.ArrayLit):
+                self.value(arg, _STATIC, "an argument of `interp`")
+            elif isinstance(arg, ast.Path):
+                found = self.name(arg, _STATIC, "an argument of `interp`")
+                if found is not None and getattr(found.decl, "size", None) is None \
+                        and not arg.is_indexed:
+                    self.reporter.error(
+                        f"`{arg.dotted}` is not an array; `interp` takes the points as array "
+                        "literals (`[0, 1, 2]`) or array parameters", arg.span)
+            else:
+                self.reporter.error(
+                    "`interp(x, xs, ys)` takes the points as array literals (`[0, 1, 2]`) or "
+                    "array parameters", arg.span)
+
+    def _call(self, call: ast.Call) -> bool:
         fn = self.ctype.functions.get(call.func)
+        if call.func in self.scope.ambiguous_functions and fn is None:
+            self.reporter.error(
+                f"`{call.func}` is declared in several imported packages; write one of "
+                + ", ".join(f"`{q}`" for q in self.scope.ambiguous_functions[call.func]),
+                call.span)
+            return False
         if fn is not None:
             least = most = len(fn.params)
         else:
@@ -435,7 +689,7 @@ class _Checker:
                 if call.func in builtins.SWEEP_KINDS:
                     hint = f"; `{call.func}(...)` is only for `sweep` in a `simulate` block"
                 self.reporter.error(f"unknown function `{call.func}`{hint}", call.span)
-                return
+                return False
             least, most = bounds
         n = len(call.args)
         if n < least or (most is not None and n > most):
@@ -444,6 +698,8 @@ class _Checker:
                 f"{'was' if n == 1 else 'were'} given",
                 call.span,
             )
+            return False
+        return True
 
     def _check_functions(self) -> None:
         own_fns = [s for s in self.ctype.decl.body if isinstance(s, ast.FnDecl)]
@@ -478,7 +734,15 @@ class _Checker:
     def _equation(self, eq: ast.Equation) -> None:
         left, right = self._pole(eq.lhs), self._pole(eq.rhs)
         if left is not None and right is not None:
-            if len(left.members) != len(right.members):
+            self._indexing(eq.lhs, False, self.indices)
+            self._indexing(eq.rhs, False, self.indices)
+            if left.has_flow or right.has_flow:
+                flowing = eq.lhs if left.has_flow else eq.rhs
+                self.reporter.error(
+                    f"`{flowing.dotted}` has `flow` members, which sum at a node rather than "
+                    f"being equal: join the poles with `connect({eq.lhs.dotted}, "
+                    f"{eq.rhs.dotted});`", eq.span)
+            elif len(left.members) != len(right.members):
                 self.reporter.error(
                     f"the poles of this equation have different lengths: `{eq.lhs.dotted}` has "
                     f"{len(left.members)} variables, `{eq.rhs.dotted}` has {len(right.members)}",
@@ -498,50 +762,79 @@ class _Checker:
         self.expr(eq.rhs, _DYNAMIC, "an equation")
         self.dimensions.equation(eq)
 
+    def _connect(self, stmt: ast.Connect) -> None:
+        """Each argument is a pole of this component or of one of its instances; the poles
+        agree in length and in where their flows are (units are compared when flattening)."""
+        poles = []
+        for path in stmt.poles:
+            pole = self._pole(path)
+            if pole is None:
+                if self._kind(path) is None:
+                    self.name(path, frozenset({"pole"}), "`connect`")
+                else:
+                    self.reporter.error(
+                        f"`{path.dotted}` is a {_kind_word(self._kind(path))}; `connect` joins "
+                        "poles", path.span)
+                continue
+            if len(path.parts) > 2:
+                self.reporter.error(
+                    f"`{path.dotted}` is a pole inside `{path.parts[0]}`; `connect` joins the "
+                    f"poles of this component and of its direct instances: give the type of "
+                    f"`{path.parts[0]}` a pole for it", path.span)
+                continue
+            if self._indexing(path, False, self.indices):
+                poles.append((path, pole))
+        for path, pole in poles[1:]:
+            first, first_pole = poles[0]
+            if len(pole.members) != len(first_pole.members):
+                self.reporter.error(
+                    f"the poles of this `connect` have different lengths: `{first.dotted}` has "
+                    f"{len(first_pole.members)} members, `{path.dotted}` has "
+                    f"{len(pole.members)}", path.span,
+                    notes=[(f"`{first.dotted}` is declared here", first_pole.span),
+                           (f"`{path.dotted}` is declared here", pole.span)])
+            elif any(pole.is_flow(k) != first_pole.is_flow(k) for k in range(len(pole.members))):
+                k = next(k for k in range(len(pole.members))
+                         if pole.is_flow(k) != first_pole.is_flow(k))
+                flowing, other = (path, first) if pole.is_flow(k) else (first, path)
+                self.reporter.error(
+                    f"the poles of this `connect` differ at member {k + 1}: it is a `flow` in "
+                    f"`{flowing.dotted}` but not in `{other.dotted}`", path.span,
+                    notes=[(f"`{first.dotted}` is declared here", first_pole.span),
+                           (f"`{path.dotted}` is declared here", pole.span)])
+
     def _instance(self, inst: ast.Instance) -> None:
-        if inst.type_name not in self.declared:
-            self.reporter.error(
-                f"unknown component type `{inst.type_name}`"
-                + did_you_mean(inst.type_name, self.declared),
-                inst.type_span,
-            )
-            return
-        if not _check_visible(inst.type_name, inst.type_span, self.ctype.file, self.declared,
-                              {self.ctype.file: self.visible_types}, self.reporter):
-            return
-        if inst.type_name == self.ctype.name:
+        inner = self.program.type_of(inst)
+        if inner is None:
+            return  # the type name was reported where it was resolved
+        if inner is self.ctype:
             self.reporter.error(f"component `{self.ctype.name}` cannot contain itself",
                                 inst.type_span)
             return
-        inner = self.program.types.get(inst.type_name)
         seen = set()
         for mod in inst.modifiers:
             if mod.target.dotted in seen:
                 self.reporter.error(f"`{mod.target.dotted}` is given twice", mod.target.span)
             seen.add(mod.target.dotted)
-            if inner is not None:
-                try:
-                    found = lookup(self.program, inner, mod.target)
-                except UnknownName as exc:
+            allowed = _STATIC
+            try:
+                found = lookup(self.program, inner, mod.target)
+            except UnknownName as exc:
+                self.reporter.error(
+                    exc.message.replace("unknown name", f"component `{inner.name}` has no parameter"),
+                    exc.span,
+                )
+            else:
+                if found.kind == "const":
+                    allowed = _CONST  # sizes may differ per instance: known when compiling
+                elif found.kind != "param":
                     self.reporter.error(
-                        exc.message.replace("unknown name", f"component `{inner.name}` has no parameter"),
-                        exc.span,
+                        f"`{mod.target.dotted}` is a {_kind_word(found.kind)} of "
+                        f"`{found.owner.name}`; only parameters and constants can be given per "
+                        "instance (connect variables with an equation)",
+                        mod.target.span,
                     )
-                else:
-                    if found.kind == "const":
-                        self.reporter.error(
-                            f"`{mod.target.dotted}` is a constant of `{found.owner.name}`, fixed "
-                            "when compiling; only parameters can be given per instance",
-                            mod.target.span,
-                        )
-                    elif found.kind != "param":
-                        self.reporter.error(
-                            f"`{mod.target.dotted}` is a {_kind_word(found.kind)} of "
-                            f"`{found.owner.name}`; only parameters can be given per instance "
-                            "(connect variables with an equation)",
-                            mod.target.span,
-                        )
-            self.expr(mod.value, _STATIC, "a parameter value")
+            self.value(mod.value, allowed, "a parameter value")
 
     def _relation(self, rel: ast.Relation) -> None:
         if len(rel.function.parts) < 2:
@@ -677,6 +970,21 @@ class _Checker:
         return None
 
 
+def _reads_as_unit(e) -> bool:
+    """An expression that reads as a unit: names of units, numbers, `*`, `/`, `^`."""
+    names = []
+    for node in ast.walk(e):
+        if isinstance(node, ast.Path):
+            if len(node.parts) > 1 or node.is_indexed:
+                return False
+            names.append(node.parts[0])
+        elif isinstance(node, ast.Binary) and node.op not in ("*", "/", "^"):
+            return False
+        elif not isinstance(node, (ast.Path, ast.Number, ast.Binary, ast.Unary)):
+            return False
+    return any(looks_like_unit(n) for n in names)
+
+
 def _allowed_words(allowed) -> str:
     if allowed == _STATIC:
         return "can only use parameters and constants"
@@ -726,7 +1034,7 @@ def unset_parameters(program: Program, root: ComponentType, given: set[str] = fr
             if param.default is None and name not in supplied:
                 missing.append((prefix + name, param))
         for name, inst in ctype.instances.items():
-            inner = program.types.get(inst.type_name)
+            inner = program.type_of(inst)
             if inner is None or inner is ctype:
                 continue
             below = {s[len(name) + 1:] for s in supplied if s.startswith(name + ".")}

@@ -21,12 +21,26 @@ class Number:
 
 @dataclass(frozen=True)
 class Path:
+    """A dotted name as written, `a.b[i + 1].c`: each part may carry an index expression
+    (`indices` is empty, or one entry a part, None where the part has no index)."""
+
     parts: tuple[str, ...]
     span: Span
+    indices: tuple["Expr | None", ...] = ()
 
     @property
     def dotted(self) -> str:
-        return ".".join(self.parts)
+        if not self.indices:
+            return ".".join(self.parts)
+        return ".".join(part if index is None else f"{part}[{text_of(index)}]"
+                        for part, index in zip(self.parts, self.indices))
+
+    @property
+    def is_indexed(self) -> bool:
+        return any(i is not None for i in self.indices)
+
+    def index(self, k: int) -> "Expr | None":
+        return self.indices[k] if self.indices else None
 
 
 @dataclass(frozen=True)
@@ -70,13 +84,47 @@ class IfExpr:
     span: Span
 
 
-Expr = Number | Path | Time | Call | Der | Unary | Binary | IfExpr
+@dataclass(frozen=True)
+class ArrayLit:
+    """`[a, b, c]`: where an array value may stand (a default, an instance value, an argument)."""
+
+    items: tuple["Expr", ...]
+    span: Span
+
+
+@dataclass(frozen=True)
+class StringLit:
+    """A string as an argument (the file and column of `table`)."""
+
+    value: str
+    span: Span
+
+
+@dataclass(frozen=True)
+class Reduction:
+    """`sum(body for index in lo:hi)`, likewise prod, min, max."""
+
+    op: str
+    body: "Expr"
+    index: str
+    lo: "Expr"
+    hi: "Expr"
+    span: Span
+
+
+Expr = Number | Path | Time | Call | Der | Unary | Binary | IfExpr | ArrayLit | StringLit | Reduction
 
 
 def children(e) -> tuple:
-    """The subexpressions of an expression node."""
+    """The subexpressions of an expression node (index expressions of paths included)."""
+    if isinstance(e, Path):
+        return tuple(i for i in e.indices if i is not None)
     if isinstance(e, Call):
         return e.args
+    if isinstance(e, ArrayLit):
+        return e.items
+    if isinstance(e, Reduction):
+        return (e.body, e.lo, e.hi)
     if isinstance(e, Der):
         return (e.arg,)
     if isinstance(e, Unary):
@@ -95,6 +143,44 @@ def walk(e):
         node = stack.pop()
         yield node
         stack.extend(children(node))
+
+
+_TEXT_PRECEDENCE = {"or": 1, "and": 2, "==": 4, "!=": 4, "<": 4, "<=": 4, ">": 4, ">=": 4,
+                    "+": 5, "-": 5, "*": 6, "/": 6, "^": 8}
+
+
+def text_of(e, outer: int = 0) -> str:
+    """An expression written back as the language writes it (for messages and names)."""
+    if isinstance(e, Number):
+        return str(int(e.value)) if e.value.is_integer() and "e" not in e.text.lower() else e.text
+    if isinstance(e, Path):
+        return e.dotted
+    if isinstance(e, Time):
+        return "time"
+    if isinstance(e, StringLit):
+        return f'"{e.value}"'
+    if isinstance(e, ArrayLit):
+        return "[" + ", ".join(text_of(i) for i in e.items) + "]"
+    if isinstance(e, Call):
+        return f"{e.func}({', '.join(text_of(a) for a in e.args)})"
+    if isinstance(e, Der):
+        return f"der({text_of(e.arg)})"
+    if isinstance(e, Reduction):
+        return f"{e.op}({text_of(e.body)} for {e.index} in {text_of(e.lo)}:{text_of(e.hi)})"
+    if isinstance(e, IfExpr):
+        text = f"if {text_of(e.cond)} then {text_of(e.then)} else {text_of(e.else_)}"
+        return f"({text})" if outer else text
+    if isinstance(e, Unary):
+        inner = 7 if e.op == "-" else 3
+        text = ("-" if e.op == "-" else "not ") + text_of(e.operand, inner)
+    else:
+        inner = _TEXT_PRECEDENCE[e.op]
+        right = inner + (0 if e.op == "^" else 1)
+        text = f"{text_of(e.left, inner + (1 if e.op == '^' else 0))} {e.op} " \
+               f"{text_of(e.right, right)}"
+        if e.op == "^":
+            text = text.replace(" ^ ", "^")
+    return f"({text})" if inner < outer else text
 
 # ---- units ----------------------------------------------------------------------------------
 
@@ -142,10 +228,11 @@ class Unit:
 @dataclass(frozen=True)
 class Param:
     name: str
-    default: Expr | None
+    default: Expr | None  # an ArrayLit for an array given one value each
     unit: Unit | None
     doc: str
     span: Span
+    size: Expr | None = None  # an array of parameters
 
 
 @dataclass(frozen=True)
@@ -163,6 +250,7 @@ class Var:
     unit: Unit | None
     doc: str
     span: Span
+    size: Expr | None = None  # an array of variables
 
 
 @dataclass(frozen=True)
@@ -171,6 +259,14 @@ class Pole:
     members: tuple[Path, ...]
     doc: str
     span: Span
+    flows: tuple[bool, ...] = ()  # per member: a `flow` (through) quantity; empty: none
+
+    def is_flow(self, k: int) -> bool:
+        return bool(self.flows) and self.flows[k]
+
+    @property
+    def has_flow(self) -> bool:
+        return any(self.flows)
 
 
 @dataclass(frozen=True)
@@ -182,12 +278,13 @@ class Modifier:
 
 @dataclass(frozen=True)
 class Instance:
-    type_name: str
+    type_name: str  # as written: short (`Resistor`) or qualified (`electrical.Resistor`)
     type_span: Span
     name: str
     modifiers: tuple[Modifier, ...]
     doc: str
     span: Span
+    size: Expr | None = None  # an array of instances
 
 
 @dataclass(frozen=True)
@@ -260,6 +357,26 @@ class Tear:
 
 
 @dataclass(frozen=True)
+class Connect:
+    """`connect(a, b, ...)`: poles joined into one connection set."""
+
+    poles: tuple[Path, ...]
+    span: Span
+
+
+@dataclass(frozen=True)
+class For:
+    """`for index in lo:hi { body }`, unrolled when flattening."""
+
+    index: str
+    lo: Expr
+    hi: Expr
+    body: tuple["Statement", ...]
+    span: Span
+    index_span: Span
+
+
+@dataclass(frozen=True)
 class Setting:
     name: str
     value: Expr | tuple[Expr, ...]  # a tuple only for a parenthesised list, as in `record`
@@ -283,7 +400,7 @@ class Simulate:
 
 Statement = (
     Param | Const | Var | Pole | Instance | Equation | Init | Relation | FnDecl | Assert | Goal
-    | Tear | Simulate
+    | Tear | Connect | For | Simulate
 )
 
 
@@ -309,3 +426,7 @@ class SpecFile:
     imports: tuple[Import, ...]
     functions: tuple[FnDecl, ...]
     components: tuple[Component, ...]
+    package: str = ""  # `package P;`: the package of its components and functions; "" the root
+
+    def qualified(self, name: str) -> str:
+        return f"{self.package}.{name}" if self.package else name

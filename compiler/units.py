@@ -103,6 +103,12 @@ _FOREIGN = {
 }
 
 
+def looks_like_unit(name: str) -> bool:
+    """A unit name, accepted or not (`m`, `bar`, `mm`): to tell a unit written as a size."""
+    return name in UNITS or name in _FOREIGN or any(
+        name.startswith(p) and name[len(p):] in UNITS for p in _PREFIXES)
+
+
 def _unknown_unit_message(name: str) -> str:
     if name in _FOREIGN:
         write, why = _FOREIGN[name]
@@ -218,6 +224,11 @@ class DimensionChecker:
             return b if a is WILD else a
         if isinstance(e, ast.Call):
             return self._call(e)
+        if isinstance(e, ast.Reduction):
+            body = self.infer(e.body)
+            return body if e.op != "prod" else (WILD if body is WILD else None)
+        if isinstance(e, (ast.ArrayLit, ast.StringLit)):
+            return None
         return self._binary(e)
 
     def _binary(self, e: ast.Binary):
@@ -272,7 +283,7 @@ class DimensionChecker:
                     e.args[0].span,
                 )
             return DIMENSIONLESS
-        if e.func in ("sign", "atan2", "step", "ramp", "trapezoid", "sine"):
+        if e.func in ("sign", "atan2", "step", "ramp", "trapezoid", "sine", "pulse", "sawtooth"):
             return DIMENSIONLESS
         return None
 
