@@ -10,7 +10,7 @@ from ..runtime.errors import ModelError
 from ..runtime.simulation import compute as evaluate_goal
 from .build import DYNAMICS, choose_problem, compile_model, compiling, generate, plan_problem
 from .diagnostics import Diagnostic, SpecError, did_you_mean, error, render
-from .resolve import ComponentType, Program, load_program, unset_parameters
+from .resolve import ComponentType, Program, load_program
 
 
 def report_warnings(warnings, strict: bool) -> None:
@@ -37,17 +37,25 @@ def model_error(exc: ModelError) -> SpecError:
 
 
 def check(args) -> int:
+    from .flatten import flatten
+
     program, ctype = front_end(args)
+    with compiling():  # sizes, indices and connections need the component unrolled
+        system = flatten(program, ctype, import_hosts=False)
     warnings = [
         Diagnostic(
             "warning",
-            f"parameter `{name}` has no default and no value; give it one "
-            f"(where it is instantiated, or `--set {name}=...`) before a run",
-            param.span,
+            f"parameter `{p.name}` has no default and no value; give it one "
+            f"(where it is instantiated, or `--set {p.name}=...`) before a run",
+            p.span,
+            ((f"the instance gives it none", p.instance),) if p.instance else (),
         )
-        for name, param in unset_parameters(program, ctype)
+        for p in system.params.values() if p.value is None
     ]
     report_warnings(warnings, args.strict)
+    for name, span in system.unconnected:
+        print(render(Diagnostic("note", f"flow pole `{name}` is connected to nothing: its flows "
+                                "are 0", span)), file=sys.stderr)
     print(f"{args.file}: component `{ctype.name}` checks out")
     return 0
 

@@ -470,6 +470,15 @@ class _Unroller:
             return replace(e, cond=self.expr(e.cond, env, element),
                            then=self.expr(e.then, env, element),
                            else_=self.expr(e.else_, env, element))
+        if isinstance(e, ast.Call) and e.func == "interp":
+            # the points may be whole array parameters: their elements, as a literal
+            args = [self.expr(e.args[0], env, element)] + [
+                ast.ArrayLit(tuple(ast.Path((n,), a.span) for n in self.v.elements(a.parts[0])),
+                             a.span)
+                if isinstance(a, ast.Path) and not a.is_indexed and len(a.parts) == 1
+                and a.parts[0] in self.v.arrays else self.expr(a, env, element)
+                for a in e.args[1:]]
+            return replace(e, args=tuple(args))
         if isinstance(e, ast.Call):
             return replace(e, args=tuple(self.expr(a, env, element) for a in e.args))
         if isinstance(e, ast.Der):

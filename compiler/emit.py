@@ -495,7 +495,7 @@ def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
                     if key not in seen:
                         seen.add(key)
                         args = ", ".join(["None"] + [emitter.code(a) for a in src.args[1:]])
-                        out.append(f"rt.corners({type(src).__name__!r}, ({args}))")
+                        out.append(f"rt.corners({type(src).__name__!r}, ({args}), start, stop)")
             if isinstance(step, Call):
                 for sub in step.subplans:
                     visit(sub.steps)

@@ -174,7 +174,8 @@ def build_templates(program: Program, variant: Variant, reporter,
             return None
         return path.dotted
 
-    convert = ToSympy(local, ctype.functions)
+    directory = os.path.dirname(os.path.abspath(ctype.file))
+    convert = ToSympy(local, ctype.functions, directory)
 
     def is_var(name: str) -> bool:
         if name.startswith("der("):
@@ -205,7 +206,7 @@ def build_templates(program: Program, variant: Variant, reporter,
                 name = local(path)
                 return slots.get(name, name) if name is not None else None
 
-            placeholder = ToSympy(slot, ctype.functions)
+            placeholder = ToSympy(slot, ctype.functions, directory)
             residual = placeholder(eq.lhs) - placeholder(eq.rhs)
             template = EquationTemplate(
                 residual, _variables_of(residual, lambda n: is_var(_unslot(n, names))),
@@ -228,7 +229,6 @@ def build_templates(program: Program, variant: Variant, reporter,
                 equations.append((ZERO, (prefix + member,), span,
                                   f"flow pole {name}, connected to nothing"))
 
-    directory = os.path.dirname(os.path.abspath(ctype.file))
     relations = [
         RelationTemplate(
             tuple(p.dotted for p in r.inputs),

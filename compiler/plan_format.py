@@ -88,6 +88,15 @@ def text(plan: Plan, system: System) -> str:
         lines.append(f"given: {', '.join(plan.inputs) or 'nothing'}; "
                      f"{_count(len(system.params), 'parameter')}")
     lines.append(f"wanted: {', '.join(plan.targets)}")
+    if system.connections:
+        lines.append(f"connections: {_count(len(system.connections), 'set')}, each its across "
+                     "members equal and its flows summing to 0")
+        for prefix, joined in system.connections:
+            body = "connect(" + ", ".join(prefix + p for p in joined.poles) + ")"
+            lines.append(f"{'':>8}{body:<56}  {_place(joined.span)}")
+    if system.unconnected:
+        lines.append("connected to nothing, so their flows are 0: "
+                     + ", ".join(name for name, _ in system.unconnected))
     lines.append("")
     _steps(plan.steps, lines, "", system)
     return "\n".join(lines) + "\n"
@@ -167,6 +176,10 @@ def to_json(plan: Plan, system: System) -> str:
         "inputs": list(plan.inputs),
         "targets": list(plan.targets),
         "states": list(system.states),
+        "connections": [{"poles": [prefix + p for p in joined.poles],
+                         "place": _span_json(joined.span)}
+                        for prefix, joined in system.connections],
+        "unconnected": [name for name, _ in system.unconnected],
         "steps": [_step_json(s) for s in plan.steps],
     }
     return json.dumps(data, indent=2) + "\n"

@@ -1021,28 +1021,6 @@ def _recursion(fn: ast.FnDecl, functions: dict[str, ast.FnDecl]) -> list[str]:
     return dfs(fn.name) or []
 
 
-# ---- parameters that need a value ------------------------------------------------------------
-
-
-def unset_parameters(program: Program, root: ComponentType, given: set[str] = frozenset()):
-    """Parameters without a default that nothing gives a value: [(dotted name, Param)]."""
-    missing = []
-    stack = [(root, "", frozenset(given))]
-    while stack:
-        ctype, prefix, supplied = stack.pop()
-        for name, param in ctype.params.items():
-            if param.default is None and name not in supplied:
-                missing.append((prefix + name, param))
-        for name, inst in ctype.instances.items():
-            inner = program.type_of(inst)
-            if inner is None or inner is ctype:
-                continue
-            below = {s[len(name) + 1:] for s in supplied if s.startswith(name + ".")}
-            below |= {m.target.dotted for m in inst.modifiers}
-            stack.append((inner, f"{prefix}{name}.", frozenset(below)))
-    return sorted(missing, key=lambda m: m[0])
-
-
 def load_program(path: str) -> tuple[Program, Reporter]:
     """Load, parse and resolve; raise SpecError with every error found, keep the warnings."""
     from .loader import load

@@ -54,14 +54,60 @@ class ramp_slope(Source):
 
 
 class trapezoid(Source):
-    nargs = 5
+    """trapezoid(t, t0, rise, hold, fall), and with a sixth argument repeated every `period`."""
+
+    nargs = (5, 6)
 
     def fdiff(self, argindex=1):
         if argindex != 1:
             return sp.S.Zero
+        if len(self.args) == 6:
+            return trapezoid_slope(*self.args)
         t, t0, rise, hold, fall = self.args
         t2 = t0 + rise + hold
         return ramp_slope(t, t0, t0 + rise) - ramp_slope(t, t2, t2 + fall)
+
+
+class trapezoid_slope(Source):
+    """The slope of the periodic trapezoid."""
+
+    nargs = 6
+
+
+class pulse(Source):
+    """pulse(t, width, period, t0): 1 for `width` in each period from t0; its slope is 0."""
+
+    nargs = 4
+
+
+class sawtooth(Source):
+    """sawtooth(t, period, t0): from 0 up to 1 in each period from t0."""
+
+    nargs = 3
+
+    def fdiff(self, argindex=1):
+        t, period, t0 = self.args
+        return step(t, t0) / period if argindex == 1 else sp.S.Zero
+
+
+class interp(Source):
+    """interp(x, (x1, ..., xn), (y1, ..., yn)): piecewise linear, the end values outside. The
+    points are parameters: the only derivative is the slope along x."""
+
+    nargs = 3
+
+    def fdiff(self, argindex=1):
+        return interp_slope(*self.args) if argindex == 1 else sp.S.Zero
+
+    def _eval_derivative(self, s):
+        return self.fdiff(1) * sp.diff(self.args[0], s)
+
+
+class interp_slope(Source):
+    nargs = 3
+
+    def _eval_derivative(self, s):
+        return sp.S.Zero
 
 
 class sine(Source):
@@ -74,7 +120,8 @@ class sine(Source):
         return sp.S.Zero
 
 
-SOURCES = {"step": step, "ramp": ramp, "trapezoid": trapezoid, "sine": sine}
+SOURCES = {"step": step, "ramp": ramp, "trapezoid": trapezoid, "sine": sine, "pulse": pulse,
+           "sawtooth": sawtooth, "interp": interp}
 
 _FUNCTIONS = {
     "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "asin": sp.asin, "acos": sp.acos,
@@ -88,9 +135,10 @@ class ToSympy:
     """Converts expressions of one component type. `name_of(path)` gives the local name of a
     path that denotes a variable, parameter or constant (and None for a built-in constant)."""
 
-    def __init__(self, name_of, functions: dict[str, ast.FnDecl]):
+    def __init__(self, name_of, functions: dict[str, ast.FnDecl], directory: str = "."):
         self.name_of = name_of
         self.functions = functions
+        self.directory = directory  # where `table` finds its files
 
     def __call__(self, e, bound: dict[str, sp.Expr] | None = None) -> sp.Expr:
         bound = bound or {}
@@ -116,6 +164,11 @@ class ToSympy:
         if isinstance(e, ast.IfExpr):
             return sp.Piecewise((self(e.then, bound), self(e.cond, bound)),
                                 (self(e.else_, bound), True))
+        if isinstance(e, ast.ArrayLit):
+            return sp.Tuple(*[self(a, bound) for a in e.items])
+        if isinstance(e, ast.Call) and e.func == "table":
+            times, values = read_table(self.directory, e)
+            return interp(self(e.args[0], bound), sp.Tuple(*times), sp.Tuple(*values))
         if isinstance(e, ast.Call):
             args = [self(a, bound) for a in e.args]
             fn = self.functions.get(e.func)
@@ -151,6 +204,61 @@ class ToSympy:
         return {
             "==": sp.Eq, "!=": sp.Ne, "<": sp.Lt, "<=": sp.Le, ">": sp.Gt, ">=": sp.Ge,
         }[op](a, b, evaluate=False)
+
+
+_TABLES: dict[tuple, tuple[list, list]] = {}
+
+
+def read_table(directory: str, call: ast.Call) -> tuple[list, list]:
+    """The (times, values) of `table(t, "file.csv", "column")`: a CSV file beside the spec with
+    a header row, the time in its first column, not decreasing (a time written twice is a
+    jump). SpecError at the call for a missing file, column or a malformed row."""
+    import csv
+    import os
+
+    file, column = call.args[1].value, call.args[2].value
+    path = os.path.join(directory, file)
+    try:
+        stamp = os.stat(path).st_mtime_ns
+    except OSError:
+        raise error(f"table file `{file}` not found (looked for `{path}`)", call.args[1].span) \
+            from None
+    key = (path, column, stamp)
+    if key in _TABLES:
+        return _TABLES[key]
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            rows = list(csv.reader(f))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise error(f"cannot read table file `{file}`: {exc}", call.args[1].span) from None
+    if not rows:
+        raise error(f"table file `{file}` is empty; it needs a header row", call.args[1].span)
+    header = [h.strip() for h in rows[0]]
+    if column not in header[1:]:
+        from .diagnostics import did_you_mean
+
+        raise error(f"table file `{file}` has no column `{column}`; its columns are "
+                    + ", ".join(f"`{h}`" for h in header[1:]) + did_you_mean(column, header[1:]),
+                    call.args[2].span)
+    k = header.index(column)
+    times, values = [], []
+    for number, row in enumerate(rows[1:], start=2):
+        if not any(cell.strip() for cell in row):
+            continue
+        try:
+            t, y = float(row[0]), float(row[k])
+        except (ValueError, IndexError):
+            raise error(f"table file `{file}`, line {number}: `{','.join(row)}` is not a row "
+                        "of numbers", call.args[1].span) from None
+        if times and t < times[-1]:
+            raise error(f"table file `{file}`, line {number}: the time {t:g} comes before "
+                        f"{times[-1]:g}; times must not decrease", call.args[1].span)
+        times.append(sp.Float(t))
+        values.append(sp.Float(y))
+    if not times:
+        raise error(f"table file `{file}` has no rows", call.args[1].span)
+    _TABLES[key] = (times, values)
+    return times, values
 
 
 # ---- solving an equation for one variable ----------------------------------------------------

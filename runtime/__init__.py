@@ -4,12 +4,13 @@ Generated modules import it as `from polesynth import runtime as rt`.
 """
 
 from .errors import ModelError
-from .sources import corners, ramp, ramp_slope, sine, step, trapezoid
+from .sources import (corners, interp, interp_slope, pulse, ramp, ramp_slope, sawtooth, sine,
+                      step, trapezoid, trapezoid_slope)
 from .support import (BlockInfo, call_host, check, fsign, host, member_by_member, missing,
                       solve_block, tear_sensitivity)
 
 __all__ = [
     "BlockInfo", "ModelError", "call_host", "check", "corners", "fsign", "host", "member_by_member",
     "missing", "ramp", "ramp_slope", "sine", "solve_block", "step", "tear_sensitivity",
-    "trapezoid",
+    "trapezoid", "interp", "interp_slope", "pulse", "sawtooth", "trapezoid_slope",
 ]

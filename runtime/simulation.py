@@ -100,7 +100,8 @@ def _run(model, given, began, progress):
     batch = members.size
     if progress is not None:
         progress.span(s.start, s.stop, batch)
-    corners = [float(c) for c in np.ravel(model.corners(p))] if model.corners(p) else []
+    corners = sorted({float(c) for item in model.corners(p, s.start, s.stop)
+                      for c in np.ravel(item)})
     if batch <= SCALAR_BATCH:
         runs = []
         for k in range(batch):
