@@ -590,6 +590,9 @@ def _syntax_error(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
             "`(if c then a else b)`",
             span,
         )
+    if token.type == "PACKAGE":
+        return Diagnostic("error", "`package P;` is the file's first statement, and there is "
+                          "only one", span)
     if value in NEW_KEYWORDS and "NAME" in expected:
         return Diagnostic(
             "error", f"`{value}` is a reserved word since version 2 of the language and cannot "

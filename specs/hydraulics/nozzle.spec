@@ -1,3 +1,5 @@
+package hydraulics;
+
 import "oil.spec";
 
 /// Nozzle-flapper orifice: the resistor law with the curtain area `Ac = pi*dnoz*gap` of the jet

@@ -1,5 +1,7 @@
 // Hydraulic fluid.
 
+package hydraulics;
+
 /// HLP32 mineral oil at a constant 40 degC (the constants of the authors' CoCoViLa fluid model):
 /// density and kinematic viscosity as functions of the gauge pressure `p`.
 component Oil {

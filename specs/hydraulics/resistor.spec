@@ -1,3 +1,5 @@
+package hydraulics;
+
 import "oil.spec";
 
 /// Hydraulic resistor: laminar plus turbulent pressure drop, `p_in - p_out = RL*q + Rq*q*|q|`,

@@ -1,3 +1,5 @@
+package hydraulics;
+
 /// Tee coupling (interface element): three passages at one pressure. The trunk carries the sum
 /// of the branch flows: a split when the fluid enters by the trunk, a junction when it leaves by it.
 component Tee {

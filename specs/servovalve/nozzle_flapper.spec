@@ -1,3 +1,5 @@
+package servovalve;
+
 import "../hydraulics/resistor.spec";
 import "../hydraulics/nozzle.spec";
 import "../hydraulics/tee.spec";

@@ -1,3 +1,5 @@
+package servovalve;
+
 import "torque_motor.spec";
 import "nozzle_flapper.spec";
 import "spool.spec";

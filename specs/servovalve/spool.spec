@@ -1,3 +1,5 @@
+package servovalve;
+
 /// SP: spool in sleeve with the elastic feedback spring to the flapper.
 /// In: `dp`, `Thd`, `th1`, `x1` (and the flow forces `F13`, `F24`). Out: `Fz`, `th2`, `v`, `z`.
 /// The geometry it shares with TM and NF (E, ltu, l1, l2, dtu, ds, dz) comes from the servovalve.

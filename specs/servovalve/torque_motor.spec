@@ -1,3 +1,5 @@
+package servovalve;
+
 /// TM: torque motor with flapper. In: voltage `U`, feedback force `Fz`, jet torque `Thd`.
 /// Out: current `I`, armature angle `th1`, flexure-tube displacement `x1`.
 /// The geometry it shares with NF and SP (E, ltu, l1, l2, dtu, ds) comes from the servovalve.
