@@ -117,6 +117,7 @@ def _compatible(resolved, joined: ConnectionSet, variant: Variant, program,
                     notes=[(f"`{first_name}` is declared here", first.decl.span),
                            (f"`{name}` is declared here", pole.decl.span)])
                 ok = False
+                break
     return ok
 
 

@@ -111,6 +111,14 @@ class SourceCache:
 SOURCES = SourceCache()
 
 
+def source_text(span: Span, sources: SourceCache = SOURCES) -> str | None:
+    """The text a one-line span covers, as written."""
+    line = sources.line(span.file, span.line)
+    if line is None or span.end_line != span.line or span.end_column <= span.column:
+        return None
+    return line[span.column - 1: span.end_column - 1]
+
+
 def render(diagnostic: Diagnostic, sources: SourceCache = SOURCES) -> str:
     out = [_render_one(diagnostic.severity, diagnostic.message, diagnostic.span, sources)]
     for message, span in diagnostic.notes:

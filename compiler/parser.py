@@ -610,6 +610,10 @@ def _syntax_error(exc: UnexpectedInput, text: str, file: str) -> Diagnostic:
         return Diagnostic(
             "error", "unexpected `[`: a `[` right after a name is an index or a size; put a "
             "space before a unit (`x [m]`)", span)
+    if token.type == "_LBRACK" and "NUMBER" in expected:
+        return Diagnostic(
+            "error", "an array literal `[...]` stands only as the value of an array parameter "
+            "or as an argument of `interp`", span)
     if token.type == "_LBRACK" and previous is not None and token.start_pos > 0 \
             and text[token.start_pos - 1].isspace() \
             and (previous.type in ("NAME", "NUMBER") or str(previous) in ("]", ")")):

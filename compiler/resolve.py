@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 from . import builtins
 from . import syntax as ast
-from .diagnostics import Reporter, Span, did_you_mean, error
+from .diagnostics import Reporter, Span, did_you_mean, error, source_text
 from .loader import LoadedFiles
 from .units import Dim, DimensionChecker, dimension_of, looks_like_unit
 
@@ -508,7 +508,7 @@ class _Checker:
         if not bad:
             self.expr(decl.size, _CONST, "an array size", allow_time=False)
             return
-        text = ast.text_of(decl.size)
+        text = source_text(decl.size.span) or ast.text_of(decl.size)
         if all(self._kind(n) is None for n in bad) and _reads_as_unit(decl.size):
             self.reporter.error(
                 f"`{decl.name}[{text}]`: a unit is written after a space: "

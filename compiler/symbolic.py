@@ -253,12 +253,12 @@ def read_table(directory: str, call: ast.Call) -> tuple[list, list]:
         if times and t < times[-1]:
             raise error(f"table file `{file}`, line {number}: the time {t:g} comes before "
                         f"{times[-1]:g}; times must not decrease", call.args[1].span)
-        times.append(sp.Float(t))
-        values.append(sp.Float(y))
+        times.append(t)
+        values.append(y)
     if not times:
         raise error(f"table file `{file}` has no rows", call.args[1].span)
-    _TABLES[key] = (times, values)
-    return times, values
+    _TABLES[key] = ([sp.Float(t) for t in times], [sp.Float(y) for y in values])
+    return _TABLES[key]
 
 
 # ---- solving an equation for one variable ----------------------------------------------------

@@ -31,6 +31,23 @@ def integrate(rhs, x0, times, corners, method, step=None, rtol=1e-6, atol=1e-9, 
                      jacobian)
 
 
+def corner_clusters(corners, start: float, stop: float) -> list[tuple[float, float]]:
+    """The corners inside (start, stop) as (first, last) of the groups closer together than
+    round-off (two periodic sources meeting at 1.5 and 1.5000000000000002): a segment of
+    1e-16 s between them is no step an adaptive integrator can take, so one segment ends
+    before the first and the next starts on the last."""
+    tolerance = 1e-12 * (stop - start) + 1e-15
+    out: list[list[float]] = []
+    for c in sorted(set(corners)):
+        if not start + tolerance < c < stop - tolerance:
+            continue
+        if out and c - out[-1][1] <= tolerance:
+            out[-1][1] = c
+        else:
+            out.append([c, c])
+    return [(lo, hi) for lo, hi in out]
+
+
 def _fixed(rhs, x, times, corners, method, h, progress):
     start, stop = times[0], times[-1]
     n_steps = int(np.ceil((stop - start) / h - 1e-9))
@@ -49,7 +66,7 @@ def _fixed(rhs, x, times, corners, method, h, progress):
             k1 = rhs(a, x)
             k2 = rhs(a + dt / 2, x + dt / 2 * k1)
             k3 = rhs(a + dt / 2, x + dt / 2 * k2)
-            k4 = rhs(b, x + dt * k3)
+            k4 = rhs(np.nextafter(b, a), x + dt * k3)  # the left limit at a corner
             x = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
             statistics["evaluations"] += 4
         statistics["steps"] += 1
@@ -64,7 +81,9 @@ def _fixed(rhs, x, times, corners, method, h, progress):
 def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, jacobian):
     n, batch = x0.shape
     start, stop = times[0], times[-1]
-    edges = [start] + sorted(c for c in set(corners) if start < c < stop) + [stop]
+    clusters = corner_clusters(corners, start, stop)
+    segments = list(zip([start] + [hi for _, hi in clusters],
+                        [lo for lo, _ in clusters] + [stop]))
 
     def fun(t, y):
         statistics["evaluations"] += 1
@@ -88,13 +107,24 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, j
     out = np.empty((len(times), n, batch))
     out[0] = x0
     y = x0.T.ravel()
-    for a, b in zip(edges[:-1], edges[1:]):
-        if b <= a:
-            continue
+    for (a, b), (_, after) in zip(segments, segments[1:] + [(stop, stop)]):
         rows = np.nonzero((times > a) & (times <= b))[0]
-        y = _segment(fun, method, a, b, y, times, rows, out, max_step or np.inf,
-                     1e-4 * min(spacing, b - a), options, progress)
+        y = _segment(_left_of(fun, a, b), method, a, b, y, times, rows, out,
+                     max_step or np.inf, 1e-4 * min(spacing, b - a), options, progress)
+        out[(times > b) & (times <= after)] = y.reshape(batch, n).T  # inside a cluster
     return out
+
+
+def _left_of(fun, a: float, b: float):
+    """fun on the segment from a to b: at b itself with the time one step of round-off before
+    it, so that a source that jumps at the corner b (right-continuous) still has its value from
+    before the jump in the last stage of the last step; the next segment starts on the new one."""
+    left = np.nextafter(b, a)
+
+    def on_segment(t, y):
+        return fun(t if t < left else left, y)
+
+    return on_segment
 
 
 def jacobian_matrix(entries, n: int, members: int) -> np.ndarray:

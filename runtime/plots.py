@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import textwrap
 
 from .results import Results
 
@@ -36,7 +37,8 @@ def plot(results: Results, path: str) -> None:
                 values.shape[1] > MAX_CURVES:
             ax.legend(fontsize="small", loc="best")
     axes[-1, 0].set_xlabel("time [s]")
-    fig.suptitle(f"{results.component}: {results.title}" if results.title else results.component)
+    title = f"{results.component}: {results.title}" if results.title else results.component
+    fig.suptitle(textwrap.fill(title, 90), fontsize="medium")
     fig.tight_layout()
     directory = os.path.dirname(os.path.abspath(path))
     os.makedirs(directory, exist_ok=True)

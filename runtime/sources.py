@@ -42,7 +42,7 @@ def trapezoid(t, t0, rise, hold, fall, period=None):
     """0, up to 1 during `rise`, 1 for `hold`, down to 0 during `fall`, then 0; with a period,
     the same again in every period from t0 (0 before t0)."""
     if period is not None:
-        t = t0 + _phase(t, period, t0)
+        t0 = _cycle_start(t, period, t0)
     up = ramp(t, t0, t0 + rise)
     t2 = t0 + rise + hold
     down = ramp(t, t2, t2 + fall)
@@ -51,40 +51,42 @@ def trapezoid(t, t0, rise, hold, fall, period=None):
 
 def trapezoid_slope(t, t0, rise, hold, fall, period):
     """d/dt of the periodic trapezoid."""
-    tau = t0 + _phase(t, period, t0)
+    t0 = _cycle_start(t, period, t0)
     t2 = t0 + rise + hold
-    return ramp_slope(tau, t0, t0 + rise) - ramp_slope(tau, t2, t2 + fall)
+    return ramp_slope(t, t0, t0 + rise) - ramp_slope(t, t2, t2 + fall)
 
 
 def pulse(t, width, period, t0):
     """1 for `width` seconds in each period from t0, else 0 (0 before t0)."""
-    phase = _phase(t, period, t0)
-    return np.where((phase >= 0) & (phase < width), 1.0, 0.0) if _is_array(phase, width) else \
-        (1.0 if 0 <= phase < width else 0.0)
+    start = _cycle_start(t, period, t0)
+    if _is_array(t, start, width):
+        return np.where((t >= start) & (t < start + width), 1.0, 0.0)
+    return 1.0 if start <= t < start + width else 0.0
 
 
 def sawtooth(t, period, t0):
     """From 0 up to 1 in each period from t0 (0 before t0)."""
-    phase = _phase(t, period, t0)
-    return np.maximum(phase, 0.0) / period if _is_array(phase) else max(phase, 0.0) / period
+    start = _cycle_start(t, period, t0)
+    if _is_array(t, start):
+        return np.where(t >= start, (t - start) / period, 0.0)
+    return (t - start) / period if t >= start else 0.0
 
 
-# The phase within a period is rounded to the corner when it is this close (relative to the
-# period): the integrators stop on the corners, and there the source must have its new value.
-_CORNER = 1e-12
-
-
-def _phase(t, period, t0):
-    """The time since the start of the current period; 0 before t0 (so that every periodic
-    source is 0 there, whatever the start of the run)."""
+def _cycle_start(t, period, t0):
+    """t0 + k*period, the start of the period t is in (t0 itself before t0). Computed exactly as
+    the corners are, so that at a corner the source has its new value and one step of round-off
+    before it, the old one: the integrators stop there and take the left limit."""
     if _is_array(t, period, t0):
         t, period, t0 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (t, period, t0)))
-        cycles = np.floor((t - t0) / period + _CORNER)
-        return np.where(t < t0, -np.inf, np.maximum(t - t0 - cycles * period, 0.0))
-    if t < t0:
-        return -math.inf
-    cycles = math.floor((t - t0) / period + _CORNER)
-    return max(t - t0 - cycles * period, 0.0)
+        k = np.maximum(np.floor((t - t0) / period), 0.0)
+        k = np.where(t >= t0 + (k + 1) * period, k + 1, np.where(t < t0 + k * period, k - 1, k))
+        return t0 + np.maximum(k, 0.0) * period
+    k = max(math.floor((t - t0) / period), 0)
+    if t >= t0 + (k + 1) * period:
+        k += 1
+    elif t < t0 + k * period and k > 0:
+        k -= 1
+    return t0 + k * period
 
 
 def sine(t, f, phase):
@@ -157,27 +159,33 @@ def corners(name, args, start=-math.inf, stop=math.inf):
     if name == "interp":
         return [float(v) for x in args[1] for v in np.ravel(x)]
     if name == "trapezoid":
-        t0, rise, hold, fall = args[1:5]
-        once = [0.0, rise, rise + hold, rise + hold + fall]
+        rise, hold, fall = args[2:5]
+
+        def once(t0):  # as trapezoid() computes them
+            t2 = t0 + rise + hold
+            return [t0, t0 + rise, t2, t2 + fall]
+
         if len(args) == 6:
-            return _periodic(once, args[5], t0, start, stop)
-        return [t0 + c for c in once]
+            return _periodic(once, args[5], args[1], start, stop)
+        return once(args[1])
     if name == "pulse":
         width, period, t0 = args[1:]
-        return _periodic([0.0, width], period, t0, start, stop)
+        return _periodic(lambda base: [base, base + width], period, t0, start, stop)
     if name == "sawtooth":
         period, t0 = args[1:]
-        return _periodic([0.0], period, t0, start, stop)
+        return _periodic(lambda base: [base], period, t0, start, stop)
     return []
 
 
-def _periodic(offsets, period, t0, start, stop):
+def _periodic(once, period, t0, start, stop):
+    """The corners of every period from start to stop; `once(base)` gives those of the period
+    that starts at base = t0 + k*period."""
     if not (period > 0) or math.isinf(stop):
-        return [t0 + c for c in offsets]
-    first = max(0, math.floor((start - t0) / period))
+        return once(t0)
+    first = max(0, math.floor((start - t0) / period) - 1)
     last = math.floor((stop - t0) / period) + 1
-    return [t0 + k * period + c for k in range(first, last) for c in offsets
-            if start <= t0 + k * period + c <= stop]
+    return [c for k in range(first, last + 1) for c in once(t0 + k * period)
+            if start <= c <= stop]
 
 
 def _is_array(*values) -> bool:

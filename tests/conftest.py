@@ -56,6 +56,17 @@ def write(tmp_path):
     return put
 
 
+def read_csv(path):
+    """(header, data) of a results file."""
+    import csv
+
+    import numpy as np
+
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
 def values(out: str) -> dict[str, float]:
     """The `name = value [unit]` lines of `polesynth compute`."""
     result = {}

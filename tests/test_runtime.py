@@ -11,15 +11,8 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, read_csv
 from test_diagnostics import first
-
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.reader(f))
-    header, data = rows[0], np.array(rows[1:], dtype=float)
-    return header, data
 
 
 DECAY = """
