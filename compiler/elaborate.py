@@ -22,6 +22,9 @@ from .diagnostics import Reporter, Span
 from .resolve import ComponentType, Program
 
 
+MAX_ARRAY_SIZE = 10_000_000  # arrays are unrolled: each element is a variable of its own
+
+
 class _Stop(Exception):
     """An expression that cannot be elaborated; the reason is already reported."""
 
@@ -158,6 +161,18 @@ class Elaborator:
             except (ZeroDivisionError, OverflowError):
                 self.error("this constant expression divides by zero or overflows", e.span)
                 raise _Stop from None
+        if isinstance(e, ast.Reduction):
+            lo = self.number(e.lo, const, env)
+            hi = self.number(e.hi, const, env)
+            if not (float(lo).is_integer() and float(hi).is_integer()):
+                self.error("the bounds of a reduction are whole numbers", e.span)
+                raise _Stop
+            terms = [self.number(e.body, const, {**env, e.index: i})
+                     for i in range(int(lo), int(hi) + 1)]
+            if not terms and e.op in ("min", "max"):
+                self.error(f"`{e.op}` over an empty range has no value", e.span)
+                raise _Stop
+            return {"sum": sum, "prod": math.prod, "min": min, "max": max}[e.op](terms)
         if isinstance(e, ast.Call) and e.func in ("min", "max", "abs") and e.args:
             args = [self.number(a, const, env) for a in e.args]
             return {"min": min, "max": max, "abs": lambda *a: abs(a[0])}[e.func](*args)
@@ -233,6 +248,10 @@ class _Unroller:
         if n < 1:
             self.e.error(f"an array size is at least 1, but `{ast.text_of(decl.size)}` is {n}",
                          decl.size.span)
+            raise _Stop
+        if n > MAX_ARRAY_SIZE:
+            self.e.error(f"an array of {n:,} elements is more than this compiler unrolls (at most "
+                         f"{MAX_ARRAY_SIZE:,})", decl.size.span)
             raise _Stop
         return n
 
@@ -347,8 +366,12 @@ class _Unroller:
                 shape, names = _shape(eq)
                 v.equations.append((eq, (id(stmt), shape), names))
             elif isinstance(stmt, ast.Init):
-                v.inits.append(ast.Init(self.path(stmt.target, env), self.expr(stmt.value, env),
-                                        stmt.span))
+                target = self.path(stmt.target, env)
+                elements = self.whole(target)
+                for k, element in enumerate(elements, start=1):
+                    value = self.expr(stmt.value, env, (len(elements), k)
+                                      if len(elements) > 1 else None)
+                    v.inits.append(ast.Init(element, value, stmt.span))
             elif isinstance(stmt, ast.Relation):
                 v.relations.append(replace(
                     stmt, inputs=self.paths(stmt.inputs, env),
@@ -359,7 +382,8 @@ class _Unroller:
             elif isinstance(stmt, ast.Assert):
                 v.asserts.append(replace(stmt, cond=self.expr(stmt.cond, env)))
             elif isinstance(stmt, ast.Tear):
-                v.tears.extend(p.dotted for p in self.paths(stmt.names, env))
+                v.tears.extend(e.dotted for p in self.paths(stmt.names, env)
+                               for e in self.whole(p))
             elif isinstance(stmt, ast.Connect):
                 v.connects.append(replace(stmt, poles=self.paths(stmt.poles, env)))
             elif isinstance(stmt, ast.For):

@@ -407,7 +407,7 @@ _CONST = frozenset({"const"})
 
 # Where a whole array (a name without an index) may stand instead of a number.
 _WHOLE_ARRAY_WHERE = ("a parameter's default", "a parameter value", "an argument of `interp`",
-                      "`record`")
+                      "`record`", "`init`", "`tear`", "an `init` value")
 
 
 class _Checker:

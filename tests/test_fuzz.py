@@ -12,9 +12,12 @@ import pytest
 from conftest import SPECS
 
 SOURCES = sorted(SPECS.rglob("*.spec"))
+FILES = sorted(p for p in SPECS.rglob("*") if p.suffix in (".spec", ".csv"))
 ODD = ["@", "#", "$", "\\", "'", "`", "\x00", "\x7f", "é", "∂", "\ufeff", "/*", "*/", "//", '"',
        "{", "}", "(", ")", "[", "]", ";", ",", ".", "->", "=", "==", "^", "-", "1e999", "der",
-       "time", "if", "then", "else", "0", ".5e", "\t", "\n", "pole", "extends", "import"]
+       "time", "if", "then", "else", "0", ".5e", "\t", "\n", "pole", "extends", "import",
+       "for", "in", ":", "1:3", "[2]", " [", "sum(", "connect(", "flow ", "package p;", "when",
+       "[1, 2]", '"x.csv"', "interp(", "table(", "0:0"]
 
 
 def mutate(text: str, rng: random.Random) -> str:
@@ -46,7 +49,7 @@ def test_mutated_specs_never_crash(cli, tmp_path, seed):
     for source in SOURCES:
         text = source.read_text()
         # keep the imports resolvable: mutate a copy beside copies of the library
-        for dep in SOURCES:
+        for dep in FILES:
             target = tmp_path / dep.relative_to(SPECS)
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_text(dep.read_text())
