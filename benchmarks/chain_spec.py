@@ -27,5 +27,25 @@ def chain_spec(n: int) -> str:
     return "\n".join(lines) + "\n"
 
 
+def array_chain_spec(n: int, written_out: bool = False) -> str:
+    """N first-order stages in a row, each driven by the one before: with `for`, or with every
+    element's equation written out (the same equations, the same names)."""
+    lines = [
+        f"/// {n} first-order stages in a row" + (", written out." if written_out else "."),
+        "component ArrayChain {",
+        f"    const N = {n};",
+        "    param tau = 1e-3 [s];",
+        "    var x[N];",
+        "    der(x[1]) = (1 - x[1])/tau;",
+    ]
+    if written_out:
+        lines += [f"    der(x[{k}]) = (x[{k - 1}] - x[{k}])/tau;" for k in range(2, n + 1)]
+    else:
+        lines += ["    for k in 2:N { der(x[k]) = (x[k - 1] - x[k])/tau; }"]
+    lines += ["    simulate { stop = 1e-3; method = rk4; step = 1e-4; output = 1e-4; "
+              "record = (x[1], x[N]); }", "}"]
+    return "\n".join(lines) + "\n"
+
+
 if __name__ == "__main__":
     sys.stdout.write(chain_spec(int(sys.argv[1])))

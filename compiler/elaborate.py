@@ -67,6 +67,7 @@ class Variant:
     goals: list[ast.Goal] = field(default_factory=list)
     simulate: ast.Simulate | None = None
     arrays: dict[str, int] = field(default_factory=dict)  # array name -> its size
+    functions: dict[str, ast.FnDecl] = field(default_factory=dict)  # bodies with concrete paths
 
     @property
     def name(self) -> str:
@@ -287,6 +288,9 @@ class _Unroller:
                 continue
             for k, element in enumerate(v.elements(name), start=1):
                 self.guarded(lambda: self.instance(inst, inner, element, name, k))
+        for name, fn in c.functions.items():
+            body = self.guarded(lambda: self.expr(fn.body, {}))
+            v.functions[name] = replace(fn, body=body) if body is not None else fn
         for stmt in c.equations + c.inits + c.relations + c.asserts + c.tears + c.connects \
                 + c.loops:
             self.statement(stmt, {})

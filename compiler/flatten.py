@@ -175,7 +175,7 @@ def build_templates(program: Program, variant: Variant, reporter,
         return path.dotted
 
     directory = os.path.dirname(os.path.abspath(ctype.file))
-    convert = ToSympy(local, ctype.functions, directory)
+    convert = ToSympy(local, variant.functions, directory)
 
     def is_var(name: str) -> bool:
         if name.startswith("der("):
@@ -206,7 +206,7 @@ def build_templates(program: Program, variant: Variant, reporter,
                 name = local(path)
                 return slots.get(name, name) if name is not None else None
 
-            placeholder = ToSympy(slot, ctype.functions, directory)
+            placeholder = ToSympy(slot, variant.functions, directory)
             residual = placeholder(eq.lhs) - placeholder(eq.rhs)
             template = EquationTemplate(
                 residual, _variables_of(residual, lambda n: is_var(_unslot(n, names))),
