@@ -230,7 +230,7 @@ def compute(args) -> int:
     else:
         for name, value in results.items():
             unit = model.UNITS.get(name)
-            print(f"{name} = {format(value, '.12g')}" + (f" [{unit}]" if unit else ""))
+            print(f"{name} = {format(value + 0.0, '.12g')}" + (f" [{unit}]" if unit else ""))
     return 0
 
 

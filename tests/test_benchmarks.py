@@ -39,3 +39,16 @@ def test_hand_written_yardstick_agrees_with_the_synthesized_model(cli, tmp_path)
         h_ours = np.interp(t, ours.times, ours["sv.h"][:, k])
         assert np.max(np.abs(np.array(z) - z_ours)) < 1e-6 * np.max(np.abs(z)) + 1e-15
         assert np.max(np.abs(np.array(h) - h_ours)) < 1e-6 * np.max(np.abs(h))
+
+
+def test_array_chain_benchmark_specs_agree(cli, tmp_path):
+    from chain_spec import array_chain_spec
+
+    ends = []
+    for written_out in (False, True):
+        path = tmp_path / f"chain{written_out}.spec"
+        path.write_text(array_chain_spec(30, written_out))
+        r = cli("run", path)
+        assert r.code == 0, r.err
+        ends.append(values(r.out)["x[30]"])
+    assert ends[0] == ends[1]
