@@ -46,7 +46,9 @@ def solve(system, start, names, block, place, t, absolute=0.0, floats=None):
             if solved is not None:
                 return np.array(solved)
     residual, jacobian, scales = system(_values(x))
-    batch = np.broadcast(*residual, *[j for row in jacobian for j in row], x[0]).shape
+    # np.broadcast takes at most 64 arguments: a system of 8 unknowns has 73
+    batch = np.broadcast_shapes(*(np.shape(a) for a in (*residual, *(j for row in jacobian
+                                                                       for j in row), x[0])))
     if x.shape[1:] != batch:
         x = np.broadcast_to(x.reshape((n,) + (1,) * len(batch)) if x.ndim == 1 else x,
                             (n,) + batch).copy()

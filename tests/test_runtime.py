@@ -413,3 +413,23 @@ def test_batched_and_member_by_member_runs_agree(cli, write, tmp_path):
         assert cli("run", path, "--set", f"w={w}", "--out", tmp_path / "one.csv").code == 0
         _, single = read_csv(tmp_path / "one.csv")
         assert np.allclose(single[:, 1], batch[:, column], rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("n", [12, 200])
+def test_steady_initialisation_of_many_states(cli, write, tmp_path, n):
+    """init = steady used to fail from 8 states on (np.broadcast takes 64 arrays at most)."""
+    path = write("many.spec", f"""
+        component Many {{
+            const N = {n};
+            param k[N] = 2;
+            var x[N];
+            der(x[1]) = 1 - k[1]*x[1];
+            for i in 2:N {{ der(x[i]) = x[i - 1] - k[i]*x[i]; }}
+            simulate {{ stop = 0.1; output = 0.05; init = steady; record = (x[1], x[N]); }}
+        }}
+    """)
+    out = tmp_path / "m.csv"
+    r = cli("run", path, "--out", out)
+    assert r.code == 0, r.err
+    header, data = read_csv(out)
+    assert np.allclose(data[:, 1], 0.5) and np.allclose(data[:, 2], 0.5 ** n)
