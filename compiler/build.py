@@ -41,6 +41,13 @@ def compiling():
             gc.enable()
 
 
+def structured(system, problem: Problem):
+    """The system a problem is planned on: for the dynamics, after index reduction."""
+    from .structure import reduce_index
+
+    return system if problem.is_goal else reduce_index(system)
+
+
 def plan_problem(system, problem: Problem):
     from .emit import record_list
     from .planner import plan_dynamics, plan_goal
@@ -55,7 +62,7 @@ def generate(program: Program, ctype: ComponentType, problem: Problem):
     from .emit import emit_module, record_list
     from .flatten import flatten
 
-    system = flatten(program, ctype)
+    system = structured(flatten(program, ctype), problem)
     plan = plan_problem(system, problem)
     record = record_list(system, system.simulate) if not problem.is_goal else []
     source = emit_module(system, plan, record, system.simulate,

@@ -8,7 +8,8 @@ import sys
 
 from ..runtime.errors import ModelError
 from ..runtime.simulation import compute as evaluate_goal
-from .build import DYNAMICS, choose_problem, compile_model, compiling, generate, plan_problem
+from .build import (DYNAMICS, choose_problem, compile_model, compiling, generate, plan_problem,
+                    structured)
 from .diagnostics import Diagnostic, SpecError, did_you_mean, error, render
 from .resolve import ComponentType, Program, load_program
 
@@ -70,7 +71,7 @@ def plan(args) -> int:
     program, ctype = front_end(args)
     problem = _plan_problem(program, ctype, args.goal)
     with compiling():
-        system = flatten(program, ctype, import_hosts=False)
+        system = structured(flatten(program, ctype, import_hosts=False), problem)
         if args.why_not:
             return _why_not(system, problem, args.why_not)
         the_plan = plan_problem(system, problem)

@@ -69,6 +69,21 @@ class EquationTemplate:
                 or any(not p.exp.is_integer for p in solved.atoms(sp.Pow)))
         return self._awkward[variable]
 
+    def derivative(self) -> "EquationTemplate":
+        """The equation differentiated with respect to time, in the template's names: every
+        variable u contributes d(residual)/du * der(u) (parameters are constant). Worked out once
+        per template, so index reduction stays linear in the number of instances."""
+        if "derivative" not in self._code:
+            total = sp.diff(self.residual, TIME)
+            for u in self.variables:
+                total += sp.diff(self.residual, symbol(u)) * symbol(der_name(u))
+            total = _almost_everywhere(total)
+            variables = tuple(sorted(set(self.variables) | {der_name(u) for u in self.variables}))
+            self._code["derivative"] = EquationTemplate(
+                total, tuple(v for v in variables if total.has(symbol(v))), _symbols_of(total),
+                self.span)
+        return self._code["derivative"]
+
     @property
     def uses_time(self) -> bool:
         if "time" not in self._code:
@@ -351,6 +366,8 @@ class System:
     variant: Variant  # the root, elaborated: its goals and `simulate` with concrete names
     connections: list[tuple[str, ConnectionSet]]  # (prefix of the component, its set)
     unconnected: list[tuple[str, Span]]  # flow poles connected to nothing: their flows are 0
+    state_hints: set[str] = field(default_factory=set)  # `state x;`: keep x a state if it can be
+    reduction: object = None  # what index reduction did (structure.Reduction), if anything
 
     @property
     def simulate(self) -> ast.Simulate | None:
