@@ -51,10 +51,12 @@ def structured(system, problem: Problem):
 def plan_problem(system, problem: Problem):
     from .emit import record_list
     from .planner import plan_dynamics, plan_goal
+    from .start import start_equations
 
     if problem.is_goal:
         return plan_goal(system, problem.inputs, problem.outputs, problem.text, problem.span)
-    return plan_dynamics(system, record_list(system, system.simulate))
+    wanted = {n for eq in start_equations(system) for n in eq.variables}
+    return plan_dynamics(system, record_list(system, system.simulate), sorted(wanted))
 
 
 def generate(program: Program, ctype: ComponentType, problem: Problem):
@@ -62,11 +64,14 @@ def generate(program: Program, ctype: ComponentType, problem: Problem):
     from .emit import emit_module, record_list
     from .flatten import flatten
 
+    from .start import start_equations, start_problem
+
     system = structured(flatten(program, ctype), problem)
     plan = plan_problem(system, problem)
     record = record_list(system, system.simulate) if not problem.is_goal else []
+    start = None if problem.is_goal else start_problem(system, plan, start_equations(system))
     source = emit_module(system, plan, record, system.simulate,
-                         problem.outputs if problem.is_goal else None, problem.inputs)
+                         problem.outputs if problem.is_goal else None, problem.inputs, start)
     return source, plan, system
 
 

@@ -59,10 +59,13 @@ class Variant:
     instances: dict[str, InstanceElement] = field(default_factory=dict)
     # (equation, key of its symbolic template, the names it reads in first-occurrence order)
     equations: list[tuple[ast.Equation, tuple, tuple[str, ...]]] = field(default_factory=list)
+    initial_equations: list[tuple[ast.Equation, tuple, tuple[str, ...]]] = field(
+        default_factory=list)  # of `initial { ... }`
     inits: list[ast.Init] = field(default_factory=list)
     relations: list[ast.Relation] = field(default_factory=list)
     asserts: list[ast.Assert] = field(default_factory=list)
     tears: list[str] = field(default_factory=list)
+    state_hints: list[str] = field(default_factory=list)
     connects: list[ast.Connect] = field(default_factory=list)
     goals: list[ast.Goal] = field(default_factory=list)
     simulate: ast.Simulate | None = None
@@ -291,8 +294,8 @@ class _Unroller:
         for name, fn in c.functions.items():
             body = self.guarded(lambda: self.expr(fn.body, {}))
             v.functions[name] = replace(fn, body=body) if body is not None else fn
-        for stmt in c.equations + c.inits + c.relations + c.asserts + c.tears + c.connects \
-                + c.loops:
+        for stmt in c.equations + c.inits + c.relations + c.asserts + c.tears + c.state_hints \
+                + c.connects + c.loops + c.initials:
             self.statement(stmt, {})
         v.goals = [g for g in (self.guarded(lambda g=g: replace(
             g, inputs=self.paths(g.inputs, {}), outputs=self.paths(g.outputs, {})))
@@ -362,13 +365,17 @@ class _Unroller:
 
     # ---- statements ---------------------------------------------------------------------
 
-    def statement(self, stmt, env: dict[str, int]) -> None:
+    def statement(self, stmt, env: dict[str, int], initial: bool = False) -> None:
         v = self.v
         try:
             if isinstance(stmt, ast.Equation):
                 eq = ast.Equation(self.expr(stmt.lhs, env), self.expr(stmt.rhs, env), stmt.span)
                 shape, names = _shape(eq)
-                v.equations.append((eq, (id(stmt), shape), names))
+                (v.initial_equations if initial else v.equations).append(
+                    (eq, (id(stmt), shape), names))
+            elif isinstance(stmt, ast.Initial):
+                for s in stmt.body:
+                    self.statement(s, env, initial=True)
             elif isinstance(stmt, ast.Init):
                 target = self.path(stmt.target, env)
                 elements = self.whole(target)
@@ -385,9 +392,9 @@ class _Unroller:
                                    for s in stmt.subtasks)))
             elif isinstance(stmt, ast.Assert):
                 v.asserts.append(replace(stmt, cond=self.expr(stmt.cond, env)))
-            elif isinstance(stmt, ast.Tear):
-                v.tears.extend(e.dotted for p in self.paths(stmt.names, env)
-                               for e in self.whole(p))
+            elif isinstance(stmt, (ast.Tear, ast.StateHint)):
+                names = v.tears if isinstance(stmt, ast.Tear) else v.state_hints
+                names.extend(e.dotted for p in self.paths(stmt.names, env) for e in self.whole(p))
             elif isinstance(stmt, ast.Connect):
                 v.connects.append(replace(stmt, poles=self.paths(stmt.poles, env)))
             elif isinstance(stmt, ast.For):
@@ -396,7 +403,7 @@ class _Unroller:
                 for i in range(lo, hi + 1):
                     inner = {**env, stmt.index: i}
                     for s in stmt.body:
-                        self.statement(s, inner)
+                        self.statement(s, inner, initial)
         except _Stop:
             pass
 

@@ -18,7 +18,7 @@ import sympy as sp
 from . import __version__
 from . import syntax as ast
 from .codeprint import ModelPrinter, Names, PlaceholderPrinter
-from .flatten import FlatEquation, System, parameter_order
+from .flatten import FlatEquation, System, _almost_everywhere, parameter_order
 from .plan import Assign, Block, Call, Check, Plan, outputs_of
 from .symbolic import TIME, Source, ToSympy, symbol
 
@@ -250,7 +250,9 @@ class Emitter:
         out.line(f"{targets}{',' if len(results) == 1 else ''} = rt.solve_block("
                  f"{fn}, {env_tuple}, START_{n}, BLOCK_{n}, {t}, {check_fn}, {float_fn})")
         places = ", ".join(place_of(e.span) for e in block.residuals)
-        self.blocks.append(f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, [{places}])")
+        constraint = _constraint_hint(self.system, block)
+        self.blocks.append(f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, [{places}]"
+                           + (f", {constraint!r})" if constraint else ")"))
 
     def _forward(self, s: Assign, gradient, body: _Writer, named: set[str], letter: str) -> None:
         """gradient[s.target]: its derivatives by the seeds, from those of what it reads
@@ -279,6 +281,18 @@ class Emitter:
         entries that are not 0. None where a host function takes part (it has no derivatives),
         where the code would exceed `budget` lines or the states are too many for the dense
         matrices of the integrators: then they take differences."""
+        found = self._state_gradients(steps, states, budget)
+        if found is None:
+            return None
+        body, gradient = found
+        entries = [f"({i}, {j}): {g}" for i, s in enumerate(states)
+                   for j, g in sorted(gradient.get(f"der({s})", {}).items())]
+        body.line(f"return {{{', '.join(entries)}}}")
+        return body.text()
+
+    def _state_gradients(self, steps, states: list[str], budget: int):
+        """(code, gradient): the code that computes the derivatives of every variable of the
+        steps by the states, forward mode, and the names it gives them; None as in jacobian."""
         n = len(states)
         if n > MAX_JACOBIAN_STATES:
             return None
@@ -294,9 +308,31 @@ class Emitter:
                 self._through_block(step, gradient, body, named, n)
             if len(body.lines) > budget:
                 return None
-        entries = [f"({i}, {j}): {g}" for i, s in enumerate(states)
-                   for j, g in sorted(gradient.get(f"der({s})", {}).items())]
-        body.line(f"return {{{', '.join(entries)}}}")
+        return body, gradient
+
+    def start_code(self, steps, states: list[str], start, budget: int) -> str:
+        """The body of `want == "start"` in evaluate: the residuals of the start equations,
+        their scales, and their derivatives by the states ({(row, state): value}, or None
+        where the states' gradients cannot be generated: then Newton takes differences)."""
+        found = self._state_gradients(steps, states, budget)
+        body = found[0] if found is not None else _Writer(2)
+        residuals, scales, entries = [], [], []
+        for i, eq in enumerate(start.equations):
+            residuals.append(self.code(eq.residual))
+            scales.append(self.code(_magnitude(eq.residual)))
+            if found is None:
+                continue
+            terms: dict[int, list[str]] = {}
+            for name in eq.variables:
+                partial = _almost_everywhere(sp.diff(eq.residual, symbol(name)))
+                if partial == 0 or name not in found[1]:
+                    continue
+                code = self.code(partial)
+                for j, g in found[1][name].items():
+                    terms.setdefault(j, []).append(_product(code, g))
+            entries += [f"({i}, {j}): {_sum(t)}" for j, t in sorted(terms.items())]
+        jacobian = "{" + ", ".join(entries) + "}" if found is not None else "None"
+        body.line(f"return [{', '.join(residuals)}], {jacobian}, [{', '.join(scales)}]")
         return body.text()
 
     def _through_block(self, block: Block, gradient, body: _Writer, named: set[str],
@@ -394,6 +430,17 @@ class Emitter:
             values.append(self.code(init[0]) if init else "0.0")
         start = "np.array([" + ", ".join(values) + "], dtype=float)"
         return f"[{start}, {start}]"  # the last solution, then the start values again
+
+
+def _constraint_hint(system: System, block: Block) -> str:
+    """What it means when a block of constraints among states fails: the states that index
+    reduction chose stop determining the others there."""
+    reduction = system.reduction
+    if reduction is None or not any(id(e) in reduction.involved for e in block.equations):
+        return ""
+    demoted = ", ".join(reduction.demoted[:3])
+    return (f"the states that index reduction chose ({', '.join(reduction.states)}) stop "
+            f"determining the others here; prefer other states with a hint (`state {demoted};`)")
 
 
 _MATH = {
@@ -506,7 +553,7 @@ def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
 
 def emit_module(system: System, plan: Plan, record: list[str] | None = None,
                 simulate: ast.Simulate | None = None, goal_outputs: list[str] | None = None,
-                goal_inputs: list[str] = ()) -> str:
+                goal_inputs: list[str] = (), start=None) -> str:
     """The source of a standalone module for `plan` (dynamics, or a goal if goal_outputs, with
     the inputs the goal names)."""
     e = Emitter(system, plan, keep=_subtask_names(plan))
@@ -520,10 +567,13 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         e.steps(static_steps, static, in_time=False)
         dynamic = _Writer(1)
         e.steps(dynamic_steps, dynamic, in_time=True)
-    jacobian_code = None
+    jacobian_code = start_code = None
     if goal_outputs is None and system.states:
         size = len(dynamic.lines) + sum(f.count("\n") for f in e.functions)
         jacobian_code = e.jacobian(dynamic_steps, list(system.states), 10 * size + 1000)
+        if start is not None:
+            start_code = e.start_code(dynamic_steps, list(system.states), start,
+                                      10 * size + 1000)
 
     used_params = sorted(system.params)
     dynamic_text = dynamic.text() + " " + " ".join(e.ident(f"der({s})") for s in system.states) \
@@ -536,7 +586,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     init_values = []
     for s in states:
         init = system.inits.get(s)
-        init_values.append(e.code(init[0]) if init else "0.0")
+        fixed = init is not None and not any(v.name in system.index for v in init[0].free_symbols)
+        init_values.append(e.code(init[0]) if fixed else "0.0")
     record = list(record or [])
     record_codes = [e.ident(r) for r in record]
     blocks = list(_all_blocks(plan.steps))
@@ -582,6 +633,11 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         functions=e.functions,
         evaluate_env=evaluate_env,
         jacobian_code=jacobian_code,
+        start_code=start_code,
+        start_free=[states.index(n) for n in start.free] if start is not None else [],
+        start_rows=list(start.rows) if start is not None else [],
+        start_equations=[(eq.text, place_of(eq.span)) for eq in start.equations]
+        if start is not None else [],
     )
 
 

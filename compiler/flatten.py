@@ -150,8 +150,10 @@ class TypeTemplates:
     asserts: list[Assertion]
     inits: list[tuple[str, sp.Expr, Span]]
     tears: list[str]
+    state_hints: list[str]
     modifiers: dict[str, list[tuple[str, sp.Expr, Span]]]  # instance -> (param path, value)
     joined: Joined
+    initial: list[tuple[EquationTemplate, tuple[str, ...], Span, str]]  # `initial { ... }`
 
     @property
     def ctype(self) -> ComponentType:
@@ -207,12 +209,7 @@ def build_templates(program: Program, variant: Variant, reporter,
         params[name] = ParamTemplate(name, "const", convert(k.value),
                                      k.unit.text if k.unit else None, k.doc, k.span)
 
-    equations: list = []
-    for eq, key, names in variant.equations:
-        pairs = _pole_pairs(variant, eq)
-        if pairs is not None:
-            equations.extend((ALIAS, pair, eq.span, "") for pair in pairs)
-            continue
+    def template_of(eq: ast.Equation, key, names) -> EquationTemplate:
         template = shared.get(key)
         if template is None:
             slots = {name: f"%{k}" for k, name in enumerate(names)}
@@ -227,8 +224,22 @@ def build_templates(program: Program, variant: Variant, reporter,
                 residual, _variables_of(residual, lambda n: is_var(_unslot(n, names))),
                 _symbols_of(residual), eq.span)
             shared[key] = template
+        return template
+
+    equations: list = []
+    for eq, key, names in variant.equations:
+        pairs = _pole_pairs(variant, eq)
+        if pairs is not None:
+            equations.extend((ALIAS, pair, eq.span, "") for pair in pairs)
+            continue
+        template = template_of(eq, key, names)
         equations.append((template, tuple(_unslot(n, names) for n in template.symbols),
                           eq.span, ""))
+    initial = []
+    for eq, key, names in variant.initial_equations:
+        template = template_of(eq, key, names)
+        initial.append((template, tuple(_unslot(n, names) for n in template.symbols),
+                        eq.span, "initial"))
 
     joined = join(variant, program, reporter)
     for a, b, joined_set in joined.equal:
@@ -264,7 +275,8 @@ def build_templates(program: Program, variant: Variant, reporter,
         for name, element in variant.instances.items()
     }
     return TypeTemplates(variant, params, dict(variant.vars), equations, relations, asserts,
-                         inits, list(variant.tears), modifiers, joined)
+                         inits, list(variant.tears), list(variant.state_hints), modifiers, joined,
+                         initial)
 
 
 def _unslot(name: str, names: tuple[str, ...]) -> str:
@@ -367,6 +379,7 @@ class System:
     connections: list[tuple[str, ConnectionSet]]  # (prefix of the component, its set)
     unconnected: list[tuple[str, Span]]  # flow poles connected to nothing: their flows are 0
     state_hints: set[str] = field(default_factory=set)  # `state x;`: keep x a state if it can be
+    initial: list[FlatEquation] = field(default_factory=list)  # `initial { ... }`, at the start
     reduction: object = None  # what index reduction did (structure.Reduction), if anything
 
     @property
@@ -402,10 +415,12 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
     variables: list[FlatVar] = []
     index: dict[str, int] = {}
     equations: list[FlatEquation] = []
+    initial: list[FlatEquation] = []
     relations: list[FlatRelation] = []
     asserts: list[Assertion] = []
     inits: dict[str, tuple[sp.Expr, Span]] = {}
     tears: set[str] = set()
+    state_hints: set[str] = set()
     der_of: set[str] = set()
     connections: list[tuple[str, ConnectionSet]] = []
     unconnected: list[tuple[str, Span]] = []
@@ -426,12 +441,13 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             q = prefix + name
             index[q] = len(variables)
             variables.append(FlatVar(q, v.unit.text if v.unit else None, v.doc, v.span))
-        for eq, names, span, origin in t.equations:
+        for eq, names, span, origin in t.equations + t.initial:
             names = tuple(qualify(prefix, n) for n in (names or eq.symbols))
             for name in names:
-                if name.startswith("der("):
+                if name.startswith("der(") and origin != "initial":
                     der_of.add(name[4:-1])
-            equations.append(FlatEquation(eq, names, (), span, origin))  # ids filled in below
+            (initial if origin == "initial" else equations).append(
+                FlatEquation(eq, names, (), span, origin))  # ids filled in below
         connections.extend((prefix, c) for c in t.joined.sets)
         unconnected.extend((prefix + name, span) for name, _, span in t.joined.unconnected)
         for r in t.relations:
@@ -449,6 +465,7 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
         for target, value, span in t.inits:
             inits[prefix + target] = (rename(value, prefix), span)
         tears.update(prefix + n for n in t.tears)
+        state_hints.update(prefix + n for n in t.state_hints)
         children = []
         for name, element in variant.instances.items():
             below = {}
@@ -477,13 +494,18 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
         base = variables[index[state]]
         unit = f"({base.unit})/s" if base.unit else None
         variables.append(FlatVar(d, unit, f"time derivative of {state}", base.span))
-    equations = [
+    for e in initial:
+        for n in e.names:
+            if n.startswith("der(") and n not in index:
+                raise error(f"`{n}` in an initial equation: `{n[4:-1]}` is no state (no "
+                            "equation of the model has its derivative)", e.span)
+    equations, initial = ([
         FlatEquation(e.template, e.names,
                      tuple(index[e.qualified(n)] for n in e.template.variables), e.span, e.origin)
-        for e in equations
-    ]
+        for e in group] for group in (equations, initial))
     system = System(root, program, params, variables, index, sorted(der_of), equations,
-                    relations, asserts, inits, tears, root_variant, connections, unconnected)
+                    relations, asserts, inits, tears, root_variant, connections, unconnected,
+                    state_hints, initial)
     _check_relations(system, import_hosts)
     return system
 

@@ -29,7 +29,8 @@ NEW_KEYWORDS = frozenset(
     .split()
 )
 # Of those, the words that no rule of the grammar uses yet: the lexer reports them as names.
-_UNUSED_KEYWORDS = NEW_KEYWORDS - {"package", "for", "in", "connect", "flow"}
+_UNUSED_KEYWORDS = NEW_KEYWORDS - {"package", "for", "in", "connect", "flow", "state",
+                                   "initial"}
 
 
 _TOKEN_WORDS = {
@@ -272,6 +273,12 @@ class _ToAst(Transformer):
         return ast.For(str(index), lo, hi, tuple(body), self.span(keyword, index),
                        self.span(index))
 
+    def initial_block(self, c):
+        body = []
+        for item in c[1:]:
+            body.extend(item if isinstance(item, list) else [item])
+        return ast.Initial(tuple(body), self.span(c[0]))
+
     def range(self, c):
         return c[0], c[1]
 
@@ -342,6 +349,9 @@ class _ToAst(Transformer):
 
     def tear_stmt(self, c):
         return ast.Tear(tuple(c[1]), self.span(c[0]))
+
+    def state_stmt(self, c):
+        return ast.StateHint(tuple(c[1]), self.span(c[0]))
 
     # ---- simulate -------------------------------------------------------------------------
 

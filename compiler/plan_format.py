@@ -62,6 +62,14 @@ def _residual_text(eq) -> str:
     return f"0 = {_expr(eq.residual())}"
 
 
+_TIMES = {1: "once", 2: "twice"}
+
+
+def _equation_text(eq) -> str:
+    """An equation as `0 = residual`; the one a `connect` made as its connection set."""
+    return eq.origin if eq.origin else _residual_text(eq)
+
+
 def _call_text(step: Call) -> str:
     r = step.relation
     subtasks = [f"[{', '.join(s.inputs)} -> {', '.join(s.targets)}]" for s in step.subplans]
@@ -88,6 +96,14 @@ def text(plan: Plan, system: System) -> str:
         lines.append(f"given: {', '.join(plan.inputs) or 'nothing'}; "
                      f"{_count(len(system.params), 'parameter')}")
     lines.append(f"wanted: {', '.join(plan.targets)}")
+    reduction = system.reduction
+    if reduction is not None:
+        lines.append(f"index reduction: {_count(len(reduction.differentiated), 'equation')} "
+                     "differentiated; states kept: " + (", ".join(reduction.states) or "none")
+                     + "; demoted to algebraic: " + (", ".join(reduction.demoted) or "none"))
+        for eq, times in reduction.differentiated:
+            body = f"{_equation_text(eq)}  {_TIMES.get(times, f'{times} times')}"
+            lines.append(f"{'':>8}{body:<56}  {_place(eq.span)}")
     if system.connections:
         lines.append(f"connections: {_count(len(system.connections), 'set')}, each its across "
                      "members equal and its flows summing to 0")
@@ -180,6 +196,13 @@ def to_json(plan: Plan, system: System) -> str:
                          "place": _span_json(joined.span)}
                         for prefix, joined in system.connections],
         "unconnected": [name for name, _ in system.unconnected],
+        "index_reduction": None if system.reduction is None else {
+            "differentiated": [{"equation": _equation_text(eq), "times": times,
+                                "place": _span_json(eq.span)}
+                               for eq, times in system.reduction.differentiated],
+            "states": list(system.reduction.states),
+            "demoted": list(system.reduction.demoted),
+        },
         "steps": [_step_json(s) for s in plan.steps],
     }
     return json.dumps(data, indent=2) + "\n"

@@ -538,10 +538,10 @@ def minimal_extra_inputs(system: System, known: set[int], targets, run: _Synthes
 # ---- problems ----------------------------------------------------------------------------------
 
 
-def plan_dynamics(system: System, record: list[str]) -> Plan:
+def plan_dynamics(system: System, record: list[str], wanted_at_start=()) -> Plan:
     targets = [f"der({s})" for s in system.states]
     targets += [r for r in record if r not in targets and r in system.index]
-    soft = sorted({n for a in system.asserts for n in a.variables})
+    soft = sorted({n for a in system.asserts for n in a.variables} | set(wanted_at_start))
     return synthesize(system, "dynamics", list(system.states), targets, soft, None)
 
 

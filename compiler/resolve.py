@@ -36,8 +36,10 @@ class ComponentType:
     asserts: list[ast.Assert] = field(default_factory=list)
     goals: list[ast.Goal] = field(default_factory=list)
     tears: list[ast.Tear] = field(default_factory=list)
+    state_hints: list[ast.StateHint] = field(default_factory=list)
     connects: list[ast.Connect] = field(default_factory=list)
     loops: list[ast.For] = field(default_factory=list)
+    initials: list[ast.Initial] = field(default_factory=list)
     simulate: ast.Simulate | None = None
 
     def member(self, name: str):
@@ -336,8 +338,9 @@ def _file_functions(spec: ast.SpecFile, reporter: Reporter) -> dict[str, ast.FnD
 
 _STATEMENT_LISTS = {
     ast.Equation: "equations", ast.Init: "inits", ast.Relation: "relations",
-    ast.Assert: "asserts", ast.Goal: "goals", ast.Tear: "tears", ast.Connect: "connects",
-    ast.For: "loops",
+    ast.Assert: "asserts", ast.Goal: "goals", ast.Tear: "tears", ast.StateHint: "state_hints",
+    ast.Connect: "connects",
+    ast.For: "loops", ast.Initial: "initials",
 }
 
 
@@ -407,7 +410,7 @@ _CONST = frozenset({"const"})
 
 # Where a whole array (a name without an index) may stand instead of a number.
 _WHOLE_ARRAY_WHERE = ("a parameter's default", "a parameter value", "an argument of `interp`",
-                      "`record`", "`init`", "`tear`", "an `init` value")
+                      "`record`", "`init`", "`tear`", "`state`", "an `init` value")
 
 
 class _Checker:
@@ -419,6 +422,7 @@ class _Checker:
         self.own = set(map(id, ctype.decl.body))
         self.dimensions = DimensionChecker(self._unit_of, reporter)
         self.indices: frozenset[str] = frozenset()  # the `for` indices in scope
+        self.in_initial = False
 
     def owned(self, stmt) -> bool:
         """Inherited statements were checked in their own component; check each place once."""
@@ -446,8 +450,8 @@ class _Checker:
             if self.owned(inst):
                 self._size(inst)
                 self._instance(inst)
-        for stmt in c.equations + c.inits + c.relations + c.asserts + c.tears + c.connects \
-                + c.loops:
+        for stmt in c.equations + c.inits + c.relations + c.asserts + c.tears + c.state_hints \
+                + c.connects + c.loops + c.initials:
             if self.owned(stmt):
                 self.statement(stmt)
         for goal in c.goals:
@@ -462,7 +466,7 @@ class _Checker:
             self._equation(stmt)
         elif isinstance(stmt, ast.Init):
             self.name(stmt.target, frozenset({"var"}), "`init`")
-            self.expr(stmt.value, _STATIC, "an `init` value")
+            self.expr(stmt.value, _DYNAMIC, "an `init` value")
         elif isinstance(stmt, ast.Relation):
             self._relation(stmt)
         elif isinstance(stmt, ast.Assert):
@@ -470,10 +474,29 @@ class _Checker:
         elif isinstance(stmt, ast.Tear):
             for n in stmt.names:
                 self.name(n, frozenset({"var"}), "`tear`")
+        elif isinstance(stmt, ast.StateHint):
+            for n in stmt.names:
+                self.name(n, frozenset({"var"}), "`state`")
         elif isinstance(stmt, ast.Connect):
             self._connect(stmt)
         elif isinstance(stmt, ast.For):
             self._loop(stmt)
+        elif isinstance(stmt, ast.Initial):
+            if self.indices or self.in_initial:
+                self.reporter.error("`initial` cannot stand inside `for` or `initial`; put the "
+                                    "`for` inside `initial { ... }`", stmt.span)
+                return
+            self.in_initial = True
+            try:
+                for inner in stmt.body:
+                    if isinstance(inner, (ast.Equation, ast.For)):
+                        self.statement(inner)
+                    else:
+                        self.reporter.error(
+                            "`initial { ... }` holds equations (and `for` loops of them) that "
+                            "hold at the start", inner.span)
+            finally:
+                self.in_initial = False
         else:
             what = {ast.Param: "a `param`", ast.Const: "a `const`", ast.Var: "a `var`",
                     ast.Pole: "a `pole`", ast.Instance: "an instance", ast.FnDecl: "a `fn`",
@@ -483,6 +506,12 @@ class _Checker:
                 "declared with a size: `var x[N];`)", stmt.span)
 
     def _loop(self, loop: ast.For) -> None:
+        if self.in_initial:
+            for stmt in loop.body:
+                if not isinstance(stmt, (ast.Equation, ast.For)):
+                    self.reporter.error(
+                        "`initial { ... }` holds equations (and `for` loops of them) that hold "
+                        "at the start", stmt.span)
         for bound in (loop.lo, loop.hi):
             self.expr(bound, _CONST, "the range of `for`", allow_time=False)
         if loop.index in self.indices:

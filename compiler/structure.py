@@ -33,6 +33,7 @@ class Reduction:
     differentiated: tuple[tuple[FlatEquation, int], ...]  # equation as written, how often
     states: tuple[str, ...]  # the states kept
     demoted: tuple[str, ...]  # the variables that were states and are algebraic now
+    involved: frozenset[int]  # id() of the equations differentiated and of their derivatives
 
 
 def reduce_index(system: System) -> System:
@@ -224,13 +225,16 @@ class _Graph:
                 v = self.diff_to_var[v]
             return v
 
+        inits = self.system.inits
+
         def preference(v: int):
             """Chosen first: derivatives of the variables that differentiation made (so that the
-            variables of the spec stay states); last: those of variables with a `state` hint."""
+            variables of the spec stay states), then those of variables without an `init`;
+            last: those of variables with a `state` hint."""
             base = self.variables[lowest(v)].name
             antiderivative = self.variables[self.diff_to_var[v]].name
             return (antiderivative in hints or base in hints,
-                    not antiderivative.startswith("der("), v)
+                    not antiderivative.startswith("der("), base in inits, v)
 
         dummies: set[int] = set()
         level_eqs = [e for e in range(len(self.equations))
@@ -273,8 +277,10 @@ class _Graph:
                 d, n = self.eq_to_diff[d], n + 1
             if n:
                 counts[e] = n
+        involved = frozenset(id(self.equations[e]) for e in range(len(self.equations))
+                             if self.eq_to_diff[e] != -1 or self.diff_to_eq[e] != -1)
         reduction = Reduction(
             tuple((self.system.equations[e], n) for e, n in sorted(counts.items())),
-            tuple(states), tuple(demoted))
+            tuple(states), tuple(demoted), involved)
         return replace(self.system, variables=self.variables, index=self.index,
                        equations=self.equations, states=states, reduction=reduction)

@@ -357,6 +357,22 @@ class Tear:
 
 
 @dataclass(frozen=True)
+class Initial:
+    """`initial { ... }`: equations that hold at the start only."""
+
+    body: tuple["Statement", ...]
+    span: Span
+
+
+@dataclass(frozen=True)
+class StateHint:
+    """`state x, y;`: prefer these variables as states where index reduction has a choice."""
+
+    names: tuple[Path, ...]
+    span: Span
+
+
+@dataclass(frozen=True)
 class Connect:
     """`connect(a, b, ...)`: poles joined into one connection set."""
 
@@ -400,7 +416,7 @@ class Simulate:
 
 Statement = (
     Param | Const | Var | Pole | Instance | Equation | Init | Relation | FnDecl | Assert | Goal
-    | Tear | Connect | For | Simulate
+    | Tear | StateHint | Connect | For | Initial | Simulate
 )
 
 

@@ -155,6 +155,9 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
     jacobian = ((lambda t, x: evaluate(t, as_input(x), "jacobian"))
                 if getattr(model, "HAS_JACOBIAN", False) else None)
 
+    if getattr(model, "START_EQUATIONS", None):
+        x0 = start_state(model, lambda t, x, want: evaluate(t, as_input(x), want), x0, s.start,
+                         s.rtol, s.atol)
     if s.init == "steady":
         try:
             x0 = steady_state(rhs, x0, s.start, model.STATES, s.atol, jacobian)
@@ -215,6 +218,65 @@ def steady_state(rhs, x0, t, names, atol, jacobian=None):
         raise ModelError("init = steady: no steady state found: Newton's method "
                          + exc.message.replace("loop block steady state ", ""),
                          None, t, exc.member) from None
+
+
+def start_state(model, evaluate, x0, t, rtol, atol):
+    """The states at the start: the free ones (model.START_FREE) solved by Newton for the start
+    equations that determine them (model.START_ROWS), with the model's derivatives of the start
+    equations by the states (else differences); then every start equation checked within the
+    run's tolerances: one that does not hold over-determines the start."""
+    free, rows = list(model.START_FREE), list(model.START_ROWS)
+    x0 = np.array(x0, dtype=float)
+
+    def residuals(x):
+        r, jac, scales = evaluate(t, x, "start")
+        return r, jac, scales
+
+    if free:
+        def system(z):
+            x = x0.copy()
+            x[free] = np.asarray(z, dtype=float).reshape((len(free),) + x0.shape[1:])
+            r, jac, scales = residuals(x)
+            if jac is None:
+                jac = _start_differences(residuals, x, free, rows, r)
+            J = [[jac.get((k, j), 0.0) for j in free] for k in rows]
+            return [r[k] for k in rows], J, [scales[k] for k in rows]
+
+        names = [model.STATES[j] for j in free]
+        try:
+            z = newton.solve(system, x0[free], names, "start", None, t, 1e-3 * atol)
+        except ModelError as exc:
+            if not exc.message.startswith("loop block start"):
+                raise
+            text, place = model.START_EQUATIONS[rows[0]]
+            raise ModelError("the start problem has no solution: Newton's method for "
+                             + exc.message.replace("loop block start ", ""), place, t,
+                             exc.member) from None
+        x0[free] = np.asarray(z).reshape((len(free),) + x0.shape[1:])
+    r, _, scales = residuals(x0)
+    for k, (text, place) in enumerate(model.START_EQUATIONS):
+        if k in rows:
+            continue
+        off = np.abs(np.asarray(r[k], dtype=float))
+        if np.any(off > atol + rtol * np.abs(np.asarray(scales[k], dtype=float))):
+            member = int(np.argmax(off)) if np.ndim(off) else None
+            raise ModelError(
+                f"the start is over-determined and inconsistent: {text} does not hold with the "
+                f"other start values ({float(np.max(off)):.3g} off)",
+                place, t, member)
+    return x0
+
+
+def _start_differences(residuals, x, free, rows, r0):
+    out = {}
+    for j in free:
+        h = 1e-7 * np.maximum(np.abs(x[j]), 1e-3)
+        shifted = x.copy()
+        shifted[j] = x[j] + h
+        r1 = residuals(shifted)[0]
+        for k in rows:
+            out[(k, j)] = (np.asarray(r1[k]) - np.asarray(r0[k])) / h
+    return out
 
 
 def _explain_nonfinite(model, evaluate, t, x):

@@ -16,6 +16,7 @@ class BlockInfo:
     number: int
     tears: tuple[str, ...]
     places: list  # of the residual equations, in order
+    constraint: str = ""  # for a block of constraints among states: what a failure means
 
 
 def solve_block(system, env, start, info: BlockInfo, t, checks=None, floats=None):
@@ -47,10 +48,13 @@ def solve_block(system, env, start, info: BlockInfo, t, checks=None, floats=None
             if len(start) < 2 or np.array_equal(start[0], start[1]):
                 raise
             x = from_(start[1])
-    except ModelError:
+    except ModelError as exc:
         if checks is not None:
             for values in reversed(iterates):
                 checks(*values)
+        if info.constraint:
+            raise ModelError(f"{exc.message}: {info.constraint}", exc.place, exc.time,
+                             exc.member) from None
         raise
     start[0] = x
     return iterates[-1]
