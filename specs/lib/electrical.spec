@@ -1,0 +1,61 @@
+// Analog electrical elements: pins carry the potential and, as a flow, the current that enters
+// the component there.
+
+package electrical;
+
+/// A linear resistor: `v = R*i`, `v = p.v - n.v`, the current `i` from p to n.
+component Resistor {
+    param R = 1 [Ohm] "resistance";
+    var v [V] "voltage drop", i [A] "current from p to n", v_p [V], i_p [A], v_n [V], i_n [A];
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    v = R*i;
+}
+
+/// A linear capacitor: `C*der(v) = i`.
+component Capacitor {
+    param C = 1 [F] "capacitance";
+    var v [V] "voltage", i [A] "current from p to n", v_p [V], i_p [A], v_n [V], i_n [A];
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    i = C*der(v);
+}
+
+/// A linear inductor: `L*der(i) = v`.
+component Inductor {
+    param L = 1 [H] "inductance";
+    var v [V] "voltage", i [A] "current from p to n", v_p [V], i_p [A], v_n [V], i_n [A];
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    L*der(i) = v;
+}
+
+/// The reference potential, 0 V.
+component Ground {
+    var v [V], i [A];
+    pole p = (v, flow i);
+    v = 0;
+}
+
+/// A voltage step: `offset` before `startTime`, `offset + V` from then on.
+component StepVoltage {
+    param V = 1 [V] "height of the step";
+    param offset = 0 [V] "voltage before the step";
+    param startTime = 0 [s] "time of the step";
+    var v [V] "voltage", i [A] "current from p to n", v_p [V], i_p [A], v_n [V], i_n [A];
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    v = offset + V*step(time, startTime);
+}

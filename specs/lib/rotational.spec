@@ -1,0 +1,81 @@
+// One-dimensional rotational mechanics: flanges carry the angle and, as a flow, the torque
+// that enters the component there.
+
+package rotational;
+
+/// A rigid inertia between two flanges, `J*der(w) = flange_a.tau + flange_b.tau`.
+component Inertia {
+    param J = 1 [kg*m^2] "moment of inertia";
+    var phi [rad] "angle", w [rad/s] "angular velocity", a [rad/s^2] "angular acceleration",
+        phi_a [rad], tau_a [N*m] "torque into flange a", phi_b [rad],
+        tau_b [N*m] "torque into flange b";
+    pole flange_a = (phi_a, flow tau_a);
+    pole flange_b = (phi_b, flow tau_b);
+    phi = phi_a;
+    phi = phi_b;
+    w = der(phi);
+    a = der(w);
+    J*a = tau_a + tau_b;
+}
+
+/// An ideal gear without inertia, housed in `support`: `phi_a = ratio*phi_b` relative to the
+/// support, and no power lost.
+component IdealGear {
+    param ratio = 1 "transmission ratio, flange_a to flange_b";
+    var phi_a [rad] "angle of flange a", tau_a [N*m], phi_b [rad] "angle of flange b",
+        tau_b [N*m], phi_s [rad] "angle of the support", tau_s [N*m] "torque into the support";
+    pole flange_a = (phi_a, flow tau_a);
+    pole flange_b = (phi_b, flow tau_b);
+    pole support = (phi_s, flow tau_s);
+    phi_a - phi_s = ratio*(phi_b - phi_s);
+    0 = ratio*tau_a + tau_b;
+    tau_s = -tau_a - tau_b;
+}
+
+/// A linear spring between two flanges: `tau = c*(phi_rel - phi_rel0)`.
+component Spring {
+    param c = 1e5 [N*m/rad] "spring constant";
+    param phi_rel0 = 0 [rad] "angle at rest";
+    var phi_rel [rad] "relative angle, flange_b - flange_a", tau [N*m] "torque in the spring",
+        phi_a [rad], tau_a [N*m], phi_b [rad], tau_b [N*m];
+    pole flange_a = (phi_a, flow tau_a);
+    pole flange_b = (phi_b, flow tau_b);
+    phi_rel = phi_b - phi_a;
+    tau_b = tau;
+    tau_a = -tau;
+    tau = c*(phi_rel - phi_rel0);
+}
+
+/// A linear damper between two flanges: `tau = d*w_rel`; its relative angle is preferred as a
+/// state, as in the Modelica library.
+component Damper {
+    param d = 0 [N*m*s/rad] "damping constant";
+    var phi_rel [rad] "relative angle, flange_b - flange_a", w_rel [rad/s] "relative speed",
+        tau [N*m] "torque in the damper", phi_a [rad], tau_a [N*m], phi_b [rad], tau_b [N*m];
+    pole flange_a = (phi_a, flow tau_a);
+    pole flange_b = (phi_b, flow tau_b);
+    state phi_rel;
+    phi_rel = phi_b - phi_a;
+    w_rel = der(phi_rel);
+    tau_b = tau;
+    tau_a = -tau;
+    tau = d*w_rel;
+}
+
+/// A flange fixed in the housing at the angle `phi0`.
+component Fixed {
+    param phi0 = 0 [rad] "angle of the flange";
+    var phi [rad], tau [N*m] "torque into the housing";
+    pole flange = (phi, flow tau);
+    phi = phi0;
+}
+
+/// A torque source: `tau` drives the flange, the support takes the reaction.
+component Torque {
+    var tau [N*m] "driving torque, the input", phi [rad], tau_flange [N*m], phi_s [rad],
+        tau_s [N*m];
+    pole flange = (phi, flow tau_flange);
+    pole support = (phi_s, flow tau_s);
+    tau_flange = -tau;
+    tau_s = tau;
+}
