@@ -432,6 +432,12 @@ class Emitter:
         return f"[{start}, {start}]"  # the last solution, then the start values again
 
 
+def _leftover_text(eq: FlatEquation) -> str:
+    from .plan_format import _expr
+
+    return eq.origin or f"0 = {_expr(eq.residual())}"
+
+
 def _constraint_hint(system: System, block: Block) -> str:
     """What it means when a block of constraints among states fails: the states that index
     reduction chose stop determining the others there."""
@@ -576,8 +582,14 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
                                       10 * size + 1000)
 
     used_params = sorted(system.params)
+    record = list(record or [])
+    record_codes = [e.ident(r) for r in record]
+    for eq in plan.leftovers:  # their residuals and scales come after the recorded values
+        template = eq.template
+        record_codes.append(e.eq_code(eq, ("residual",), lambda: template.residual))
+        record_codes.append(e.eq_code(eq, ("scale",), lambda: _magnitude(template.residual)))
     dynamic_text = dynamic.text() + " " + " ".join(e.ident(f"der({s})") for s in system.states) \
-        + " " + " ".join(e.ident(r) for r in (record or []))
+        + " " + " ".join(record_codes) + " " + (start_code or "")
     bound = {e.names[n] for n in system.params} | {f"START_{b.number}" for b in _all_blocks(
         plan.steps)} | {e.ident(n) for st in plan.steps if st.static
                         for n in outputs_of(st)}
@@ -588,8 +600,6 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         init = system.inits.get(s)
         fixed = init is not None and not any(v.name in system.index for v in init[0].free_symbols)
         init_values.append(e.code(init[0]) if fixed else "0.0")
-    record = list(record or [])
-    record_codes = [e.ident(r) for r in record]
     blocks = list(_all_blocks(plan.steps))
     settings, sweeps = _simulate_code(system, simulate, e)
     units = {v.name: v.unit for v in system.variables if v.unit}
@@ -617,7 +627,9 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         states=[(s, e.ident(s)) for s in states],
         derivatives=[e.ident(f"der({s})") for s in states],
         init_values=init_values,
-        record=list(zip(record, record_codes)),
+        record=list(zip(record, record_codes[:len(record)])),
+        record_codes=record_codes,
+        leftovers=[(_leftover_text(eq), place_of(eq.span)) for eq in plan.leftovers],
         static_code=static.text(),
         dynamic_code=dynamic.text(),
         blocks=[(b.number, e.start_values(b)) for b in blocks],

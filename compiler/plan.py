@@ -91,6 +91,8 @@ class Plan:
     targets: tuple[str, ...]
     steps: tuple[Step, ...]
     warnings: list[Diagnostic] = field(default_factory=list)
+    # equations whose variables are all computed by other means: checked at every sample
+    leftovers: tuple = ()
 
     def computed(self) -> list[str]:
         out = []

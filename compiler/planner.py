@@ -390,10 +390,15 @@ def synthesize(system: System, problem: str, inputs: list[str], targets: list[st
     missing = [v for v in target_ids if not run.known[v]]
     if missing:
         raise SpecError(_unreachable(system, run, known, target_ids, missing, span))
-    errors, warnings = _leftovers(system, run)
+    errors, warnings, leftovers = _leftovers(system, run)
     if errors:
         raise SpecError(errors)
+    if problem == "dynamics":  # checked numerically at every sample instead
+        warnings = [w for w in warnings if not w.message.startswith("equation left over")]
+    else:
+        leftovers = []
     wanted = target_ids + [index[n] for n in soft_targets if run.known[index[n]]]
+    wanted += [v for eq in leftovers for v in eq.variables]
     steps = prune(run.steps, wanted, system)
     steps, skipped = _place_checks(steps, system, known)
     for a in skipped:
@@ -402,11 +407,12 @@ def synthesize(system: System, problem: str, inputs: list[str], targets: list[st
                 "warning", "this assertion is never checked: some of its variables cannot be "
                 "computed", a.span))
     steps = _mark_static(_renumber(steps), system, known)
-    return Plan(problem, tuple(inputs), tuple(targets), tuple(steps), warnings)
+    return Plan(problem, tuple(inputs), tuple(targets), tuple(steps), warnings,
+                tuple(leftovers))
 
 
 def _leftovers(system: System, run: _Synthesis):
-    errors, warnings = [], []
+    errors, warnings, leftovers = [], [], []
     in_block = {}
     for step in run.steps:
         if isinstance(step, Block) and len(step.unknowns) > 1:
@@ -434,7 +440,8 @@ def _leftovers(system: System, run: _Synthesis):
                 "warning",
                 f"equation left over: its variables ({names}) are all computed by other means",
                 eq.span))
-    return errors, warnings
+            leftovers.append(eq)
+    return errors, warnings, leftovers
 
 
 def _unreachable(system: System, run: _Synthesis, known: set[int], targets, missing, span):

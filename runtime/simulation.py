@@ -166,17 +166,28 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
             raise ModelError(exc.message, place, exc.time, exc.member) from None
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress, jacobian)
-    return _record(model, evaluate, times, states, batch, as_input)
+    return _record(model, evaluate, times, states, batch, as_input, s.rtol, s.atol)
 
 
-def _record(model, evaluate, times, states, batch, as_input):
+def _record(model, evaluate, times, states, batch, as_input, rtol, atol):
     series = {name: np.empty((len(times), batch)) for name in model.RECORD}
+    leftovers = getattr(model, "LEFTOVERS", [])
     for k, t in enumerate(times):
         if not np.all(np.isfinite(states[k])):
             bad = [n for n, row in zip(model.STATES, states[k]) if not np.all(np.isfinite(row))]
             raise ModelError(f"state `{bad[0]}` is not a finite number (the integration diverged)",
                              None, t)
         _, values = evaluate(t, as_input(states[k]), "record")
+        rest = values[len(model.RECORD):]
+        for (text, place), residual, scale in zip(leftovers, rest[::2], rest[1::2]):
+            off = np.abs(np.asarray(residual, dtype=float))
+            if np.any(~(off <= atol + rtol * np.abs(np.asarray(scale, dtype=float)))):
+                member = int(np.argmax(off)) if np.ndim(off) else None
+                raise ModelError(
+                    f"this equation does not hold: its variables are all computed by other "
+                    f"equations, and `{text}` is {float(np.max(off)):.3g} off (more than atol + "
+                    "rtol times its terms)",
+                    place, t, member)
         for name, v in zip(model.RECORD, values):
             series[name][k] = v
             if not np.all(np.isfinite(series[name][k])):

@@ -433,3 +433,28 @@ def test_steady_initialisation_of_many_states(cli, write, tmp_path, n):
     assert r.code == 0, r.err
     header, data = read_csv(out)
     assert np.allclose(data[:, 1], 0.5) and np.allclose(data[:, 2], 0.5 ** n)
+
+
+LEFTOVER = """
+    component Redundant {{
+        var x, y;
+        der(x) = -x;
+        y = 2*x;
+        y = x + {other};
+        init x = 1;
+        simulate {{ stop = 1; }}
+    }}
+"""
+
+
+def test_a_left_over_equation_is_checked_at_every_sample(cli, write, tmp_path):
+    r = cli("run", write("ok.spec", LEFTOVER.format(other="x")))
+    assert r.code == 0 and "left over" not in r.err
+    out = tmp_path / "bad.csv"
+    r = cli("run", write("bad.spec", LEFTOVER.format(other="x*(1 + time)")), "--out", out)
+    assert r.code == 1 and not out.exists()
+    line, column, message = first(r)
+    assert (line, column) == (5, 5)
+    assert message.startswith("this equation does not hold: its variables are all computed by "
+                              "other equations, and `0 = y - x - x*(1 + time)` is ")
+    assert "at t = 0.001 s" in message
