@@ -26,7 +26,60 @@ def _as_array(values, n, batch):
 
 
 def solve(system, start, names, block, place, t, absolute=0.0, floats=None):
-    """Solve system(x) = 0 for the tear variables x, from `start`.
+    """Solve system(x) = 0 for the tear variables x, from `start`: by damped Newton, and where
+    that fails (a saturating amplifier makes it jump between its branches), by a homotopy from
+    the start point (see _homotopy). Raises ModelError naming the block, its variables, the
+    time and what was tried."""
+    try:
+        return _newton(system, start, names, block, place, t, absolute, floats)
+    except ModelError as failure:
+        if not failure.message.startswith(f"loop block {block} "):
+            raise  # not the iteration's own failure
+        x, reached = _homotopy(system, start, names, block, place, t, absolute)
+        if x is not None:
+            return x
+        raise ModelError(f"{failure.message}; tried damped Newton from the last solution, then "
+                         f"a homotopy from it, which got {reached:.0%} of the way",
+                         failure.place, failure.time, failure.member) from None
+
+
+HOMOTOPY_SOLVES = 60
+
+
+def _homotopy(system, start, names, block, place, t, absolute):
+    """The Newton homotopy H(x, s) = r(x) - (1 - s)*r(start) = 0, followed from s = 0 (where
+    `start` solves it) to s = 1 (the block) in steps that grow while Newton converges and
+    shrink where it does not: a path of roots that a wild Newton step would jump over. (x, 1)
+    where it arrives, else (None, the s it reached)."""
+    x = np.array(start, dtype=float)
+    r0 = [np.asarray(v, dtype=float) for v in system(_values(x))[0]]
+    s, step = 0.0, 0.1
+    for _ in range(HOMOTOPY_SOLVES):
+        target = min(1.0, s + step)
+
+        def deformed(values, target=target):
+            residual, jacobian, scales = system(values)
+            shifted = [r - (1 - target) * r0_i for r, r0_i in zip(residual, r0)]
+            if scales is not None:
+                scales = [sc + (1 - target) * np.abs(r0_i) for sc, r0_i in zip(scales, r0)]
+            return shifted, jacobian, scales
+
+        try:
+            x = _newton(deformed, x, names, block, place, t, absolute, None)
+        except ModelError:
+            step /= 4
+            if step < 1e-4:
+                return None, s
+            continue
+        s = target
+        if s >= 1.0:
+            return x, 1.0
+        step = min(2 * step, 0.5)
+    return None, s
+
+
+def _newton(system, start, names, block, place, t, absolute=0.0, floats=None):
+    """Solve system(x) = 0 for the tear variables x, from `start`, by damped Newton.
 
     `system(x)` returns (residuals, jacobian, scales): n residuals, an n x n nested sequence of
     partial derivatives, and for each residual the sum of the magnitudes of its terms (or None),

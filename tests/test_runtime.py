@@ -354,7 +354,46 @@ def test_a_loop_that_does_not_converge(cli, write, tmp_path):
     r = cli("run", path, "--out", tmp_path / "c.csv")
     assert r.code == 1
     assert "loop block 1" in r.err and "at t = 0" in r.err and "x =" in r.err
+    assert "tried damped Newton from the last solution, then a homotopy from it" in r.err
     assert not (tmp_path / "c.csv").exists()
+
+
+OPAMP = """
+    /// An inverting amplifier, gain -R2/R1 = -10, of a limited op amp driven into saturation.
+    component Inverting {{
+        param A = 1e5;
+        param Vmax = 15;
+        param R1 = 1e3;
+        param R2 = 1e4;
+        var u, v_n, v_in, v_out, i1, i2, dummy;
+        u = 3*sine(time, 1, 0);
+        i1 = (u - v_n)/R1;
+        i2 = (v_n - v_out)/R2;
+        i1 = i2;
+        v_in = 0 - v_n;
+        v_out = max(-Vmax, min(Vmax, A*v_in));
+        der(dummy) = 0;
+        {tear}
+        simulate {{ stop = 1; output = 0.01; record = (v_out); }}
+    }}
+"""
+
+
+def test_a_saturating_amplifier_converges_whatever_the_tear(cli, write, tmp_path):
+    """With the current as the tear, damped Newton jumps between the saturated branches; the
+    homotopy from the last solution follows the root."""
+    outputs = []
+    for tear in ("", "tear i1;"):
+        out = tmp_path / f"o{len(outputs)}.csv"
+        r = cli("run", write("amp.spec", OPAMP.format(tear=tear)), "--out", out)
+        assert r.code == 0, r.err
+        header, data = read_csv(out)
+        outputs.append(data[:, 1])
+        t = data[:, 0]
+        gain = -10 / (1 + 11 / 1e5)  # closed loop, with the op amp's finite gain
+        assert np.allclose(data[:, 1], np.clip(3 * gain * np.sin(2 * np.pi * t), -15, 15),
+                           atol=1e-6)
+    assert np.allclose(outputs[0], outputs[1], atol=1e-9)
 
 
 def test_an_exception_in_a_host_function(cli, write, tmp_path):

@@ -203,14 +203,15 @@ def test_a_closed_nozzle_stops_the_run(cli, tmp_path):
     assert not (tmp_path / "x.csv").exists()
 
 
-def test_a_loop_that_does_not_converge_says_what_where_and_when(cli, tmp_path):
-    # a gap of 0.1 um cannot pass the start flows of the nozzles (4e-6 m^3/s)
+def test_a_gap_too_narrow_stops_the_run_with_the_models_own_message(cli, tmp_path):
+    # a gap of 0.1 um: the loop's damped Newton alone does not find the start flows of the
+    # nozzles; its homotopy does, and the flapper soon closes a nozzle
     r = cli("run", FIGS / "fig4_step.spec", "--set", "sv.nf.hsymm=1e-7", "--out",
             tmp_path / "x.csv")
     assert r.code == 1
     line, col, msg = first(r)
-    assert msg.startswith("loop block 1 did not converge") and "at t = 0 s" in msg
-    assert "sv.nf.N1.q =" in msg and "largest residual" in msg
+    assert msg.startswith("assertion failed: the flapper closes a nozzle") and "at t = " in msg
+    assert "nozzle_flapper.spec" in r.err.splitlines()[0]
     assert not (tmp_path / "x.csv").exists()
 
 
