@@ -47,5 +47,25 @@ def array_chain_spec(n: int, written_out: bool = False) -> str:
     return "\n".join(lines) + "\n"
 
 
+def gear_chain_spec(n: int) -> str:
+    """N inertias, each joined to the next by an ideal gear (phi[k] = ratio*phi[k + 1]), a
+    torque on the first: N - 1 constraints among the states, one degree of freedom."""
+    return "\n".join([
+        f"/// {n} inertias coupled by gears.",
+        "component GearChain {",
+        f"    const N = {n};",
+        "    param J = 1 [kg*m^2];",
+        "    param ratio = 1;",
+        "    param T = 1 [N*m];",
+        "    var phi[N] [rad], w[N] [rad/s], ta[N] [N*m], tb[N] [N*m];",
+        "    for k in 1:N { der(phi[k]) = w[k]; J*der(w[k]) = ta[k] + tb[k]; }",
+        "    ta[1] = T;",
+        "    tb[N] = 0;",
+        "    for k in 1:N - 1 { phi[k] = ratio*phi[k + 1]; ratio*tb[k] + ta[k + 1] = 0; }",
+        "    simulate { stop = 1; output = 0.1; record = (phi[1], phi[N]); }",
+        "}",
+    ]) + "\n"
+
+
 if __name__ == "__main__":
     sys.stdout.write(chain_spec(int(sys.argv[1])))

@@ -48,6 +48,54 @@ def reduce_index(system: System) -> System:
     return graph.reduced(dummies)
 
 
+def augment(root: int, neighbours, assign: dict[int, int]):
+    """A shortest alternating path from equation `root` to a free variable, flipped into the
+    matching `assign` (variable -> equation): None; or, where there is none, the equations and
+    variables it visited in vain. Breadth first: on a chain the nearest free variable is near,
+    where a depth-first search walks the chain's whole matched part first."""
+    visited_vars: set[int] = set()
+    visited_eqs = [root]
+    came: dict[int, int] = {}  # equation -> the variable it is matched to, by which reached
+    parent: dict[int, int] = {}  # variable -> the equation that reached it
+    frontier = [root]
+    while frontier:
+        following = []
+        for e in frontier:
+            for v in neighbours(e):
+                if v in visited_vars:
+                    continue
+                visited_vars.add(v)
+                parent[v] = e
+                if v not in assign:  # flip the path back to the root
+                    while True:
+                        previous = came.get(e)
+                        assign[v] = e
+                        if previous is None:
+                            return None
+                        v, e = previous, parent[previous]
+                nxt = assign[v]
+                came[nxt] = v
+                visited_eqs.append(nxt)
+                following.append(nxt)
+        frontier = following
+    return visited_eqs, visited_vars
+
+
+def matching(equations, neighbours) -> dict[int, int]:
+    """equation -> variable of a maximum matching: greedy, then shortest augmenting paths."""
+    assign: dict[int, int] = {}
+    for e in equations:
+        for v in neighbours(e):
+            if v not in assign:
+                assign[v] = e
+                break
+    matched = set(assign.values())
+    for e in equations:
+        if e not in matched:
+            augment(e, neighbours, assign)
+    return {e: v for v, e in assign.items()}
+
+
 class _Graph:
     def __init__(self, system: System):
         self.system = system
@@ -80,32 +128,7 @@ class _Graph:
     def augment(self, root: int):
         """An alternating path from equation `root` to a free highest derivative (the matching
         updated), or the equations and variables it visited in vain."""
-        visited_vars: set[int] = set()
-        visited_eqs = [root]
-        stack = [(root, iter(self.neighbours(root)))]
-        through: list[int] = []
-        while stack:
-            e, candidates = stack[-1]
-            free = next((v for v in self.neighbours(e) if v not in self.assign), None)
-            if free is not None:  # look ahead before going deeper
-                visited_vars.add(free)
-                for (eq, _), var in zip(stack, through + [free]):
-                    self.assign[var] = eq
-                return None
-            for v in candidates:
-                if v in visited_vars:
-                    continue
-                visited_vars.add(v)
-                through.append(v)
-                nxt = self.assign[v]
-                visited_eqs.append(nxt)
-                stack.append((nxt, iter(self.neighbours(nxt))))
-                break
-            else:
-                stack.pop()
-                if through:
-                    through.pop()
-        return visited_eqs, visited_vars
+        return augment(root, self.neighbours, self.assign)
 
     def pantelides(self) -> bool:
         """Differentiate until every equation has a highest derivative of its own; False when
@@ -154,8 +177,6 @@ class _Graph:
         for v in range(len(self.variables)):
             while self.diff_to_var[base[v]] != -1:
                 base[v] = self.diff_to_var[base[v]]
-        from .matching import maximum_matching
-
         eqs = list(range(len(self.equations))) + [-1 - k for k in range(len(self.relation_eqs))]
 
         def classes(e):
@@ -163,7 +184,7 @@ class _Graph:
                 return [base[self.relation_eqs[-1 - e][1]]]
             return sorted({base[v] for v in self.eq_vars[e]})
 
-        return len(maximum_matching(eqs, classes)) == len(eqs)
+        return len(matching(eqs, classes)) == len(eqs)
 
     def new_derivative_var(self, v: int) -> int:
         if self.var_to_diff[v] != -1:
@@ -241,11 +262,9 @@ class _Graph:
                      if self.diff_to_eq[e] != -1 and self.eq_to_diff[e] == -1]
         level_vars = {v for e in level_eqs for v in self.eq_vars[e]
                       if self.diff_to_var[v] != -1 and self.var_to_diff[v] == -1}
-        from .matching import maximum_matching
-
         while level_eqs:
             rank = {v: k for k, v in enumerate(sorted(level_vars, key=preference))}
-            chosen = maximum_matching(
+            chosen = matching(
                 level_eqs, lambda e: sorted((v for v in self.eq_vars[e] if v in rank),
                                             key=rank.__getitem__))
             if len(chosen) < len(level_eqs):

@@ -52,3 +52,15 @@ def test_array_chain_benchmark_specs_agree(cli, tmp_path):
         assert r.code == 0, r.err
         ends.append(values(r.out)["x[30]"])
     assert ends[0] == ends[1]
+
+
+def test_gear_chain_benchmark_spec_keeps_one_degree_of_freedom(cli, tmp_path):
+    from chain_spec import gear_chain_spec
+
+    path = tmp_path / "gears.spec"
+    path.write_text(gear_chain_spec(20))
+    r = cli("run", path)
+    assert r.code == 0, r.err
+    end = values(r.out)
+    assert end["phi[1]"] == pytest.approx(1 / 20 / 2, rel=1e-6)  # T t^2 / (2 N J), ratio 1
+    assert end["phi[20]"] == pytest.approx(end["phi[1]"], rel=1e-9)
