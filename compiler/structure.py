@@ -246,16 +246,17 @@ class _Graph:
                 v = self.diff_to_var[v]
             return v
 
-        inits = self.system.inits
+        inits, written = self.system.inits, set(self.system.states)
 
         def preference(v: int):
-            """Chosen first: derivatives of the variables that differentiation made (so that the
-            variables of the spec stay states), then those of variables without an `init`;
-            last: those of variables with a `state` hint."""
+            """Chosen first: derivatives of the variables that differentiation made, then of
+            those whose derivative the spec does not write, then of those without an `init` (so
+            that the states of the spec stay states); last: those with a `state` hint."""
             base = self.variables[lowest(v)].name
             antiderivative = self.variables[self.diff_to_var[v]].name
             return (antiderivative in hints or base in hints,
-                    not antiderivative.startswith("der("), base in inits, v)
+                    not antiderivative.startswith("der("), antiderivative in written,
+                    base in inits, v)
 
         dummies: set[int] = set()
         level_eqs = [e for e in range(len(self.equations))
