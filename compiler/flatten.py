@@ -381,6 +381,9 @@ class System:
     state_hints: set[str] = field(default_factory=set)  # `state x;`: keep x a state if it can be
     initial: list[FlatEquation] = field(default_factory=list)  # `initial { ... }`, at the start
     reduction: object = None  # what index reduction did (structure.Reduction), if anything
+    # equations that bind their variables more often than there are variables, whatever is
+    # differentiated (two voltage sources in parallel): for the planner's diagnostics
+    overdetermined: tuple = ()
 
     @property
     def simulate(self) -> ast.Simulate | None:

@@ -456,6 +456,17 @@ def _unreachable(system: System, run: _Synthesis, known: set[int], targets, miss
     notes = []
     for v in missing[:5]:
         notes.append((f"`{system.variables[v].name}` is declared here", system.variables[v].span))
+    if system.overdetermined:
+        from .plan_format import _equation_text
+
+        message = ("cannot compute " + ", ".join(f"`{n}`" for n in names) + ": the model is "
+                   f"structurally singular: {len(system.overdetermined)} equations bind fewer "
+                   "variables than they are, whatever is differentiated (two ideal sources in "
+                   "parallel, a state fixed twice), and leave others without one; drop or "
+                   "change one of them")
+        notes = [(f"over-determining: {_equation_text(e)}", e.span)
+                 for e in system.overdetermined[:12]]
+        return Diagnostic("error", message, span, tuple(notes))
     singular = _underdetermined(system, run, missing)
     if singular:
         eqs, unknowns = singular

@@ -43,7 +43,7 @@ def reduce_index(system: System) -> System:
         return system
     graph = _Graph(system)
     if not graph.pantelides():
-        return system
+        return replace(system, overdetermined=tuple(getattr(graph, "overdetermined", ())))
     dummies = graph.dummy_derivatives()
     return graph.reduced(dummies)
 
@@ -134,7 +134,9 @@ class _Graph:
         """Differentiate until every equation has a highest derivative of its own; False when
         nothing needed it. SpecError where a relation would have to be differentiated, or an
         equation more often than any physical model needs (a singular system)."""
-        if not self._regular():
+        overdetermined = self._overdetermined()
+        if overdetermined:
+            self.overdetermined = overdetermined
             return False  # structurally singular as written: the planner says where
         changed = False
         roots = list(range(len(self.equations))) + [-1 - k for k in range(len(self.relation_eqs))]
@@ -170,9 +172,10 @@ class _Graph:
                 i = self.eq_to_diff[i]
         return changed
 
-    def _regular(self) -> bool:
-        """Whether the equations can be matched to distinct variables when a variable and its
-        derivatives count as one: else no differentiation can help."""
+    def _overdetermined(self) -> list[FlatEquation]:
+        """The equations that bind fewer variables than they are when a variable and its
+        derivatives count as one (no differentiation can help them): those a maximum matching
+        leaves out, and those their alternating paths reach. Empty for a regular system."""
         base = list(range(len(self.variables)))
         for v in range(len(self.variables)):
             while self.diff_to_var[base[v]] != -1:
@@ -184,7 +187,25 @@ class _Graph:
                 return [base[self.relation_eqs[-1 - e][1]]]
             return sorted({base[v] for v in self.eq_vars[e]})
 
-        return len(matching(eqs, classes)) == len(eqs)
+        matched = matching(eqs, classes)
+        if len(matched) == len(eqs):
+            return []
+        owner = {v: e for e, v in matched.items()}
+        seen = [e for e in eqs if e not in matched]
+        reached, k = set(seen), 0
+        while k < len(seen):
+            for c in classes(seen[k]):
+                e = owner.get(c)
+                if e is not None and e not in reached:
+                    reached.add(e)
+                    seen.append(e)
+            k += 1
+        out = []
+        for e in sorted(reached):
+            eq = self.equations[e] if e >= 0 else None
+            if eq is not None:
+                out.append(eq)
+        return out
 
     def new_derivative_var(self, v: int) -> int:
         if self.var_to_diff[v] != -1:

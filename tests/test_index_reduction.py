@@ -204,3 +204,48 @@ def test_start_errors_at_their_place(cli, write, body, place, message):
     assert r.code == 1
     line, column, text = first(r)
     assert (line, column) == place and text.startswith(message), r.err
+
+
+def test_a_genuinely_singular_model_names_the_equations_that_over_determine(cli, write):
+    """Two ideal voltage sources in parallel: no differentiation helps, and the error says
+    which equations bind the node twice (it used to ask for a current as an extra input)."""
+    path = write("par.spec", f"""
+        import "{ROOT / 'specs/lib/electrical.spec'}";
+        component Parallel {{
+            electrical.StepVoltage a(V = 1);
+            electrical.StepVoltage b(V = 2);
+            electrical.Capacitor c(C = 1);
+            electrical.Ground g;
+            connect(a.p, b.p, c.p);
+            connect(a.n, b.n, c.n, g.p);
+            simulate {{ stop = 1; }}
+        }}
+    """)
+    r = cli("run", path)
+    assert r.code == 1
+    assert "cannot compute `der(c.v)`: the model is structurally singular" in r.err
+    assert "computable given" not in r.err
+    assert "par.spec:7:5: note: over-determining: connect(a.p, b.p, c.p)" in r.err
+    assert "note: over-determining: 0 = a.v - a.offset - a.V*step(time, a.startTime)" in r.err
+
+
+def test_a_loop_of_capacitors_and_a_cut_set_of_inductors_simply_work(cli, write, tmp_path):
+    path = write("cut.spec", f"""
+        import "{ROOT / 'specs/lib/electrical.spec'}";
+        component CutSet {{
+            electrical.StepVoltage u(V = 1);
+            electrical.Inductor l1(L = 1);
+            electrical.Inductor l2(L = 3);
+            electrical.Resistor r(R = 2);
+            electrical.Ground g;
+            connect(u.p, l1.p, l2.p);      // two inductors in parallel: a cut set
+            connect(l1.n, l2.n, r.p);
+            connect(r.n, u.n, g.p);
+            simulate {{ stop = 2; output = 0.5; record = (l1.i, l2.i, r.i); }}
+        }}
+    """)
+    c = run(cli, path, tmp_path)
+    t = c["time"]
+    total = (1 - np.exp(-2 * t / 0.75)) / 2  # L = 1*3/(1 + 3) in series with R = 2
+    assert np.allclose(c["r.i"], total, atol=1e-6)
+    assert np.allclose(c["l1.i"], 3 * c["l2.i"], atol=1e-6)  # shared as 1/L
