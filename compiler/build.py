@@ -41,11 +41,12 @@ def compiling():
             gc.enable()
 
 
-def structured(system, problem: Problem):
-    """The system a problem is planned on: for the dynamics, after index reduction."""
+def structured(system):
+    """The system problems are planned on: after index reduction, so that a goal of a
+    high-index model sees its states as its dynamics do."""
     from .structure import reduce_index
 
-    return system if problem.is_goal else reduce_index(system)
+    return reduce_index(system)
 
 
 def plan_problem(system, problem: Problem):
@@ -66,12 +67,15 @@ def generate(program: Program, ctype: ComponentType, problem: Problem):
 
     from .start import start_equations, start_problem
 
-    system = structured(flatten(program, ctype), problem)
+    system = structured(flatten(program, ctype))
     plan = plan_problem(system, problem)
     record = record_list(system, system.simulate) if not problem.is_goal else []
     start = None if problem.is_goal else start_problem(system, plan, start_equations(system))
+    # a goal's states start where the dynamics' start problem puts them
+    start_from_dynamics = problem.is_goal and bool(start_equations(system))
     source = emit_module(system, plan, record, system.simulate,
-                         problem.outputs if problem.is_goal else None, problem.inputs, start)
+                         problem.outputs if problem.is_goal else None, problem.inputs, start,
+                         start_from_dynamics)
     return source, plan, system
 
 

@@ -40,9 +40,16 @@ def model_error(exc: ModelError) -> SpecError:
 def check(args) -> int:
     from .flatten import flatten
 
+    from .start import start_equations, start_problem
+
     program, ctype = front_end(args)
     with compiling():  # sizes, indices and connections need the component unrolled
         system = flatten(program, ctype, import_hosts=False)
+        if ctype.simulate is not None:  # and a start problem needs the plan of the dynamics
+            reduced = structured(system)
+            start = start_equations(reduced)
+            if start:
+                start_problem(reduced, plan_problem(reduced, DYNAMICS), start)
     warnings = [
         Diagnostic(
             "warning",
@@ -71,7 +78,7 @@ def plan(args) -> int:
     program, ctype = front_end(args)
     problem = _plan_problem(program, ctype, args.goal)
     with compiling():
-        system = structured(flatten(program, ctype, import_hosts=False), problem)
+        system = structured(flatten(program, ctype, import_hosts=False))
         if args.why_not:
             return _why_not(system, problem, args.why_not)
         the_plan = plan_problem(system, problem)
@@ -223,7 +230,14 @@ def compute(args) -> int:
     values = parse_sets(args.set)
     _check_sets(model, values, model.GOAL_INPUTS)
     try:
-        results = evaluate_goal(model, values)
+        start = None
+        if getattr(model, "START_FROM_DYNAMICS", False):
+            from ..runtime.simulation import start_values
+
+            dynamics = compile_model(args.file, args.component, "run").module
+            start = start_values(dynamics, {n: v for n, v in values.items()
+                                            if n in dynamics.SETTABLE})
+        results = evaluate_goal(model, values, start)
     except ModelError as exc:
         raise model_error(exc) from None
     if args.json:

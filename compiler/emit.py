@@ -559,7 +559,7 @@ def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
 
 def emit_module(system: System, plan: Plan, record: list[str] | None = None,
                 simulate: ast.Simulate | None = None, goal_outputs: list[str] | None = None,
-                goal_inputs: list[str] = (), start=None) -> str:
+                goal_inputs: list[str] = (), start=None, start_from_dynamics: bool = False) -> str:
     """The source of a standalone module for `plan` (dynamics, or a goal if goal_outputs, with
     the inputs the goal names)."""
     e = Emitter(system, plan, keep=_subtask_names(plan))
@@ -646,6 +646,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         evaluate_env=evaluate_env,
         jacobian_code=jacobian_code,
         start_code=start_code,
+        start_from_dynamics=start_from_dynamics,
         start_free=[states.index(n) for n in start.free] if start is not None else [],
         start_rows=list(start.rows) if start is not None else [],
         start_equations=[(eq.text, place_of(eq.span)) for eq in start.equations]

@@ -300,13 +300,32 @@ def _explain_nonfinite(model, evaluate, t, x):
     raise ModelError("a derivative is not a finite number (NaN or infinite)", None, t)
 
 
-def compute(model, values: dict) -> dict[str, float]:
+def start_values(model, values: dict) -> dict[str, float]:
+    """Every variable at the start of a single run of a dynamics module: the states as its
+    start problem solves them, and what the plan computes from them."""
+    p = model.parameters({n: v for n, v in values.items() if n in model.SETTABLE})
+    s = read_settings(model, p)
+    evaluate = model.bind(p)
+    x0 = np.array([[v] for v in model.initial_state(p)], dtype=float).reshape(-1, 1)
+    x0 = start_state(model, lambda t, x, want: evaluate(t, x[:, 0].tolist(), want), x0,
+                     s.start, s.rtol, s.atol)
+    every = evaluate(s.start, x0[:, 0].tolist(), "all")
+    out = {model.NAMES[ident]: float(np.asarray(value)) for ident, value in every.items()
+           if ident in model.NAMES}
+    out.update({name: float(x0[i, 0]) for i, name in enumerate(model.STATES)})
+    return out
+
+
+def compute(model, values: dict, start: dict | None = None) -> dict[str, float]:
     """A goal module on the numbers: `values` holds parameters and goal inputs. States hold
-    their init values unless the goal names them as inputs and `values` gives them; the time is
-    the `start` of the simulate block (or 0)."""
+    their init values (or, given `start`, the values of the dynamics' start problem) unless
+    the goal names them as inputs and `values` gives them; the time is the `start` of the
+    simulate block (or 0)."""
     with np.errstate(all="ignore"):
         p = model.parameters({n: v for n, v in values.items() if n in model.SETTABLE})
         inputs = dict(zip(model.STATES, model.initial_state(p)))
+        if start is not None:
+            inputs.update({n: start[n] for n in model.STATES if n in start})
         for name in model.GOAL_INPUTS:
             if name in values:
                 inputs[name] = values[name]

@@ -200,10 +200,11 @@ def test_initial_equations(cli, write, tmp_path):
 def test_start_errors_at_their_place(cli, write, body, place, message):
     path = write("s.spec", "component S {\n  var a, b, c;\n  der(a) = -a; der(b) = -b; c = 1;\n"
                  f"  {body}\n  simulate {{ stop = 1; }}\n}}\n")
-    r = cli("run", path)
-    assert r.code == 1
-    line, column, text = first(r)
-    assert (line, column) == place and text.startswith(message), r.err
+    for command in ("check", "run"):
+        r = cli(command, path)
+        assert r.code == 1
+        line, column, text = first(r)
+        assert (line, column) == place and text.startswith(message), r.err
 
 
 def test_a_genuinely_singular_model_names_the_equations_that_over_determine(cli, write):
@@ -249,3 +250,12 @@ def test_a_loop_of_capacitors_and_a_cut_set_of_inductors_simply_work(cli, write,
     total = (1 - np.exp(-2 * t / 0.75)) / 2  # L = 1*3/(1 + 3) in series with R = 2
     assert np.allclose(c["r.i"], total, atol=1e-6)
     assert np.allclose(c["l1.i"], 3 * c["l2.i"], atol=1e-6)  # shared as 1/L
+
+
+def test_compute_solves_the_start_problem_first(cli, write):
+    path = write("gear.spec", GEAR.format(extra="init phi_a = 1; goal -> phi_b, tau_b;"))
+    r = cli("compute", path)
+    assert r.code == 0, r.err
+    out = values(r.out)
+    assert out["phi_b"] == pytest.approx(0.1)
+    assert out["tau_b"] == pytest.approx(2 * (1 / 1.02) / 10)  # Jb times the acceleration of b
