@@ -166,7 +166,10 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
             raise ModelError(exc.message, place, exc.time, exc.member) from None
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress, jacobian)
-    return _record(model, evaluate, times, states, batch, as_input, s.rtol, s.atol)
+    # Recording solves the loop blocks again, sample after sample from the start: bound anew,
+    # their iterations start where the integration started, not where it ended (a constraint
+    # block with two roots, x = +-sqrt(1 - y^2), would otherwise record the other branch).
+    return _record(model, model.bind(p), times, states, batch, as_input, s.rtol, s.atol)
 
 
 def _record(model, evaluate, times, states, batch, as_input, rtol, atol):

@@ -57,7 +57,41 @@ def solve_block(system, env, start, info: BlockInfo, t, checks=None, floats=None
                              exc.member) from None
         raise
     start[0] = x
+    if info.constraint:
+        _still_determined(system, x, env, info, t)
     return iterates[-1]
+
+
+# Below this, the constraint's Jacobian, scaled to the size of its terms and of its variables,
+# is taken as singular: the chosen states no longer determine the block's variables.
+DETERMINED = 1e-6
+
+
+def _still_determined(system, x, env, info: BlockInfo, t) -> None:
+    """A block of constraints among states (index reduction's) must stay regular: where its
+    Jacobian becomes singular, the states chosen stop determining the others (a pendulum with
+    y as state at the bottom of its swing), and Newton would stay on one branch, silently."""
+    x = np.asarray(x, dtype=float)
+    residuals, jacobian, scales, _ = system(x.tolist() if x.ndim == 1 else list(x), env)
+    n = len(residuals)
+    J = np.array([[np.broadcast_to(np.asarray(j, dtype=float), x.shape[1:]) for j in row]
+                  for row in jacobian])  # (n, n) or (n, n, batch)
+    size = np.maximum(np.abs(x), 1e-300)
+    terms = np.einsum("ij...,j...->i...", np.abs(J), size)
+    if scales is not None:
+        terms = terms + np.array([np.broadcast_to(np.abs(np.asarray(s_, dtype=float)),
+                                                  x.shape[1:]) for s_ in scales])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scaled = J * size[None, ...] / terms[:, None, ...]
+    matrices = scaled[None] if scaled.ndim == 2 else np.moveaxis(scaled, -1, 0)
+    smallest = np.linalg.svd(np.nan_to_num(matrices), compute_uv=False)[..., -1]
+    if np.any(smallest < DETERMINED):
+        member = int(np.argmin(smallest)) if scaled.ndim > 2 else None
+        values = ", ".join(f"{name} = {float(np.ravel(x[i])[member or 0]):.6g}"
+                           for i, name in enumerate(info.tears))
+        raise ModelError(f"loop block {info.number} is singular here ({values}): "
+                         f"{info.constraint}", info.places[0] if info.places else None, t,
+                         member)
 
 
 def tear_sensitivity(by_tears, by_states):

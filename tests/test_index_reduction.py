@@ -127,13 +127,13 @@ component Pendulum {{
     init x = 0.5;
     init y = -sqrt(0.75);
     {hint}
-    simulate {{ stop = 20.5; output = 0.001; rtol = 1e-9; atol = 1e-11; record = (x, E); }}
+    simulate {{ stop = {stop}; output = 0.001; rtol = 1e-9; atol = 1e-11; record = (x, E); }}
 }}
 """
 
 
 def test_a_cartesian_pendulum_over_ten_periods(cli, write, tmp_path):
-    c = run(cli, write("p.spec", PENDULUM.format(hint="state x, vx;")), tmp_path)
+    c = run(cli, write("p.spec", PENDULUM.format(hint="state x, vx;", stop=20.5)), tmp_path)
     t, x = c["time"], c["x"]
     assert np.max(np.abs(c["E"] - c["E"][0])) < 1e-6 * abs(c["E"][0])
     down = np.nonzero((x[:-1] > 0) & (x[1:] <= 0))[0]
@@ -152,7 +152,7 @@ def _agm(a, b):
 
 def test_states_that_stop_determining_the_others_are_an_error(cli, write, tmp_path):
     """With y and vy as states, x is no function of y at the bottom of the swing."""
-    path = write("p.spec", PENDULUM.format(hint="state y, vy;"))
+    path = write("p.spec", PENDULUM.format(hint="state y, vy;", stop=4.5))
     out = tmp_path / "out.csv"
     r = cli("run", path, "--out", out)
     assert r.code == 1 and not out.exists()
