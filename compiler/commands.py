@@ -56,7 +56,7 @@ def check(args) -> int:
             f"parameter `{p.name}` has no default and no value; give it one "
             f"(where it is instantiated, or `--set {p.name}=...`) before a run",
             p.span,
-            ((f"the instance gives it none", p.instance),) if p.instance else (),
+            (("the instance gives it none", p.instance),) if p.instance else (),
         )
         for p in system.params.values() if p.value is None
     ]

@@ -72,10 +72,6 @@ class Variant:
     arrays: dict[str, int] = field(default_factory=dict)  # array name -> its size
     functions: dict[str, ast.FnDecl] = field(default_factory=dict)  # bodies with concrete paths
 
-    @property
-    def name(self) -> str:
-        return self.ctype.name
-
     def pole(self, name: str) -> tuple[str, PoleElement] | None:
         """(prefix, pole) of a concrete pole name: `("", p)` for an own pole `p`, `("s[3].",
         b)` for the pole `b` of the instance `s[3]`."""
@@ -431,7 +427,7 @@ class _Unroller:
 
     def whole(self, path: ast.Path) -> list[ast.Path]:
         """A path to a whole array (of the component or of an instance) as its elements."""
-        variant, prefix = self.v, []
+        variant = self.v
         for part in path.parts[:-1]:
             element = variant.instances.get(part)
             if element is None:

@@ -73,7 +73,6 @@ def _still_determined(system, x, env, info: BlockInfo, t) -> None:
     y as state at the bottom of its swing), and Newton would stay on one branch, silently."""
     x = np.asarray(x, dtype=float)
     residuals, jacobian, scales, _ = system(x.tolist() if x.ndim == 1 else list(x), env)
-    n = len(residuals)
     J = np.array([[np.broadcast_to(np.asarray(j, dtype=float), x.shape[1:]) for j in row]
                   for row in jacobian])  # (n, n) or (n, n, batch)
     size = np.maximum(np.abs(x), 1e-300)

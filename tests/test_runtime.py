@@ -3,7 +3,6 @@ dynamic specs with known solutions."""
 
 from __future__ import annotations
 
-import csv
 import math
 import subprocess
 import sys
