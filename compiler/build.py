@@ -57,6 +57,10 @@ def plan_problem(system, problem: Problem):
     if problem.is_goal:
         return plan_goal(system, problem.inputs, problem.outputs, problem.text, problem.span)
     wanted = {n for eq in start_equations(system) for n in eq.variables}
+    for w in system.whens:  # what the `when`s read must be computed at every event check
+        for expr in [w.cond] + [v for kind, _, v, _ in w.actions if kind != "terminate"]:
+            if expr is not None:
+                wanted |= {s.name for s in expr.free_symbols if s.name in system.index}
     return plan_dynamics(system, record_list(system, system.simulate), sorted(wanted))
 
 

@@ -13,6 +13,7 @@ FUNCTIONS: dict[str, tuple[int, int | None]] = {
     "atan2": (2, 2),
     "min": (2, None),
     "max": (2, None),
+    "noEvent": (1, 1),
 }
 
 SOURCES: dict[str, tuple[int, int]] = {
@@ -36,7 +37,8 @@ SWEEP_KINDS: dict[str, int] = {"linspace": 3, "normal": 3, "uniform": 3}
 METHODS = ("euler", "rk4", "rk45", "bdf", "radau", "lsoda")
 FIXED_STEP_METHODS = ("euler", "rk4")
 INIT_MODES = ("rest", "steady")
-SETTINGS = ("start", "stop", "method", "step", "rtol", "atol", "output", "record", "init", "seed")
+SETTINGS = ("start", "stop", "method", "step", "rtol", "atol", "output", "record", "init", "seed",
+            "eventtol", "maxevents", "events")
 
 
 def arity(name: str) -> tuple[int, int | None] | None:

@@ -71,6 +71,7 @@ class Variant:
     simulate: ast.Simulate | None = None
     arrays: dict[str, int] = field(default_factory=dict)  # array name -> its size
     functions: dict[str, ast.FnDecl] = field(default_factory=dict)  # bodies with concrete paths
+    whens: list[ast.When] = field(default_factory=list)
 
     def pole(self, name: str) -> tuple[str, PoleElement] | None:
         """(prefix, pole) of a concrete pole name: `("", p)` for an own pole `p`, `("s[3].",
@@ -291,7 +292,7 @@ class _Unroller:
             body = self.guarded(lambda: self.expr(fn.body, {}))
             v.functions[name] = replace(fn, body=body) if body is not None else fn
         for stmt in c.equations + c.inits + c.relations + c.asserts + c.tears + c.state_hints \
-                + c.connects + c.loops + c.initials:
+                + c.connects + c.loops + c.initials + c.whens:
             self.statement(stmt, {})
         v.goals = [g for g in (self.guarded(lambda g=g: replace(
             g, inputs=self.paths(g.inputs, {}), outputs=self.paths(g.outputs, {})))
@@ -372,6 +373,10 @@ class _Unroller:
             elif isinstance(stmt, ast.Initial):
                 for s in stmt.body:
                     self.statement(s, env, initial=True)
+            elif isinstance(stmt, ast.When):
+                v.whens.append(replace(stmt, cond=self.expr(stmt.cond, env), body=tuple(
+                    replace(a, target=self.path(a.target, env) if a.target else None,
+                            value=self.expr(a.value, env)) for a in stmt.body)))
             elif isinstance(stmt, ast.Init):
                 target = self.path(stmt.target, env)
                 elements = self.whole(target)

@@ -432,6 +432,50 @@ class Emitter:
         return f"[{start}, {start}]"  # the last solution, then the start values again
 
 
+def _relations(expr: sp.Expr) -> list[sp.Expr]:
+    """The relations of a condition whose sign changes are events: lhs - rhs of each."""
+    out = []
+    for rel in expr.atoms(sp.Rel):
+        if isinstance(rel, (sp.StrictLessThan, sp.LessThan, sp.StrictGreaterThan,
+                            sp.GreaterThan)):
+            out.append(rel.lhs - rel.rhs)
+    return sorted(out, key=str)
+
+
+def when_code(e: "Emitter", system: System):
+    """(zero-crossing codes, condition codes, action value codes per when, the module's WHENS
+    rows, the sample rows): what the event loop of the runtime needs."""
+    states = list(system.states)
+    crossings, conditions, values, rows, samples = [], [], [], [], []
+    for k, w in enumerate(system.whens):
+        sample = None
+        if w.sample is not None:
+            sample = len(samples)
+            samples.append(f"({e.code(w.sample[0])}, {e.code(w.sample[1])})")
+            conditions.append("False")
+        else:
+            conditions.append(e.code(w.cond))
+            crossings += [e.code(g) for g in _relations(w.cond)]
+        actions, codes = [], []
+        for kind, target, value, span in w.actions:
+            if kind == "terminate":
+                actions.append(f"({kind!r}, {value!r}, {place_of(span)})")
+                codes.append("0.0")
+            else:
+                actions.append(f"({kind!r}, {states.index(target)}, {place_of(span)})")
+                codes.append(e.code(value))
+        values.append("[" + ", ".join(codes) + "]")
+        text = "when sample(...)" if w.sample is not None else f"when {_when_text(w.cond)}"
+        rows.append(f"({text!r}, {place_of(w.span)}, {sample!r}, [{', '.join(actions)}])")
+    return crossings, conditions, values, rows, samples
+
+
+def _when_text(cond) -> str:
+    from .plan_format import _expr
+
+    return _expr(cond)
+
+
 def _leftover_text(eq: FlatEquation) -> str:
     from .plan_format import _expr
 
@@ -588,8 +632,10 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         template = eq.template
         record_codes.append(e.eq_code(eq, ("residual",), lambda: template.residual))
         record_codes.append(e.eq_code(eq, ("scale",), lambda: _magnitude(template.residual)))
+    crossings, conditions, action_values, when_rows, sample_rows = when_code(e, system)
     dynamic_text = dynamic.text() + " " + " ".join(e.ident(f"der({s})") for s in system.states) \
-        + " " + " ".join(record_codes) + " " + (start_code or "")
+        + " " + " ".join(record_codes) + " " + (start_code or "") + " " + " ".join(
+            crossings + conditions + action_values)
     bound = {e.names[n] for n in system.params} | {f"START_{b.number}" for b in _all_blocks(
         plan.steps)} | {e.ident(n) for st in plan.steps if st.static
                         for n in outputs_of(st)}
@@ -647,6 +693,11 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         jacobian_code=jacobian_code,
         start_code=start_code,
         start_from_dynamics=start_from_dynamics,
+        crossings=crossings,
+        conditions=conditions,
+        action_values=action_values,
+        when_rows=when_rows,
+        sample_rows=sample_rows,
         start_free=[states.index(n) for n in start.free] if start is not None else [],
         start_rows=list(start.rows) if start is not None else [],
         start_equations=[(eq.text, place_of(eq.span)) for eq in start.equations]

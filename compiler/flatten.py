@@ -129,6 +129,27 @@ class Assertion:
 
 
 @dataclass(frozen=True)
+class WhenTemplate:
+    """`when cond { ... }` in a type's (or, flattened, qualified) names."""
+
+    cond: sp.Expr | None  # None for `sample(t0, dt)`
+    sample: tuple[sp.Expr, sp.Expr] | None
+    actions: tuple[tuple[str, str | None, sp.Expr | str, Span], ...]  # (kind, target, value)
+    span: Span
+
+    def renamed(self, prefix: str) -> "WhenTemplate":
+        if not prefix:
+            return self
+        return WhenTemplate(
+            rename(self.cond, prefix) if self.cond is not None else None,
+            tuple(rename(x, prefix) for x in self.sample) if self.sample else None,
+            tuple((kind, qualify(prefix, target) if target else None,
+                   value if kind == "terminate" else rename(value, prefix), span)
+                  for kind, target, value, span in self.actions),
+            self.span)
+
+
+@dataclass(frozen=True)
 class ParamTemplate:
     name: str
     kind: str  # "param" or "const"
@@ -154,6 +175,7 @@ class TypeTemplates:
     modifiers: dict[str, list[tuple[str, sp.Expr, Span]]]  # instance -> (param path, value)
     joined: Joined
     initial: list[tuple[EquationTemplate, tuple[str, ...], Span, str]]  # `initial { ... }`
+    whens: list[WhenTemplate]
 
     @property
     def ctype(self) -> ComponentType:
@@ -274,9 +296,22 @@ def build_templates(program: Program, variant: Variant, reporter,
         name: [(target, convert(value), span) for target, value, span in element.modifiers]
         for name, element in variant.instances.items()
     }
+    whens = []
+    for w in variant.whens:
+        sample = None
+        if isinstance(w.cond, ast.Call) and w.cond.func == "sample":
+            sample = (convert(w.cond.args[0]), convert(w.cond.args[1]))
+        actions = tuple((a.kind, a.target.dotted if a.target else None,
+                         a.value.value if a.kind == "terminate" else convert(a.value), a.span)
+                        for a in w.body)
+        whens.append(WhenTemplate(None if sample else convert(w.cond), sample, actions, w.span))
+    for name, var in variant.vars.items():  # a discrete variable: a state that only events move
+        if var.discrete:
+            inits.append((name, convert(var.start), var.span))
+            equations.append((ZERO, (der_name(name),), var.span, f"discrete {name}"))
     return TypeTemplates(variant, params, dict(variant.vars), equations, relations, asserts,
                          inits, list(variant.tears), list(variant.state_hints), modifiers, joined,
-                         initial)
+                         initial, whens)
 
 
 def _unslot(name: str, names: tuple[str, ...]) -> str:
@@ -380,6 +415,8 @@ class System:
     unconnected: list[tuple[str, Span]]  # flow poles connected to nothing: their flows are 0
     state_hints: set[str] = field(default_factory=set)  # `state x;`: keep x a state if it can be
     initial: list[FlatEquation] = field(default_factory=list)  # `initial { ... }`, at the start
+    whens: list[WhenTemplate] = field(default_factory=list)  # in qualified names
+    discrete: set[str] = field(default_factory=set)  # variables that only `when`s change
     reduction: object = None  # what index reduction did (structure.Reduction), if anything
     # equations that bind their variables more often than there are variables, whatever is
     # differentiated (two voltage sources in parallel): for the planner's diagnostics
@@ -424,6 +461,8 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
     inits: dict[str, tuple[sp.Expr, Span]] = {}
     tears: set[str] = set()
     state_hints: set[str] = set()
+    whens: list[WhenTemplate] = []
+    discrete: set[str] = set()
     der_of: set[str] = set()
     connections: list[tuple[str, ConnectionSet]] = []
     unconnected: list[tuple[str, Span]] = []
@@ -444,6 +483,9 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             q = prefix + name
             index[q] = len(variables)
             variables.append(FlatVar(q, v.unit.text if v.unit else None, v.doc, v.span))
+            if v.discrete:
+                discrete.add(q)
+        whens.extend(w.renamed(prefix) for w in t.whens)
         for eq, names, span, origin in t.equations + t.initial:
             names = tuple(qualify(prefix, n) for n in (names or eq.symbols))
             for name in names:
@@ -506,9 +548,14 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
         FlatEquation(e.template, e.names,
                      tuple(index[e.qualified(n)] for n in e.template.variables), e.span, e.origin)
         for e in group] for group in (equations, initial))
+    for w in whens:
+        for kind, target, _, span in w.actions:
+            if kind == "reinit" and target not in der_of:
+                raise error(f"`reinit` changes a state, and `{target}` is none (no equation has "
+                            f"`der({target.rpartition('.')[2]})`)", span)
     system = System(root, program, params, variables, index, sorted(der_of), equations,
                     relations, asserts, inits, tears, root_variant, connections, unconnected,
-                    state_hints, initial)
+                    state_hints, initial, whens=whens, discrete=discrete)
     _check_relations(system, import_hosts)
     return system
 

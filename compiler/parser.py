@@ -29,8 +29,7 @@ NEW_KEYWORDS = frozenset(
     .split()
 )
 # Of those, the words that no rule of the grammar uses yet: the lexer reports them as names.
-_UNUSED_KEYWORDS = NEW_KEYWORDS - {"package", "for", "in", "connect", "flow", "state",
-                                   "initial"}
+_UNUSED_KEYWORDS: frozenset[str] = frozenset()
 
 
 _TOKEN_WORDS = {
@@ -163,6 +162,36 @@ class _ToAst(Transformer):
             ast.Var(name, unit, self.doc(line) if not string else string, span, size)
             for name, unit, string, span, size in c[1:]
         ]
+
+    def discrete_decl(self, c):
+        line = c[0].line
+        return [ast.Var(name, unit, self.doc(line) if not string else string, span, None, start)
+                for name, start, unit, string, span in c[1:]]
+
+    def discrete_item(self, c):
+        start, unit, string, _ = self._decl_parts(c[1:])
+        return (str(c[0]), start, unit, string[1:-1] if string else "", self.span(c[0]))
+
+    def when_stmt(self, c):
+        return ast.When(c[1], tuple(c[2:]), self.span(c[0]))
+
+    def assign_action(self, c):
+        return ast.Action("assign", c[0], c[2], _join(c[0].span, c[2].span))
+
+    def reinit_action(self, c):
+        return ast.Action("reinit", c[1], c[2], self.span(c[0], c[0]))
+
+    def terminate_action(self, c):
+        return ast.Action("terminate", None, ast.StringLit(c[1][1:-1], self.span(c[1])),
+                          self.span(c[0]))
+
+    def no_event(self, c):
+        return self.expression(ast.Call("noEvent", (c[1],), _join(self.span(c[0]), c[1].span)),
+                               c[1])
+
+    def sample(self, c):
+        return self.expression(ast.Call("sample", (c[1], c[2]), _join(self.span(c[0]),
+                                                                       c[2].span)), c[1], c[2])
 
     def var_item(self, c):
         _, unit, string, size = self._decl_parts(c[1:])

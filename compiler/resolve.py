@@ -40,6 +40,7 @@ class ComponentType:
     connects: list[ast.Connect] = field(default_factory=list)
     loops: list[ast.For] = field(default_factory=list)
     initials: list[ast.Initial] = field(default_factory=list)
+    whens: list[ast.When] = field(default_factory=list)
     simulate: ast.Simulate | None = None
 
     def member(self, name: str):
@@ -340,7 +341,7 @@ _STATEMENT_LISTS = {
     ast.Equation: "equations", ast.Init: "inits", ast.Relation: "relations",
     ast.Assert: "asserts", ast.Goal: "goals", ast.Tear: "tears", ast.StateHint: "state_hints",
     ast.Connect: "connects",
-    ast.For: "loops", ast.Initial: "initials",
+    ast.For: "loops", ast.Initial: "initials", ast.When: "whens",
 }
 
 
@@ -442,6 +443,9 @@ class _Checker:
         for v in c.vars.values():
             if self.owned(v):
                 self._size(v)
+                if v.discrete:
+                    self.expr(v.start, _STATIC, "the start value of a `discrete` variable",
+                              allow_time=False)
         for pole in c.poles.values():
             if self.owned(pole):
                 for m in pole.members:
@@ -451,7 +455,7 @@ class _Checker:
                 self._size(inst)
                 self._instance(inst)
         for stmt in c.equations + c.inits + c.relations + c.asserts + c.tears + c.state_hints \
-                + c.connects + c.loops + c.initials:
+                + c.connects + c.loops + c.initials + c.whens:
             if self.owned(stmt):
                 self.statement(stmt)
         for goal in c.goals:
@@ -481,6 +485,8 @@ class _Checker:
             self._connect(stmt)
         elif isinstance(stmt, ast.For):
             self._loop(stmt)
+        elif isinstance(stmt, ast.When):
+            self._when(stmt)
         elif isinstance(stmt, ast.Initial):
             if self.indices or self.in_initial:
                 self.reporter.error("`initial` cannot stand inside `for` or `initial`; put the "
@@ -504,6 +510,30 @@ class _Checker:
             self.reporter.error(
                 f"{what} cannot stand inside `for`: declare it before the loop (arrays are "
                 "declared with a size: `var x[N];`)", stmt.span)
+
+    def _when(self, when: ast.When) -> None:
+        cond = when.cond
+        if isinstance(cond, ast.Call) and cond.func == "sample":
+            for arg in cond.args:
+                self.expr(arg, _STATIC, "`sample(t0, dt)`", allow_time=False)
+        else:
+            self.expr(cond, _DYNAMIC, "a `when` condition")
+        for action in when.body:
+            if action.kind == "terminate":
+                continue
+            found = self.name(action.target, frozenset({"var"}), f"`{action.kind}`"
+                              if action.kind == "reinit" else "`:=`")
+            decl = found.decl if found is not None else None
+            if action.kind == "assign" and decl is not None and not decl.discrete:
+                self.reporter.error(
+                    f"`{action.target.dotted}` is no `discrete` variable: `:=` changes only "
+                    "those (declare it `discrete`, or change a state with `reinit`)",
+                    action.target.span)
+            if action.kind == "reinit" and decl is not None and decl.discrete:
+                self.reporter.error(
+                    f"`{action.target.dotted}` is a `discrete` variable: change it with "
+                    f"`{action.target.dotted} := ...;`", action.target.span)
+            self.expr(action.value, _DYNAMIC, "a `when` body")
 
     def _loop(self, loop: ast.For) -> None:
         if self.in_initial:
@@ -648,6 +678,10 @@ class _Checker:
                     self.reporter.error(f"the index `{node.index}` hides another name; choose "
                                         "another", node.span)
                 stack.append((node.body, names | {node.index}))
+                continue
+            if isinstance(node, ast.Call) and node.func == "sample":
+                self.reporter.error("`sample(t0, dt)` is true at its instants only: it stands "
+                                    "only as the whole condition of a `when`", node.span)
                 continue
             if isinstance(node, ast.Call) and node.func in builtins.TABLES:
                 self._table_call(node, allowed, where, names)

@@ -176,6 +176,8 @@ class ToSympy:
                 return self(fn.body, dict(zip(fn.params, args)))
             if e.func == "log10":
                 return sp.log(args[0]) / sp.log(10)
+            if e.func == "noEvent":
+                return args[0]
             if e.func in SOURCES:
                 return SOURCES[e.func](*args)
             return _FUNCTIONS[e.func](*args)

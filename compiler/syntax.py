@@ -251,6 +251,11 @@ class Var:
     doc: str
     span: Span
     size: Expr | None = None  # an array of variables
+    start: Expr | None = None  # `discrete n = start;`: a variable changed only by `when`
+
+    @property
+    def discrete(self) -> bool:
+        return self.start is not None
 
 
 @dataclass(frozen=True)
@@ -357,6 +362,25 @@ class Tear:
 
 
 @dataclass(frozen=True)
+class Action:
+    """In a `when` body: `n := expr;` (assign), `reinit(x, expr);`, `terminate("...");`."""
+
+    kind: str
+    target: Path | None
+    value: Expr  # for terminate: the message as a StringLit
+    span: Span
+
+
+@dataclass(frozen=True)
+class When:
+    """`when cond { ... }`: the body runs at the instant cond turns from false to true."""
+
+    cond: Expr
+    body: tuple[Action, ...]
+    span: Span
+
+
+@dataclass(frozen=True)
 class Initial:
     """`initial { ... }`: equations that hold at the start only."""
 
@@ -416,7 +440,7 @@ class Simulate:
 
 Statement = (
     Param | Const | Var | Pole | Instance | Equation | Init | Relation | FnDecl | Assert | Goal
-    | Tear | StateHint | Connect | For | Initial | Simulate
+    | Tear | StateHint | Connect | For | Initial | When | Simulate
 )
 
 

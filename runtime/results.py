@@ -22,6 +22,7 @@ class Results:
     seconds: float
     method: str
     title: str = ""  # the first line of the component's documentation
+    events: list | None = None  # per member: [(time, what fired, where)]
 
     def column_names(self, name: str) -> list[str]:
         if self.members.size == 1 and not self.members.labels[0]:
@@ -67,6 +68,12 @@ class Results:
 
     def _write_npz(self, path):
         arrays = {"time": self.times, "labels": np.array(self.members.labels)}
+        if self.events is not None:  # member, time, what fired (as written, where)
+            rows = [(k, t, f"{what} ({place[0]}:{place[1]})" if place else what)
+                    for k, log in enumerate(self.events) for t, what, place in log]
+            arrays["events_member"] = np.array([r[0] for r in rows], dtype=int)
+            arrays["events_time"] = np.array([r[1] for r in rows], dtype=float)
+            arrays["events_what"] = np.array([r[2] for r in rows], dtype=str)
         for name, values in self.series.items():
             arrays[name] = values
         for name, values in self.members.values.items():
@@ -94,8 +101,12 @@ class Results:
         lines = []
         size = self.members.size
         what = "1 run" if size == 1 else f"{size} members" + (" (Monte Carlo)" if self.members.monte_carlo else "")
+        events = ""
+        if self.events is not None:
+            count = sum(len(log) for log in self.events)
+            events = f", {count} event{'s' if count != 1 else ''}"
         lines.append(f"{self.component}: {what}, t = {self.times[0]:g} .. {self.times[-1]:g} s, "
-                     f"{self.method}, {self.seconds:.2f} s")
+                     f"{self.method}{events}, {self.seconds:.2f} s")
         if self.members.monte_carlo:
             for name, s in self.summary().items():
                 unit = f" {self.units[name]}" if name in self.units else ""

@@ -27,6 +27,9 @@ class Settings:
     output: float
     init: str
     seed: int
+    eventtol: float | None = None
+    maxevents: float | None = None
+    events: bool = False  # rows on both sides of each event in the CSV
 
 
 def read_settings(model, p) -> Settings:
@@ -58,8 +61,12 @@ def read_settings(model, p) -> Settings:
     rtol, atol = scalar("rtol"), scalar("atol")
     if not (rtol > 0 and atol > 0):
         fail("`rtol` and `atol` must be positive", "rtol" if not rtol > 0 else "atol")
+    eventtol = scalar("eventtol") if "eventtol" in raw else None
+    if eventtol is not None and not eventtol > 0:
+        fail(f"`eventtol` must be positive, not {eventtol:g}", "eventtol")
+    maxevents = scalar("maxevents") if "maxevents" in raw else None
     return Settings(start, stop, raw["method"], step, rtol, atol, output, raw["init"],
-                    int(scalar("seed")))
+                    int(scalar("seed")), eventtol, maxevents, bool(raw.get("events", False)))
 
 
 def output_times(s: Settings) -> np.ndarray:
@@ -102,6 +109,20 @@ def _run(model, given, began, progress):
         progress.span(s.start, s.stop, batch)
     corners = sorted({float(c) for item in model.corners(p, s.start, s.stop)
                       for c in np.ravel(item)})
+    if getattr(model, "WHENS", None):  # events: every member on its own
+        runs, logs = [], []
+        for k in range(batch):
+            try:
+                series, log = _simulate_events(model, _member(p, k), s, times, corners,
+                                               progress)
+            except ModelError as exc:
+                raise _for_member(exc, members, k) if batch > 1 else exc from None
+            runs.append(series)
+            logs.append(log)
+        series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
+        return Results(model.COMPONENT, times, series, members, model.UNITS,
+                       clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
+                       logs)
     if batch <= SCALAR_BATCH:
         runs = []
         for k in range(batch):
@@ -170,6 +191,35 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
     # their iterations start where the integration started, not where it ended (a constraint
     # block with two roots, x = +-sqrt(1 - y^2), would otherwise record the other branch).
     return _record(model, model.bind(p), times, states, batch, as_input, s.rtol, s.atol)
+
+
+def _simulate_events(model, p, s: Settings, times, corners, progress):
+    """One member with its events: (the recorded series, its event log)."""
+    from .events import EventLoop, integrate as with_events
+
+    evaluate = model.bind(p)
+    x0 = np.array([[v] for v in model.initial_state(p)], dtype=float).reshape(-1, 1)
+    scalar = lambda t, x, want: evaluate(t, list(np.ravel(x)), want)  # noqa: E731
+    if getattr(model, "START_EQUATIONS", None):
+        x0 = start_state(model, lambda t, x, want: scalar(t, x, want), x0, s.start, s.rtol,
+                         s.atol)
+    n = len(model.STATES)
+
+    def rhs(t, x):
+        d = evaluate(t, list(np.ravel(x)))
+        out = np.array([[float(v)] for v in d]).reshape(n, 1)
+        if not np.all(np.isfinite(out)):
+            _explain_nonfinite(model, evaluate, t, list(np.ravel(x)))
+        return out
+
+    loop = EventLoop(model, lambda t, x, want: evaluate(t, x, want), p, s)
+    states, end = with_events(loop, rhs, x0[:, 0], times, corners, s.method, s.step, s.rtol,
+                              s.atol, progress)
+    states = states[:, :, None]
+    series = _record(model, model.bind(p), times, states, 1, lambda x: x[:, 0].tolist(),
+                     s.rtol, s.atol)
+    return series, [(t, text, place) for t, text, place in loop.log] + (
+        [(end, f"terminate: {loop.terminated}", None)] if loop.terminated is not None else [])
 
 
 def _record(model, evaluate, times, states, batch, as_input, rtol, atol):

@@ -1,0 +1,244 @@
+"""The event loop: state events located, `when` bodies applied, time events hit.
+
+A run with `when`s integrates one member at a time. After each step the zero-crossing
+functions (lhs - rhs of each relation of a `when` condition) are compared with their values
+before it; where one changed sign, the earliest crossing is located by bisection, within
+`eventtol`, on the integrator's dense output (adaptive methods) or on steps taken again from the
+step's start (fixed-step methods). At the event, the `when`s whose condition turned from false
+to true fire: their bodies read the values from before the event and take effect together; then
+the conditions are evaluated again and those that turned true fire in the same instant (event
+iteration, at most 100 rounds). The integration restarts from the event. `sample(t0, dt)`
+instants and the corners of the sources are times where the integration stops exactly.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import integrate as integrators
+from .errors import ModelError
+
+MAX_ROUNDS = 100
+
+
+class EventLoop:
+    def __init__(self, model, evaluate, p, settings):
+        self.model = model
+        self.evaluate = evaluate  # (t, list of floats, want)
+        self.whens = model.WHENS
+        span = settings.stop - settings.start
+        self.tolerance = settings.eventtol if settings.eventtol is not None else \
+            1e-12 * span + 1e-14
+        self.max_events = int(settings.maxevents) if settings.maxevents is not None else 100_000
+        self.log: list[tuple[float, str, tuple]] = []
+        self.fired: dict[int, int] = {}
+        self.samples = []
+        for k, (t0, dt) in enumerate(model.samples(p)):
+            self.samples.append((float(t0), float(dt)))
+        self.terminated: str | None = None
+
+    # ---- what the model says -------------------------------------------------------------
+
+    def crossings(self, t, x):
+        g, _ = self.evaluate(t, list(x), "events")
+        return np.array([float(v) for v in g])
+
+    def conditions(self, t, x):
+        _, c = self.evaluate(t, list(x), "events")
+        return [bool(v) for v in c]
+
+    def sample_instants(self, start, stop):
+        """(time, when index) of every sample instant from start to stop."""
+        out = []
+        for k, (text, place, sample, actions) in enumerate(self.whens):
+            if sample is None:
+                continue
+            t0, dt = self.samples[sample]
+            if not dt > 0:
+                raise ModelError(f"`sample(t0, dt)` needs dt > 0, not {dt:g}", place)
+            first = max(0, math.ceil((start - t0) / dt - 1e-9))
+            k_ = first
+            while t0 + k_ * dt <= stop + 1e-12 * abs(stop):
+                out.append((t0 + k_ * dt, k))
+                k_ += 1
+        return sorted(out)
+
+    # ---- firing ---------------------------------------------------------------------------
+
+    def fire(self, t, x, before, sampled=()):
+        """Apply the `when`s that turn true at t (and those of the sample instants `sampled`),
+        with event iteration; the new state."""
+        x = np.array(x, dtype=float)
+        now = self.conditions(t, x)
+        firing = [k for k, (b, c) in enumerate(zip(before, now)) if c and not b] + list(sampled)
+        rounds = 0
+        while firing:
+            rounds += 1
+            if rounds > MAX_ROUNDS:
+                names = ", ".join(f"`{self.whens[k][0]}`" for k in sorted(set(firing)))
+                raise ModelError(f"the event iteration does not settle in {MAX_ROUNDS} rounds: "
+                                 f"{names} keep firing", self.whens[firing[0]][1], t)
+            values = self.evaluate(t, list(x), "actions")
+            assigned: dict[int, int] = {}
+            new = x.copy()
+            for k in sorted(set(firing)):
+                text, place, _, actions = self.whens[k]
+                self.log.append((t, text, place))
+                self.fired[k] = self.fired.get(k, 0) + 1
+                if len(self.log) > self.max_events:
+                    worst = max(self.fired, key=self.fired.get)
+                    raise ModelError(
+                        f"more than {self.max_events} events (chattering): `{self.whens[worst][0]}`"
+                        f" fired {self.fired[worst]} times", self.whens[worst][1], t)
+                for (kind, target, action_place), value in zip(actions, values[k]):
+                    if kind == "terminate":
+                        self.terminated = target
+                        continue
+                    if target in assigned and assigned[target] != k:
+                        other = self.whens[assigned[target]]
+                        raise ModelError(
+                            f"`{self.model.STATES[target]}` is assigned by two `when`s at the "
+                            f"same instant: `{other[0]}` ({other[1][0]}:{other[1][1]}) and "
+                            f"`{text}`", action_place, t)
+                    assigned[target] = k
+                    new[target] = float(value)
+            if self.terminated is not None:
+                return new
+            x = new
+            after = self.conditions(t, x)
+            firing = [k for k, (b, c) in enumerate(zip(now, after)) if c and not b]
+            now = after
+        return x
+
+
+def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol, progress):
+    """The states at `times` (len(times), n) of one member, with its events; a run that
+    terminates fills the rest of the times with its last state, and returns where it ended."""
+    start, stop = float(times[0]), float(times[-1])
+    n = len(x0)
+    x = np.array(x0, dtype=float)
+    out = np.full((len(times), n), np.nan)
+    instants = loop.sample_instants(start, stop)
+    sampled_at: dict[float, list[int]] = {}
+    for t_, k in instants:
+        sampled_at.setdefault(t_, []).append(k)
+    edges = sorted({c for c in corners if start < c < stop} | {t_ for t_ in sampled_at
+                                                               if start < t_ < stop})
+    t = start
+    if start in sampled_at:  # sample fires at t0, also at the start
+        x = loop.fire(t, x, loop.conditions(t, x), sampled_at[start])
+    out[0] = x
+    filled = 1
+    f = lambda t_, y: np.asarray(rhs(t_, y[:, None]), dtype=float)[:, 0]  # noqa: E731
+    for edge in edges + [stop]:
+        while t < edge and loop.terminated is None:
+            t, x, filled = _until_event(loop, f, t, x, edge, times, out, filled, method, step,
+                                        rtol, atol, progress)
+        if loop.terminated is not None:
+            break
+        if edge in sampled_at and edge < stop:
+            x = loop.fire(edge, x, loop.conditions(edge, x), sampled_at[edge])
+            if filled < len(times) and times[filled] == edge:
+                out[filled] = x  # right-continuous: the value after the event
+        if edge == stop and stop in sampled_at:
+            x = loop.fire(stop, x, loop.conditions(stop, x), sampled_at[stop])
+            out[-1] = x
+    end = t
+    if loop.terminated is not None:
+        out[filled:] = x
+    return out, end
+
+
+def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol, progress):
+    """Integrate from t toward `edge` until an event (handled here) or the edge: (t, x,
+    rows filled)."""
+    g = loop.crossings(t, x)
+    before = loop.conditions(t, x)
+    steps = _steps(f, t, x, edge, method, h, rtol, atol)
+    for t_new, x_new, state_at in steps:
+        g_new = loop.crossings(t_new, x_new)
+        changed = [i for i in range(len(g)) if (g[i] > 0) != (g_new[i] > 0)]
+        if changed:
+            t_event = _locate(loop, state_at, t, t_new, changed, g, loop.tolerance)
+            x_event = state_at(t_event)
+            filled = _fill(times, out, filled, t_event, state_at, progress, inclusive=False)
+            x_fired = loop.fire(t_event, x_event, before)
+            if filled < len(times) and times[filled] == t_event:
+                out[filled] = x_fired
+                filled += 1
+            return t_event, x_fired, filled
+        filled = _fill(times, out, filled, t_new, state_at, progress, inclusive=True)
+        t, x, g = t_new, x_new, g_new
+        before = loop.conditions(t, x)
+    return t, x, filled
+
+
+def _locate(loop, state_at, a, b, changed, g_a, tolerance):
+    """The earliest time in (a, b] where one of the `changed` crossings changes sign: the end
+    of a bracket no longer than `tolerance`, where the sign has changed."""
+    best = b
+    for i in changed:
+        lo, hi = a, best
+        sign = g_a[i] > 0
+        if (loop.crossings(hi, state_at(hi))[i] > 0) == sign:
+            continue  # it changes sign only after an earlier crossing
+        while hi - lo > tolerance:
+            mid = (lo + hi) / 2
+            if (loop.crossings(mid, state_at(mid))[i] > 0) == sign:
+                lo = mid
+            else:
+                hi = mid
+        best = min(best, hi)
+    return best
+
+
+def _fill(times, out, filled, until, state_at, progress, inclusive):
+    while filled < len(times) and (times[filled] < until or inclusive and times[filled] == until):
+        out[filled] = state_at(times[filled])
+        if progress is not None:
+            progress(times[filled])
+        filled += 1
+    return filled
+
+
+def _steps(f, t, x, edge, method, h, rtol, atol):
+    """Accepted steps from t toward edge: (t, x, the state as a function of time on the step)."""
+    if method in ("euler", "rk4"):
+        while t < edge:
+            dt = min(h, edge - t)
+            start_t, start_x = t, x
+
+            def state_at(tau, start_t=start_t, start_x=start_x):
+                return _fixed_step(f, start_t, start_x, tau - start_t, method)
+
+            t = edge if edge - t <= h else t + dt
+            x = state_at(t)
+            yield t, x, state_at
+        return
+    import scipy.integrate
+
+    solver = getattr(scipy.integrate, integrators.SCIPY_METHODS[method])(
+        f, t, x, edge, rtol=rtol, atol=atol, **({"max_step": h} if h else {}))
+    while solver.status == "running":
+        message = solver.step()
+        if solver.status == "failed":
+            raise ModelError(f"the integrator ({method}) failed: {message}", None, solver.t)
+        integrators.statistics["steps"] += 1
+        dense = solver.dense_output()
+        end_t, end_x = solver.t, solver.y.copy()
+        yield end_t, end_x, (lambda tau, dense=dense, end_t=end_t, end_x=end_x:
+                             end_x if tau == end_t else dense(tau))
+
+
+def _fixed_step(f, t, x, dt, method):
+    if dt <= 0:
+        return x
+    if method == "euler":
+        return x + dt * f(t, x)
+    k1 = f(t, x)
+    k2 = f(t + dt / 2, x + dt / 2 * k1)
+    k3 = f(t + dt / 2, x + dt / 2 * k2)
+    k4 = f(np.nextafter(t + dt, t), x + dt * k3)
+    return x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
