@@ -63,6 +63,8 @@ class ModelPrinter(PythonCodePrinter):
 
     def _print_Function(self, e):
         name = type(e).__name__
+        if name == "unwatched":
+            return self._print_unwatched(e)
         if isinstance(e, Source):
             return f"rt.{name}({', '.join(self._print(a) for a in e.args)})"
         if name in _NUMPY_FUNCTIONS:
@@ -118,6 +120,9 @@ class ModelPrinter(PythonCodePrinter):
         for value, cond in reversed(branches):
             out = f"np.where({self._print(cond)}, {self._print(value)}, {out})"
         return out
+
+    def _print_unwatched(self, e):
+        return f"({self._print(e.args[0])})"
 
     def _print_Relational(self, e):
         op = {"==": "==", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}[e.rel_op]

@@ -433,20 +433,52 @@ class Emitter:
 
 
 def _relations(expr: sp.Expr) -> list[sp.Expr]:
-    """The relations of a condition whose sign changes are events: lhs - rhs of each."""
+    """The relations of a condition whose sign changes are events: lhs - rhs of each (not
+    those under `noEvent`)."""
+    from .symbolic import unwatched
+
     out = []
     for rel in expr.atoms(sp.Rel):
         if isinstance(rel, (sp.StrictLessThan, sp.LessThan, sp.StrictGreaterThan,
-                            sp.GreaterThan)):
+                            sp.GreaterThan)) and not rel.lhs.has(unwatched):
             out.append(rel.lhs - rel.rhs)
     return sorted(out, key=str)
 
 
-def when_code(e: "Emitter", system: System):
+def equation_crossings(plan: Plan, system: System) -> list[sp.Expr]:
+    """(lhs - rhs, where) of the relations in the `if` conditions of the equations the run
+    evaluates, where they depend on the states, variables or time (not on parameters only)."""
+    seen, out = set(), []
+    params = {symbol(n) for n in system.params}
+    for step in plan.steps:
+        if step.static:
+            continue
+        equations = [step.equation] if isinstance(step, Assign) else \
+            list(step.equations) if isinstance(step, Block) else []
+        for eq in equations:
+            if not eq.template.residual.has(sp.Piecewise):
+                continue
+            for piece in eq.residual().atoms(sp.Piecewise):
+                for _, cond in piece.args:
+                    if cond in (sp.true, sp.false):
+                        continue
+                    for g in _relations(cond):
+                        if (g.free_symbols - params or g.has(TIME)) and g not in seen:
+                            seen.add(g)
+                            out.append((g, eq.span))
+    return out
+
+
+def when_code(e: "Emitter", system: System, plan: Plan):
     """(zero-crossing codes, condition codes, action value codes per when, the module's WHENS
-    rows, the sample rows): what the event loop of the runtime needs."""
+    rows, the sample rows): what the event loop of the runtime needs. The relations of the
+    equations' `if`s are crossings too, under a `when` of their own that does nothing: an event
+    where the branch changes."""
     states = list(system.states)
-    crossings, conditions, values, rows, samples = [], [], [], [], []
+    crossings, conditions, values, rows, samples, owners = [], [], [], [], [], []
+    for g, span in equation_crossings(plan, system):
+        crossings.append(e.code(g))
+        owners.append(f"('a branch of an `if` changes', {place_of(span)})")
     for k, w in enumerate(system.whens):
         sample = None
         if w.sample is not None:
@@ -455,7 +487,10 @@ def when_code(e: "Emitter", system: System):
             conditions.append("False")
         else:
             conditions.append(e.code(w.cond))
-            crossings += [e.code(g) for g in _relations(w.cond)]
+            text = f"when {_when_text(w.cond)}"
+            for g in _relations(w.cond):
+                crossings.append(e.code(g))
+                owners.append(f"({text!r}, {place_of(w.span)})")
         actions, codes = [], []
         for kind, target, value, span in w.actions:
             if kind == "terminate":
@@ -467,7 +502,7 @@ def when_code(e: "Emitter", system: System):
         values.append("[" + ", ".join(codes) + "]")
         text = "when sample(...)" if w.sample is not None else f"when {_when_text(w.cond)}"
         rows.append(f"({text!r}, {place_of(w.span)}, {sample!r}, [{', '.join(actions)}])")
-    return crossings, conditions, values, rows, samples
+    return crossings, conditions, values, rows, samples, owners
 
 
 def _when_text(cond) -> str:
@@ -632,7 +667,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         template = eq.template
         record_codes.append(e.eq_code(eq, ("residual",), lambda: template.residual))
         record_codes.append(e.eq_code(eq, ("scale",), lambda: _magnitude(template.residual)))
-    crossings, conditions, action_values, when_rows, sample_rows = when_code(e, system)
+    crossings, conditions, action_values, when_rows, sample_rows, owners = \
+        when_code(e, system, plan) if goal_outputs is None else ([], [], [], [], [], [])
     dynamic_text = dynamic.text() + " " + " ".join(e.ident(f"der({s})") for s in system.states) \
         + " " + " ".join(record_codes) + " " + (start_code or "") + " " + " ".join(
             crossings + conditions + action_values)
@@ -698,6 +734,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         action_values=action_values,
         when_rows=when_rows,
         sample_rows=sample_rows,
+        owners=owners,
         start_free=[states.index(n) for n in start.free] if start is not None else [],
         start_rows=list(start.rows) if start is not None else [],
         start_equations=[(eq.text, place_of(eq.span)) for eq in start.equations]

@@ -23,6 +23,9 @@ class _SpecPrinter(StrPrinter):
     def _print_Pow(self, expr, rational=False):
         return super()._print_Pow(expr, rational).replace("**", "^")
 
+    def _print_unwatched(self, expr):
+        return self._print(expr.args[0])
+
     def _print_Abs(self, expr):
         return f"abs({self._print(expr.args[0])})"
 

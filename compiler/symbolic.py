@@ -25,6 +25,25 @@ def der_name(name: str) -> str:
     return f"der({name})"
 
 
+class unwatched(sp.Function):
+    """The left side of a relation under `noEvent(...)`: the same value, but no event watches
+    the relation (printed as its argument)."""
+
+    nargs = 1
+
+    def fdiff(self, argindex=1):
+        return sp.S.One
+
+
+def _unwatch(expr):
+    """Every relation of a `noEvent` condition, marked as unwatched."""
+    if isinstance(expr, sp.Rel):
+        return type(expr)(unwatched(expr.lhs - expr.rhs), 0, evaluate=False)
+    if isinstance(expr, (sp.And, sp.Or, sp.Not)):
+        return type(expr)(*[_unwatch(a) for a in expr.args])
+    return expr
+
+
 class Source(sp.Function):
     """A time source: kept as a call in expressions, evaluated by the runtime. Its derivatives
     matter where its argument is a variable of a loop block (`ramp(y, 0, 4)`): they are the
@@ -177,7 +196,7 @@ class ToSympy:
             if e.func == "log10":
                 return sp.log(args[0]) / sp.log(10)
             if e.func == "noEvent":
-                return args[0]
+                return _unwatch(args[0])
             if e.func in SOURCES:
                 return SOURCES[e.func](*args)
             return _FUNCTIONS[e.func](*args)

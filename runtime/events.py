@@ -161,8 +161,11 @@ def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol,
         g_new = loop.crossings(t_new, x_new)
         changed = [i for i in range(len(g)) if (g[i] > 0) != (g_new[i] > 0)]
         if changed:
-            t_event = _locate(loop, state_at, t, t_new, changed, g, loop.tolerance)
+            t_event, first = _locate(loop, state_at, t, t_new, changed, g, loop.tolerance)
             x_event = state_at(t_event)
+            text, place = loop.model.CROSSINGS[first]
+            if text.startswith("a branch"):
+                loop.log.append((t_event, text, place))
             filled = _fill(times, out, filled, t_event, state_at, progress, inclusive=False)
             x_fired = loop.fire(t_event, x_event, before)
             if filled < len(times) and times[filled] == t_event:
@@ -176,9 +179,9 @@ def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol,
 
 
 def _locate(loop, state_at, a, b, changed, g_a, tolerance):
-    """The earliest time in (a, b] where one of the `changed` crossings changes sign: the end
-    of a bracket no longer than `tolerance`, where the sign has changed."""
-    best = b
+    """(t, i): the earliest time in (a, b] where one of the `changed` crossings changes sign
+    (the end of a bracket no longer than `tolerance`, where the sign has changed), and which."""
+    best, first = b, changed[0]
     for i in changed:
         lo, hi = a, best
         sign = g_a[i] > 0
@@ -190,8 +193,9 @@ def _locate(loop, state_at, a, b, changed, g_a, tolerance):
                 lo = mid
             else:
                 hi = mid
-        best = min(best, hi)
-    return best
+        if hi < best or i == changed[0]:
+            best, first = hi, i
+    return best, first
 
 
 def _fill(times, out, filled, until, state_at, progress, inclusive):

@@ -109,7 +109,8 @@ def _run(model, given, began, progress):
         progress.span(s.start, s.stop, batch)
     corners = sorted({float(c) for item in model.corners(p, s.start, s.stop)
                       for c in np.ravel(item)})
-    if getattr(model, "WHENS", None):  # events: every member on its own
+    if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
+        # events: every member on its own
         runs, logs = [], []
         for k in range(batch):
             try:
