@@ -138,13 +138,11 @@ def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol
                                         rtol, atol, progress)
         if loop.terminated is not None:
             break
-        if edge in sampled_at and edge < stop:
+        if edge in sampled_at:
             x = loop.fire(edge, x, loop.conditions(edge, x), sampled_at[edge])
-            if filled < len(times) and times[filled] == edge:
-                out[filled] = x  # right-continuous: the value after the event
-        if edge == stop and stop in sampled_at:
-            x = loop.fire(stop, x, loop.conditions(stop, x), sampled_at[stop])
-            out[-1] = x
+            at = np.searchsorted(times, edge)
+            if at < len(times) and times[at] == edge:
+                out[at] = x  # right-continuous: the value after the event
     end = t
     if loop.terminated is not None:
         out[filled:] = x
