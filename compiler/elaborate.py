@@ -422,7 +422,7 @@ class _Unroller:
                     else:
                         expanded.append(item)
                 settings.append(replace(s, value=tuple(expanded)))
-            elif s.name in ("method", "init"):
+            elif s.name in ("method", "init", "events"):
                 settings.append(s)
             else:
                 settings.append(replace(s, value=self.expr(s.value, {})))

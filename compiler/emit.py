@@ -760,6 +760,8 @@ def _simulate_code(system: System, simulate: ast.Simulate | None, e: Emitter):
     for s in simulate.settings:
         if s.name in ("method", "init"):
             settings.append((s.name, repr(s.value.dotted), place_of(s.span)))
+        elif s.name == "events":
+            settings.append((s.name, repr(s.value.dotted == "true"), place_of(s.span)))
         elif s.name == "record":
             continue
         else:

@@ -107,6 +107,14 @@ def text(plan: Plan, system: System) -> str:
         for eq, times in reduction.differentiated:
             body = f"{_equation_text(eq)}  {_TIMES.get(times, f'{times} times')}"
             lines.append(f"{'':>8}{body:<56}  {_place(eq.span)}")
+    if plan.problem == "dynamics":
+        from .emit import equation_crossings
+
+        switches = len(equation_crossings(plan, system))
+        if system.whens or switches:
+            lines.append(f"events: {_count(len(system.whens), '`when`')}, "
+                         f"{_count(switches, 'relation')} of `if`s watched; a sweep with events "
+                         "runs member by member")
     if system.connections:
         lines.append(f"connections: {_count(len(system.connections), 'set')}, each its across "
                      "members equal and its flows summing to 0")

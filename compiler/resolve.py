@@ -823,7 +823,29 @@ class _Checker:
             return
         self.expr(eq.lhs, _DYNAMIC, "an equation")
         self.expr(eq.rhs, _DYNAMIC, "an equation")
+        self._keeps_itself(eq)
         self.dimensions.equation(eq)
+
+    def _keeps_itself(self, eq: ast.Equation) -> None:
+        """`y = if c then a else y`: in one branch the equation says nothing of y. A value kept
+        between switchings is a `discrete` variable that `when`s change."""
+        for side, other in ((eq.lhs, eq.rhs), (eq.rhs, eq.lhs)):
+            if not isinstance(side, ast.Path):
+                continue
+            stack = [other]
+            while stack:
+                node = stack.pop()
+                if isinstance(node, ast.IfExpr):
+                    for branch in (node.then, node.else_):
+                        if isinstance(branch, ast.Path) and branch.dotted == side.dotted:
+                            self.reporter.error(
+                                f"in one branch this equation says only `{side.dotted} = "
+                                f"{side.dotted}`, which leaves it undetermined: a value kept "
+                                "between switchings is a `discrete` variable changed by "
+                                f"`when`s (`discrete {side.dotted} = ...;` and `when ... "
+                                f"{{ {side.dotted} := ...; }}`)", branch.span)
+                            return
+                        stack.append(branch)
 
     def _connect(self, stmt: ast.Connect) -> None:
         """Each argument is a pole of this component or of one of its instances; the poles
@@ -948,6 +970,10 @@ class _Checker:
 
     def _setting(self, s: ast.Setting) -> None:
         value = s.value
+        if s.name == "events":
+            if not (isinstance(value, ast.Path) and value.dotted in ("true", "false")):
+                self.reporter.error("`events` is `true` or `false`", s.span)
+            return
         if s.name in ("method", "init"):
             choices = builtins.METHODS if s.name == "method" else builtins.INIT_MODES
             if not (isinstance(value, ast.Path) and len(value.parts) == 1

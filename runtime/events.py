@@ -38,6 +38,15 @@ class EventLoop:
         for k, (t0, dt) in enumerate(model.samples(p)):
             self.samples.append((float(t0), float(dt)))
         self.terminated: str | None = None
+        self.pairs: list[tuple[float, np.ndarray, np.ndarray]] = []  # (t, before, after)
+
+    def fire_logged(self, t, x, before, sampled=()):
+        """fire(), keeping the states on both sides of the instant when something fired."""
+        count = len(self.log)
+        after = self.fire(t, x, before, sampled)
+        if len(self.log) > count:
+            self.pairs.append((t, np.array(x, dtype=float), after))
+        return after
 
     # ---- what the model says -------------------------------------------------------------
 
@@ -128,7 +137,7 @@ def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol
                                                                if start < t_ < stop})
     t = start
     if start in sampled_at:  # sample fires at t0, also at the start
-        x = loop.fire(t, x, loop.conditions(t, x), sampled_at[start])
+        x = loop.fire_logged(t, x, loop.conditions(t, x), sampled_at[start])
     out[0] = x
     filled = 1
     f = lambda t_, y: np.asarray(rhs(t_, y[:, None]), dtype=float)[:, 0]  # noqa: E731
@@ -139,7 +148,7 @@ def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol
         if loop.terminated is not None:
             break
         if edge in sampled_at:
-            x = loop.fire(edge, x, loop.conditions(edge, x), sampled_at[edge])
+            x = loop.fire_logged(edge, x, loop.conditions(edge, x), sampled_at[edge])
             at = np.searchsorted(times, edge)
             if at < len(times) and times[at] == edge:
                 out[at] = x  # right-continuous: the value after the event
@@ -165,7 +174,9 @@ def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol,
             if text.startswith("a branch"):
                 loop.log.append((t_event, text, place))
             filled = _fill(times, out, filled, t_event, state_at, progress, inclusive=False)
-            x_fired = loop.fire(t_event, x_event, before)
+            if text.startswith("a branch"):
+                loop.pairs.append((t_event, x_event, x_event))
+            x_fired = loop.fire_logged(t_event, x_event, before)
             if filled < len(times) and times[filled] == t_event:
                 out[filled] = x_fired
                 filled += 1

@@ -18,18 +18,19 @@ def plot(results: Results, path: str) -> None:
     import numpy as np
 
     names = list(results.series)
+    times, series = results.with_event_rows()
     fig, axes = plt.subplots(len(names), 1, sharex=True, figsize=(8, 2.4 * len(names) + 0.6),
                              squeeze=False)
     labels = results.members.labels
     for ax, name in zip(axes[:, 0], names):
-        values = results.series[name]
+        values = series[name]
         if results.members.monte_carlo and values.shape[1] > MAX_CURVES:
             lo, mid, hi = np.percentile(values, [5, 50, 95], axis=1)
-            ax.fill_between(results.times, lo, hi, alpha=0.3, label="5% .. 95%")
-            ax.plot(results.times, mid, label="median")
+            ax.fill_between(times, lo, hi, alpha=0.3, label="5% .. 95%")
+            ax.plot(times, mid, label="median")
         else:
             for k in range(values.shape[1]):
-                ax.plot(results.times, values[:, k], label=labels[k] or None, lw=1.2)
+                ax.plot(times, values[:, k], label=labels[k] or None, lw=1.2)
         unit = results.units.get(name)
         ax.set_ylabel(f"{name} [{unit}]" if unit else name)
         ax.grid(True, alpha=0.3)

@@ -23,6 +23,9 @@ class Results:
     method: str
     title: str = ""  # the first line of the component's documentation
     events: list | None = None  # per member: [(time, what fired, where)]
+    # with `events = true`: per member, [(time, values just before, values just after)], each
+    # a dict of the recorded names
+    event_rows: list | None = None
 
     def column_names(self, name: str) -> list[str]:
         if self.members.size == 1 and not self.members.labels[0]:
@@ -63,8 +66,42 @@ class Results:
                 header += self.column_names(name)
             out.writerow(header)
             table = np.column_stack([self.times] + [self.series[n] for n in self.series])
-            for row in table:
+            for row in self._with_event_rows(table):
                 out.writerow([format(v, ".12g") for v in row])
+
+    def with_event_rows(self):
+        """(times, series) with the rows on both sides of each event (`events = true`), as
+        the CSV has them and the plots draw them: a jump as a jump."""
+        if not self.event_rows:
+            return self.times, self.series
+        table = np.array(self._with_event_rows(np.column_stack(
+            [self.times] + [self.series[n] for n in self.series])), dtype=float)
+        width = self.members.size
+        series = {name: table[:, 1 + k * width: 1 + (k + 1) * width]
+                  for k, name in enumerate(self.series)}
+        return table[:, 0], series
+
+    def _with_event_rows(self, table):
+        """The rows, and with `events = true` a row just before and one just after each
+        event (the time twice; an event on an output time replaces its row by the two). The
+        other members' columns there are interpolated."""
+        if not self.event_rows:
+            return table
+        names = list(self.series)
+        width = self.members.size
+        extra = []
+        for member, rows in enumerate(self.event_rows):
+            for t, before, after in rows:
+                for side in (before, after):
+                    row = [t]
+                    for name in names:
+                        for k in range(width):
+                            row.append(side[name] if k == member else
+                                       float(np.interp(t, self.times, self.series[name][:, k])))
+                    extra.append(row)
+        event_times = {row[0] for row in extra}
+        kept = [list(r) for r in table if r[0] not in event_times]
+        return sorted(kept + extra, key=lambda r: r[0])
 
     def _write_npz(self, path):
         arrays = {"time": self.times, "labels": np.array(self.members.labels)}

@@ -114,8 +114,10 @@ def _run(model, given, began, progress):
         runs, logs = [], []
         for k in range(batch):
             try:
-                series, log = _simulate_events(model, _member(p, k), s, times, corners,
-                                               progress)
+                series, log, ended = _simulate_events(model, _member(p, k), s, times, corners,
+                                                      progress)
+                if batch == 1:  # a run ended by `terminate` ends there
+                    times = ended
             except ModelError as exc:
                 raise _for_member(exc, members, k) if batch > 1 else exc from None
             runs.append(series)
@@ -123,7 +125,7 @@ def _run(model, given, began, progress):
         series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
         return Results(model.COMPONENT, times, series, members, model.UNITS,
                        clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
-                       logs)
+                       [log for log, _ in logs], [rows for _, rows in logs] if s.events else None)
     if batch <= SCALAR_BATCH:
         runs = []
         for k in range(batch):
@@ -216,11 +218,23 @@ def _simulate_events(model, p, s: Settings, times, corners, progress):
     loop = EventLoop(model, lambda t, x, want: evaluate(t, x, want), p, s)
     states, end = with_events(loop, rhs, x0[:, 0], times, corners, s.method, s.step, s.rtol,
                               s.atol, progress)
+    if loop.terminated is not None:
+        keep = times < end
+        times = np.append(times[keep], end)
+        states = np.vstack([states[keep], states[-1:]])
     states = states[:, :, None]
     series = _record(model, model.bind(p), times, states, 1, lambda x: x[:, 0].tolist(),
                      s.rtol, s.atol)
-    return series, [(t, text, place) for t, text, place in loop.log] + (
+    log = [(t, text, place) for t, text, place in loop.log] + (
         [(end, f"terminate: {loop.terminated}", None)] if loop.terminated is not None else [])
+    rows = []
+    if s.events:  # the recorded values on both sides of each event
+        record = model.bind(p)
+        for t, before, after in loop.pairs:
+            sides = [dict(zip(model.RECORD, map(float, record(t, list(x), "record")[1])))
+                     for x in (before, after)]
+            rows.append((t, *sides))
+    return series, (log, rows), times
 
 
 def _record(model, evaluate, times, states, batch, as_input, rtol, atol):

@@ -65,7 +65,8 @@ def test_terminate_ends_the_run_at_its_event(cli, write, tmp_path):
     assert r.code == 0, r.err
     header, data = read_csv(out)
     third = impacts(3)[-1][0]
-    assert np.all(data[data[:, 0] >= third, 3] == 3)
+    assert data[-1, 0] == pytest.approx(third, abs=1e-9)  # the run ends there, with a row
+    assert data[-1, 3] == 3 and data[-2, 3] == 2
     npz = tmp_path / "b.npz"
     cli("run", path, "--out", npz)
     events = np.load(npz)
@@ -205,3 +206,37 @@ def test_chattering_beyond_maxevents(cli, write):
     r = cli("run", path)
     assert r.code == 1
     assert "more than 50 events (chattering)" in r.err
+
+
+def test_events_true_writes_the_rows_on_both_sides(cli, write, tmp_path):
+    path = write("ball.spec", BALL.format(extra="", settings="events = true;"))
+    out = tmp_path / "b.csv"
+    assert cli("run", path, "--out", out).code == 0
+    header, data = read_csv(out)
+    first_impact = impacts(1)[0][0]
+    rows = data[np.isclose(data[:, 0], first_impact, atol=1e-9)]
+    assert len(rows) == 2  # the time twice
+    assert rows[0, 2] < 0 < rows[1, 2] and rows[0, 3] == 0 and rows[1, 3] == 1
+
+
+def test_an_equation_that_keeps_its_own_value_in_a_branch(cli, write):
+    path = write("k.spec", """
+        component Thermostat {
+            var u, y;
+            u = time;
+            y = (if u < 0.4 then 1 else if u >= 0.6 then 0 else y);
+        }
+    """)
+    r = cli("check", path)
+    assert r.code == 1
+    line, column, message = first(r)
+    assert (line, column) == (4, 57)
+    assert message.startswith("in one branch this equation says only `y = y`, which leaves it "
+                              "undetermined: a value kept between switchings is a `discrete` "
+                              "variable changed by `when`s")
+
+
+def test_the_plan_says_how_a_sweep_with_events_runs(cli, write):
+    r = cli("plan", write("t.spec", THERMOSTAT))
+    assert "events: 2 `when`s, 0 relations of `if`s watched; a sweep with events runs member " \
+           "by member" in r.out
