@@ -75,3 +75,21 @@ def values(out: str) -> dict[str, float]:
             name, _, rest = line.partition(" = ")
             result[name.strip()] = float(rest.split()[0])
     return result
+
+
+MSL = ROOT.parent / "shared" / "msl"
+
+
+def assert_in_tube(columns: dict, reference_name: str):
+    """The Modelica Association's tube test (shared/msl/README.md): every reference signal,
+    with ours interpolated to the reference times, within max(1e-3 max|y_ref|, 2e-3 |y_ref|)."""
+    import numpy as np
+
+    reference = MSL / f"{reference_name}.csv"
+    if not reference.exists():
+        pytest.skip("the reference results of shared/msl are not beside the project")
+    header, data = read_csv(reference)
+    for k, name in enumerate(header[1:], start=1):
+        y = np.interp(data[:, 0], columns["time"], columns[name])
+        tube = np.maximum(1e-3 * np.max(np.abs(data[:, k])), 2e-3 * np.abs(data[:, k]))
+        assert np.all(np.abs(y - data[:, k]) <= tube), name

@@ -10,10 +10,8 @@ import math
 import numpy as np
 import pytest
 
-from conftest import ROOT, read_csv, values
+from conftest import ROOT, assert_in_tube, read_csv, values
 from test_diagnostics import first
-
-MSL = ROOT.parent / "shared" / "msl"
 
 GEAR = """
 /// Two inertias on an ideal gear, a constant torque on the first.
@@ -164,15 +162,7 @@ def test_states_that_stop_determining_the_others_are_an_error(cli, write, tmp_pa
 @pytest.mark.parametrize("spec, signals", [
     ("first.spec", "First"), ("cauer.spec", "CauerLowPassAnalog")])
 def test_msl_examples_written_as_their_originals_pass_the_tube(cli, tmp_path, spec, signals):
-    reference = MSL / f"{signals}.csv"
-    if not reference.exists():
-        pytest.skip("the reference results of shared/msl are not beside the project")
-    c = run(cli, ROOT / "specs" / "msl" / spec, tmp_path)
-    header, data = read_csv(reference)
-    for k, name in enumerate(header[1:], start=1):
-        y = np.interp(data[:, 0], c["time"], c[name])
-        tube = np.maximum(1e-3 * np.max(np.abs(data[:, k])), 2e-3 * np.abs(data[:, k]))
-        assert np.all(np.abs(y - data[:, k]) <= tube), name
+    assert_in_tube(run(cli, ROOT / "specs" / "msl" / spec, tmp_path), signals)
 
 
 def test_initial_equations(cli, write, tmp_path):

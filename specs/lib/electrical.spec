@@ -59,3 +59,48 @@ component StepVoltage {
     i_p + i_n = 0;
     v = offset + V*step(time, startTime);
 }
+
+/// A constant voltage source.
+component ConstantVoltage {
+    param V = 1 [V] "voltage";
+    var v [V], i [A] "current from p to n", v_p [V], i_p [A], v_n [V], i_n [A];
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    v = V;
+}
+
+/// A resistor whose resistance follows its temperature, `R = R_ref*(1 + alpha*(T - T_ref))`,
+/// and whose losses leave through its heat port.
+component HeatingResistor {
+    param R_ref = 1 [Ohm] "resistance at T_ref";
+    param T_ref = 300.15 [K] "reference temperature";
+    param alpha = 0 [1/K] "temperature coefficient of the resistance";
+    var v [V], i [A], v_p [V], i_p [A], v_n [V], i_n [A], R [Ohm], T [K], Q [W];
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    pole heatPort = (T, flow Q);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    R = R_ref*(1 + alpha*(T - T_ref));
+    v = R*i;
+    Q = -v*i;
+}
+
+/// An ideal switch that opens when its input `control` is 1: a resistance `Ron` closed, a
+/// conductance `Goff` open.
+component IdealOpeningSwitch {
+    param Ron = 1e-5 [Ohm] "resistance when closed";
+    param Goff = 1e-5 [S] "conductance when open";
+    var control "1: open, 0: closed (the input)";
+    var v [V], i [A], v_p [V], i_p [A], v_n [V], i_n [A];
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    i = (if control > 0.5 then Goff*v else v/Ron);
+}

@@ -1,0 +1,43 @@
+import "../lib/electrical.spec";
+import "../lib/thermal.spec";
+
+/// An on-off controller with hysteresis: `y` turns 0 where `u` rises above `reference +
+/// bandwidth/2` and 1 where it falls below `reference - bandwidth/2`.
+component OnOffController {
+    param bandwidth = 0.1;
+    var u "the measured value", reference;
+    discrete y = 1 "on (1) or off (0)";
+    when u > reference + bandwidth/2 { y := 0; }
+    when u < reference - bandwidth/2 { y := 1; }
+}
+
+/// Modelica.Thermal.HeatTransfer.Examples.ControlledTemperature: a heating resistor held near
+/// a rising reference temperature by an on-off controller with hysteresis, which switches its
+/// supply.
+component ControlledTemperature {
+    param TAmb = 293.15 [K] "ambient temperature";
+    param TDif = 2 [K] "bandwidth of the controller";
+    electrical.Ground ground;
+    electrical.ConstantVoltage constantVoltage(V = 10);
+    thermal.HeatCapacitor heatCapacitor(C = 1);
+    electrical.HeatingResistor resistor(R_ref = 10, T_ref = 293.15, alpha = 1/255);
+    thermal.FixedTemperature fixedTemperature(T = TAmb);
+    thermal.ThermalConductor thermalConductor(G = 0.1);
+    electrical.IdealOpeningSwitch idealSwitch;
+    connect(constantVoltage.n, resistor.n, ground.p);
+    connect(resistor.heatPort, thermalConductor.port_a, heatCapacitor.port);
+    connect(thermalConductor.port_b, fixedTemperature.port);
+    connect(constantVoltage.p, idealSwitch.p);
+    connect(idealSwitch.n, resistor.p);
+    init heatCapacitor.T = TAmb;
+
+    OnOffController onOffController(bandwidth = TDif);
+    onOffController.reference = 25 + 25*ramp(time, 2, 8);   // degC
+    onOffController.u = resistor.T - 273.15;                 // the sensor, in degC
+    idealSwitch.control = 1 - onOffController.y;             // open while off
+    simulate {
+        stop = 10;
+        output = 0.001;
+        record = (heatCapacitor.T, onOffController.y);
+    }
+}
