@@ -11,12 +11,13 @@ from .hosts import HostError, load_function
 from . import newton
 
 
-@dataclass(frozen=True)
+@dataclass
 class BlockInfo:
     number: int
     tears: tuple[str, ...]
     places: list  # of the residual equations, in order
     constraint: str = ""  # for a block of constraints among states: what a failure means
+    regular: float = 0.0  # the best conditioning such a block has had in this process
 
 
 def solve_block(system, env, start, info: BlockInfo, t, checks=None, floats=None):
@@ -62,30 +63,34 @@ def solve_block(system, env, start, info: BlockInfo, t, checks=None, floats=None
     return iterates[-1]
 
 
-# Below this, the constraint's Jacobian, scaled to the size of its terms and of its variables,
-# is taken as singular: the chosen states no longer determine the block's variables.
-DETERMINED = 1e-6
+# Below this fraction of its best, the conditioning of a constraint's Jacobian is taken as
+# singular: the chosen states no longer determine the block's variables.
+DETERMINED = 1e-3
 
 
 def _still_determined(system, x, env, info: BlockInfo, t) -> None:
     """A block of constraints among states (index reduction's) must stay regular: where its
     Jacobian becomes singular, the states chosen stop determining the others (a pendulum with
-    y as state at the bottom of its swing), and Newton would stay on one branch, silently."""
+    y as state at the bottom of its swing: dx/dy grows without bound), and Newton would stay on
+    one branch, silently. Singular here: the smallest singular value of the Jacobian, its rows
+    scaled to the size of their terms, below DETERMINED times the best the block has had (a
+    measure that a variable crossing 0 leaves alone)."""
     x = np.asarray(x, dtype=float)
     residuals, jacobian, scales, _ = system(x.tolist() if x.ndim == 1 else list(x), env)
     J = np.array([[np.broadcast_to(np.asarray(j, dtype=float), x.shape[1:]) for j in row]
                   for row in jacobian])  # (n, n) or (n, n, batch)
-    size = np.maximum(np.abs(x), 1e-300)
-    terms = np.einsum("ij...,j...->i...", np.abs(J), size)
+    terms = np.abs(J).sum(axis=1)
     if scales is not None:
         terms = terms + np.array([np.broadcast_to(np.abs(np.asarray(s_, dtype=float)),
                                                   x.shape[1:]) for s_ in scales])
     with np.errstate(divide="ignore", invalid="ignore"):
-        scaled = J * size[None, ...] / terms[:, None, ...]
+        scaled = np.nan_to_num(J / terms[:, None, ...])
     matrices = scaled[None] if scaled.ndim == 2 else np.moveaxis(scaled, -1, 0)
-    smallest = np.linalg.svd(np.nan_to_num(matrices), compute_uv=False)[..., -1]
-    if np.any(smallest < DETERMINED):
-        member = int(np.argmin(smallest)) if scaled.ndim > 2 else None
+    smallest = np.linalg.svd(matrices, compute_uv=False)[..., -1]
+    info.regular = max(info.regular, float(np.max(smallest)))
+    bad = smallest < DETERMINED * info.regular
+    if np.any(bad):
+        member = int(np.argmax(bad)) if x.ndim > 1 else None
         values = ", ".join(f"{name} = {float(np.ravel(x[i])[member or 0]):.6g}"
                            for i, name in enumerate(info.tears))
         raise ModelError(f"loop block {info.number} is singular here ({values}): "

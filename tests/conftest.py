@@ -80,15 +80,18 @@ def values(out: str) -> dict[str, float]:
 MSL = ROOT.parent / "shared" / "msl"
 
 
-def assert_in_tube(columns: dict, reference_name: str):
+def assert_in_tube(columns: dict, reference_name: str, until: float | None = None):
     """The Modelica Association's tube test (shared/msl/README.md): every reference signal,
-    with ours interpolated to the reference times, within max(1e-3 max|y_ref|, 2e-3 |y_ref|)."""
+    with ours interpolated to the reference times, within max(1e-3 max|y_ref|, 2e-3 |y_ref|)
+    (up to the time `until`, where given)."""
     import numpy as np
 
     reference = MSL / f"{reference_name}.csv"
     if not reference.exists():
         pytest.skip("the reference results of shared/msl are not beside the project")
     header, data = read_csv(reference)
+    if until is not None:
+        data = data[data[:, 0] <= until]
     for k, name in enumerate(header[1:], start=1):
         y = np.interp(data[:, 0], columns["time"], columns[name])
         tube = np.maximum(1e-3 * np.max(np.abs(data[:, k])), 2e-3 * np.abs(data[:, k]))

@@ -250,3 +250,14 @@ def test_msl_controlled_temperature_passes_the_tube(cli, tmp_path):
     header, data = read_csv(out)
     assert_in_tube({name: data[:, k] for k, name in enumerate(header)},
                    "ControlledTemperature")
+
+
+def test_msl_rectifier_passes_the_tube_over_its_first_period(cli, tmp_path):
+    """Six ideal diodes switching at events, an inductor cut set reduced: the first period."""
+    out = tmp_path / "r.csv"
+    r = cli("run", ROOT / "specs" / "msl" / "rectifier.spec", "--set", "tstop=0.02", "--out",
+            out)
+    assert r.code == 0, r.err
+    header, data = read_csv(out)
+    assert_in_tube({name: data[:, k] for k, name in enumerate(header)}, "Rectifier",
+                   until=0.02)

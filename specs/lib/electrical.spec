@@ -104,3 +104,48 @@ component IdealOpeningSwitch {
     i_p + i_n = 0;
     i = (if control > 0.5 then Goff*v else v/Ron);
 }
+
+/// A sine voltage: `offset + V*sin(2*pi*f*(time - startTime) + phase)` from `startTime`,
+/// `offset` before.
+component SineVoltage {
+    param V = 1 [V] "amplitude";
+    param f = 1 [Hz] "frequency";
+    param phase = 0 [rad] "phase";
+    param offset = 0 [V] "voltage offset";
+    param startTime = 0 [s] "time the sine begins";
+    var v [V], i [A], v_p [V], i_p [A], v_n [V], i_n [A];
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    v = offset + V*step(time, startTime)*sin(2*pi*f*(time - startTime) + phase);
+}
+
+/// A current source: the current `I` flows through it from p to n.
+component ConstantCurrent {
+    param I = 1 [A] "current";
+    var v [V], i [A], v_p [V], i_p [A], v_n [V], i_n [A];
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    i = I;
+}
+
+/// An ideal diode with a knee: conducting (forward resistance `Ron`) where its parameter `s`
+/// is positive, blocking (conductance `Goff`) where it is negative; the switching is an event.
+component IdealDiode {
+    param Ron = 1e-5 [Ohm] "forward resistance";
+    param Goff = 1e-5 [S] "backward conductance";
+    param Vknee = 0 [V] "forward threshold voltage";
+    var v [V], i [A], v_p [V], i_p [A], v_n [V], i_n [A], s "parameter of the curve";
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    v = v_p - v_n;
+    i = i_p;
+    i_p + i_n = 0;
+    v = s*(if s < 0 then 1 else Ron) + Vknee;
+    i = s*(if s < 0 then Goff else 1) + Goff*Vknee;
+}
