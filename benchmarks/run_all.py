@@ -8,7 +8,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 
-for script, args in (("bench_planner.py", []), ("bench_arrays.py", []), ("bench_index.py", []), ("bench_batch.py", []),
+for script, args in (("bench_planner.py", []), ("bench_arrays.py", []), ("bench_index.py", []), ("bench_events.py", []), ("bench_batch.py", []),
                      ("bench_servovalve.py", sys.argv[1:])):
     print(f"==== {script} {' '.join(args)}", flush=True)
     subprocess.run([sys.executable, str(HERE / script), *args], check=True, cwd=HERE)
