@@ -116,17 +116,30 @@ class ModelPrinter(PythonCodePrinter):
         *branches, (last, last_cond) = e.args
         out = self._print(last)
         if last_cond != sp.true:
-            out = f"np.where({self._print(last_cond)}, {out}, np.nan)"
+            out = f"np.where({self._branch(last_cond)}, {out}, np.nan)"
         for value, cond in reversed(branches):
-            out = f"np.where({self._print(cond)}, {self._print(value)}, {out})"
+            out = f"np.where({self._branch(cond)}, {self._print(value)}, {out})"
         return out
+
+    def _branch(self, cond):
+        """A condition of an `if`, its relations through rt.mode: between events the run
+        freezes them (Modelica's branches fixed while the integrator and Newton work)."""
+        self._in_branch = getattr(self, "_in_branch", 0) + 1
+        try:
+            return self._print(cond)
+        finally:
+            self._in_branch -= 1
 
     def _print_unwatched(self, e):
         return f"({self._print(e.args[0])})"
 
     def _print_Relational(self, e):
         op = {"==": "==", "!=": "!=", "<": "<", "<=": "<=", ">": ">", ">=": ">="}[e.rel_op]
-        return f"({self._print(e.lhs)} {op} {self._print(e.rhs)})"
+        text = f"({self._print(e.lhs)} {op} {self._print(e.rhs)})"
+        if getattr(self, "_in_branch", 0) and op in ("<", "<=", ">", ">=") \
+                and type(e.lhs).__name__ != "unwatched":
+            return f'rt.mode("{text}", {text})'
+        return text
 
     def _print_And(self, e):
         return self._fold("np.logical_and", e.args)

@@ -125,6 +125,15 @@ class EventLoop:
 def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol, progress):
     """The states at `times` (len(times), n) of one member, with its events; a run that
     terminates fills the rest of the times with its last state, and returns where it ended."""
+    from . import support
+
+    try:
+        return _integrate(loop, rhs, x0, times, corners, method, step, rtol, atol, progress)
+    finally:
+        support.release_modes()  # the recording evaluates every branch as it is
+
+
+def _integrate(loop, rhs, x0, times, corners, method, step, rtol, atol, progress):
     start, stop = float(times[0]), float(times[-1])
     n = len(x0)
     x = np.array(x0, dtype=float)
@@ -160,7 +169,10 @@ def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol
 
 def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol, progress):
     """Integrate from t toward `edge` until an event (handled here) or the edge: (t, x,
-    rows filled)."""
+    rows filled). The branches of the `if`s stay as they are at t until then."""
+    from . import support
+
+    support.capture_modes(lambda: loop.evaluate(t, list(x), "derivatives"))
     g = loop.crossings(t, x)
     before = loop.conditions(t, x)
     steps = _steps(f, t, x, edge, method, h, rtol, atol)

@@ -181,6 +181,36 @@ def missing(name: str, place):
                      "or where its component is instantiated", place)
 
 
+# The branches of the `if`s, frozen between events: relation text -> its value. Empty (and
+# `capturing` False): every relation is evaluated. While capturing, each evaluation is kept;
+# while frozen, the kept value is used. The event loop of one member sets them.
+FROZEN: dict[str, object] = {}
+_state = {"capturing": False}
+
+
+def mode(key: str, value):
+    """The value of an `if` relation: as computed, or as frozen at the last event."""
+    if _state["capturing"]:
+        FROZEN[key] = value
+        return value
+    return FROZEN.get(key, value)
+
+
+def capture_modes(evaluate):
+    """Evaluate the model once with every relation computed and kept: the branches until the
+    next event."""
+    FROZEN.clear()
+    _state["capturing"] = True
+    try:
+        evaluate()
+    finally:
+        _state["capturing"] = False
+
+
+def release_modes():
+    FROZEN.clear()
+
+
 def check(condition, message, place, t):
     """An assertion of the spec: stop the run with its message where it fails."""
     if not np.all(condition):
