@@ -51,8 +51,12 @@ class EventLoop:
     # ---- what the model says -------------------------------------------------------------
 
     def crossings(self, t, x):
-        g, _ = self.evaluate(t, list(x), "events")
-        return np.array([float(v) for v in g])
+        return self.state(t, x)[0]
+
+    def state(self, t, x):
+        """(the crossing functions, the `when` conditions) at (t, x), in one evaluation."""
+        g, c = self.evaluate(t, list(x), "events")
+        return np.array([float(v) for v in g]), [bool(v) for v in c]
 
     def conditions(self, t, x):
         _, c = self.evaluate(t, list(x), "events")
@@ -173,11 +177,10 @@ def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol,
     from . import support
 
     support.capture_modes(lambda: loop.evaluate(t, list(x), "derivatives"))
-    g = loop.crossings(t, x)
-    before = loop.conditions(t, x)
+    g, before = loop.state(t, x)
     steps = _steps(f, t, x, edge, method, h, rtol, atol)
     for t_new, x_new, state_at in steps:
-        g_new = loop.crossings(t_new, x_new)
+        g_new, c_new = loop.state(t_new, x_new)
         changed = [i for i in range(len(g)) if (g[i] > 0) != (g_new[i] > 0)]
         if changed:
             t_event, first = _locate(loop, state_at, t, t_new, changed, g, loop.tolerance)
@@ -194,8 +197,7 @@ def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol,
                 filled += 1
             return t_event, x_fired, filled
         filled = _fill(times, out, filled, t_new, state_at, progress, inclusive=True)
-        t, x, g = t_new, x_new, g_new
-        before = loop.conditions(t, x)
+        t, x, g, before = t_new, x_new, g_new, c_new
     return t, x, filled
 
 
