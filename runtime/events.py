@@ -180,10 +180,19 @@ def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol,
     g, before = loop.state(t, x)
     steps = _steps(f, t, x, edge, method, h, rtol, atol)
     for t_new, x_new, state_at in steps:
-        g_new, c_new = loop.state(t_new, x_new)
-        changed = [i for i in range(len(g)) if (g[i] > 0) != (g_new[i] > 0)]
+        # the crossings compared at the output times inside the step too (on its dense
+        # output): a condition true for a while between the step's ends is not missed
+        inside = times[(times > t) & (times < t_new)]
+        for t_mid in list(inside) + [t_new]:
+            x_mid = x_new if t_mid == t_new else state_at(t_mid)
+            g_new, c_new = loop.state(t_mid, x_mid)
+            changed = [i for i in range(len(g)) if (g[i] > 0) != (g_new[i] > 0)]
+            if changed:
+                break
+            if t_mid != t_new:
+                g, before, t = g_new, c_new, t_mid
         if changed:
-            t_event, first = _locate(loop, state_at, t, t_new, changed, g, loop.tolerance)
+            t_event, first = _locate(loop, state_at, t, t_mid, changed, g, loop.tolerance)
             x_event = state_at(t_event)
             text, place = loop.model.CROSSINGS[first]
             if text.startswith("a branch"):

@@ -261,3 +261,22 @@ def test_msl_rectifier_passes_the_tube_over_its_first_period(cli, tmp_path):
     header, data = read_csv(out)
     assert_in_tube({name: data[:, k] for k, name in enumerate(header)}, "Rectifier",
                    until=0.02)
+
+
+def test_a_crossing_between_the_ends_of_a_long_step_is_not_missed(cli, write, tmp_path):
+    """Nothing but time moves here: the integrator's steps are long, and the crossings are
+    compared at every output time inside them."""
+    path = write("s.spec", """
+        component Count {
+            discrete n = 0;
+            var y;
+            y = sin(time);
+            when y > 0.5 { n := n + 1; }
+            simulate { stop = 10; record = (y, n); }
+        }
+    """)
+    npz = tmp_path / "s.npz"
+    r = cli("run", path, "--out", npz)
+    assert r.code == 0, r.err
+    expected = [math.asin(0.5), 2 * math.pi + math.asin(0.5)]
+    assert np.allclose(np.load(npz)["events_time"], expected, atol=1e-6)
