@@ -53,6 +53,10 @@ def load(path: str) -> LoadedFiles:
         files[display] = spec
         deps = []
         for imp in spec.imports:
+            if "\x00" in imp.path:
+                reporter.error("cannot import this path: it holds a NUL character, which no "
+                               "file name can", imp.span)
+                continue
             target = os.path.normpath(os.path.join(os.path.dirname(display), imp.path))
             target_real = os.path.realpath(target)
             if target_real in stack:

@@ -207,6 +207,8 @@ def to_json(plan: Plan, system: System) -> str:
                          "place": _span_json(joined.span)}
                         for prefix, joined in system.connections],
         "unconnected": [name for name, _ in system.unconnected],
+        "whens": [{"place": _span_json(w.span), "sample": w.sample is not None,
+                   "condition": None if w.cond is None else _expr(w.cond)} for w in system.whens],
         "index_reduction": None if system.reduction is None else {
             "differentiated": [{"equation": _equation_text(eq), "times": times,
                                 "place": _span_json(eq.span)}

@@ -241,7 +241,7 @@ def read_table(directory: str, call: ast.Call) -> tuple[list, list]:
     path = os.path.join(directory, file)
     try:
         stamp = os.stat(path).st_mtime_ns
-    except OSError:
+    except (OSError, ValueError):  # ValueError: a NUL in the name
         raise error(f"table file `{file}` not found (looked for `{path}`)", call.args[1].span) \
             from None
     key = (path, column, stamp)

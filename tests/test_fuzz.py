@@ -17,7 +17,8 @@ ODD = ["@", "#", "$", "\\", "'", "`", "\x00", "\x7f", "é", "∂", "\ufeff", "/*
        "{", "}", "(", ")", "[", "]", ";", ",", ".", "->", "=", "==", "^", "-", "1e999", "der",
        "time", "if", "then", "else", "0", ".5e", "\t", "\n", "pole", "extends", "import",
        "for", "in", ":", "1:3", "[2]", " [", "sum(", "connect(", "flow ", "package p;", "when",
-       "[1, 2]", '"x.csv"', "interp(", "table(", "0:0"]
+       "[1, 2]", '"x.csv"', "interp(", "table(", "0:0", ":=", "reinit(", "discrete ",
+       "when time > 1 {", "sample(", "noEvent(", "initial {", "state "]
 
 
 def mutate(text: str, rng: random.Random) -> str:
