@@ -32,33 +32,32 @@ component IdealGear {
     tau_s = -tau_a - tau_b;
 }
 
-/// A linear spring between two flanges: `tau = c*(phi_rel - phi_rel0)`.
-component Spring {
-    param c = 1e5 [N*m/rad] "spring constant";
-    param phi_rel0 = 0 [rad] "angle at rest";
-    var phi_rel [rad] "relative angle, flange_b - flange_a", tau [N*m] "torque in the spring",
+/// Two flanges joined by a compliant element (Modelica's PartialCompliant): the relative angle
+/// and one torque, `tau` into flange b and out of flange a. Spring and Damper extend it.
+component Compliant {
+    var phi_rel [rad] "relative angle, flange_b - flange_a", tau [N*m] "torque in the element",
         phi_a [rad], tau_a [N*m], phi_b [rad], tau_b [N*m];
     pole flange_a = (phi_a, flow tau_a);
     pole flange_b = (phi_b, flow tau_b);
     phi_rel = phi_b - phi_a;
     tau_b = tau;
     tau_a = -tau;
+}
+
+/// A linear spring: `tau = c*(phi_rel - phi_rel0)`.
+component Spring extends Compliant {
+    param c = 1e5 [N*m/rad] "spring constant";
+    param phi_rel0 = 0 [rad] "angle at rest";
     tau = c*(phi_rel - phi_rel0);
 }
 
-/// A linear damper between two flanges: `tau = d*w_rel`; its relative angle is preferred as a
-/// state, as in the Modelica library.
-component Damper {
+/// A linear damper: `tau = d*w_rel`; its relative angle is preferred as a state, as in the
+/// Modelica library.
+component Damper extends Compliant {
     param d = 0 [N*m*s/rad] "damping constant";
-    var phi_rel [rad] "relative angle, flange_b - flange_a", w_rel [rad/s] "relative speed",
-        tau [N*m] "torque in the damper", phi_a [rad], tau_a [N*m], phi_b [rad], tau_b [N*m];
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    var w_rel [rad/s] "relative speed";
     state phi_rel;
-    phi_rel = phi_b - phi_a;
     w_rel = der(phi_rel);
-    tau_b = tau;
-    tau_a = -tau;
     tau = d*w_rel;
 }
 
