@@ -595,6 +595,10 @@ class _Checker:
         except UnknownName as exc:
             if len(path.parts) == 1 and path.parts[0] in builtins.CONSTANTS and "const" in allowed:
                 return None
+            if path.dotted in ("true", "false"):
+                self.reporter.error(f"`{path.dotted}` is the value of a yes/no setting "
+                                    "(`events = true;`), not a number", path.span)
+                return None
             self.reporter.error(exc.message, exc.span)
             return None
         if not self._indexing(path, where in _WHOLE_ARRAY_WHERE, locals_):

@@ -280,3 +280,10 @@ def test_a_crossing_between_the_ends_of_a_long_step_is_not_missed(cli, write, tm
     assert r.code == 0, r.err
     expected = [math.asin(0.5), 2 * math.pi + math.asin(0.5)]
     assert np.allclose(np.load(npz)["events_time"], expected, atol=1e-6)
+
+
+def test_true_and_false_are_no_numbers(cli, write):
+    r = cli("check", write("t.spec", "component A {\n  var x;\n  x = true;\n}\n"))
+    assert r.code == 1
+    assert first(r) == (3, 7, "`true` is the value of a yes/no setting (`events = true;`), not "
+                              "a number")
