@@ -202,10 +202,9 @@ def _simulate_events(model, p, s: Settings, times, corners, progress):
 
     evaluate = model.bind(p)
     x0 = np.array([[v] for v in model.initial_state(p)], dtype=float).reshape(-1, 1)
-    scalar = lambda t, x, want: evaluate(t, list(np.ravel(x)), want)  # noqa: E731
     if getattr(model, "START_EQUATIONS", None):
-        x0 = start_state(model, lambda t, x, want: scalar(t, x, want), x0, s.start, s.rtol,
-                         s.atol)
+        x0 = start_state(model, lambda t, x, want: evaluate(t, list(np.ravel(x)), want), x0,
+                         s.start, s.rtol, s.atol)
     n = len(model.STATES)
 
     def rhs(t, x):
