@@ -273,3 +273,18 @@ def test_the_plan_of_fig4_shows_the_loop_and_its_tears(cli):
     assert "1 loop block" in r.out
     for tear in ("sv.nf.h", "sv.nf.N1.q", "sv.nf.N2.q", "sv.nf.IE4.p"):
         assert f"iterate  {tear}" in r.out
+
+
+def test_the_spool_rests_on_its_end_stop(cli, tmp_path):
+    out = tmp_path / "stop.npz"
+    r = cli("run", ROOT / "specs" / "servovalve" / "end_stop.spec", "--out", out)
+    assert r.code == 0, r.err
+    data = np.load(out)
+    z = data["sv.z"]
+    zmax = 6.8e-4
+    assert np.max(z[:, 0]) <= zmax * (1 + 1e-6)  # never through the stop
+    assert z[-1, 0] == pytest.approx(zmax, rel=1e-6)  # and resting on it
+    assert np.max(z[:, 1]) > 1.3 * zmax  # without a stop it travels on
+    hits = data["events_time"][(data["events_member"] == 0)
+                               & np.char.startswith(data["events_what"], "when")]
+    assert len(hits) == 1 and 0.009 < hits[0] < 0.0095

@@ -18,6 +18,7 @@ component Servovalve {
     param dsp = 8e-3 [m]       "spool diameter";
     param p1 = 2.1e7 [Pa]      "supply pressure (gauge)";
     param p10 = 1.5e6 [Pa]     "outlet pressure (gauge)";
+    const stops = 0            "1: the spool has end stops at +-zmax (events)";
 
     var U [V]      "input voltage",
         I [A]      "coil current",
@@ -27,7 +28,7 @@ component Servovalve {
 
     TorqueMotor tm(E = E, ltu = ltu, dtu = dtu, ds = ds, l1 = l1, l2 = l2);
     NozzleFlapper nf(l1 = l1, ltu = ltu, dsp = dsp);
-    Spool sp(E = E, ltu = ltu, dtu = dtu, ds = ds, l1 = l1, l2 = l2, dz = dsp);
+    Spool sp(E = E, ltu = ltu, dtu = dtu, ds = ds, l1 = l1, l2 = l2, dz = dsp, stops = stops);
 
     tm.nf = nf.tm;
     tm.sp = sp.tm;

@@ -11,7 +11,8 @@ component Spool {
     param vf = 1e-3 [m/s]      "velocity scale of the regularised friction";
     param hsp = 15 [N*s/m]     "damping coefficient of the spool";
     param msp = 1e-2 [kg]      "mass of the spool";
-    param zmax = 6.8e-4 [m]    "rated spool stroke (for reference; the travel is not limited)";
+    param zmax = 6.8e-4 [m]    "rated spool stroke; with `stops = 1`, where the end stops are";
+    const stops = 0            "1: the spool rests on end stops at +-zmax; 0: its travel is free";
     param F13 = 0 [N]          "flow force of the jets through slots 1 and 3";
     param F24 = 0 [N]          "flow force of the jets through slots 2 and 4";
     param E [Pa]               "modulus of elasticity";
@@ -51,6 +52,15 @@ component Spool {
     x = x1 - x2;
     th2 = ltu/(2*E*Jtu)*(Tz + Thd);
     Fz = cz*(z + l*(th1 - th2) - x);
-    der(v) = (A*dp - Ffr*tanh(v/vf) - hsp*v - F13 - F24 - Fz)/msp;
     der(z) = v;
+    for k in 1:1 - stops { der(v) = (A*dp - Ffr*tanh(v/vf) - hsp*v - F13 - F24 - Fz)/msp; }
+    // the end stops: the spool hits one, stops dead, and rests there while the net force
+    // presses it on; the stop releases it where the force turns
+    var Fnet [N] "net force on the spool";
+    for k in 1:stops {
+        Fnet = A*dp - Ffr*tanh(v/vf) - hsp*v - F13 - F24 - Fz;
+        der(v) = (if z >= zmax and Fnet > 0 or z <= -zmax and Fnet < 0 then 0 else Fnet/msp);
+        when z >= zmax and v > 0 { reinit(v, 0); }
+        when z <= -zmax and v < 0 { reinit(v, 0); }
+    }
 }
