@@ -38,6 +38,7 @@ class EventLoop:
         for k, (t0, dt) in enumerate(model.samples(p)):
             self.samples.append((float(t0), float(dt)))
         self.terminated: str | None = None
+        self.jacobian = None  # d der(x)/dx as a dense matrix of (t, x), for the implicit methods
         self.pairs: list[tuple[float, np.ndarray, np.ndarray]] = []  # (t, before, after)
 
     def fire_logged(self, t, x, before, sampled=()):
@@ -178,7 +179,7 @@ def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol,
 
     support.capture_modes(lambda: loop.evaluate(t, list(x), "derivatives"))
     g, before = loop.state(t, x)
-    steps = _steps(f, t, x, edge, method, h, rtol, atol)
+    steps = _steps(f, t, x, edge, method, h, rtol, atol, loop.jacobian)
     for t_new, x_new, state_at in steps:
         # the crossings compared at the output times inside the step too (on its dense
         # output): a condition true for a while between the step's ends is not missed
@@ -239,7 +240,7 @@ def _fill(times, out, filled, until, state_at, progress, inclusive):
     return filled
 
 
-def _steps(f, t, x, edge, method, h, rtol, atol):
+def _steps(f, t, x, edge, method, h, rtol, atol, jacobian=None):
     """Accepted steps from t toward edge: (t, x, the state as a function of time on the step)."""
     if method in ("euler", "rk4"):
         while t < edge:
@@ -255,8 +256,11 @@ def _steps(f, t, x, edge, method, h, rtol, atol):
         return
     import scipy.integrate
 
+    options = {"max_step": h} if h else {}
+    if jacobian is not None and method != "rk45":
+        options["jac"] = jacobian
     solver = getattr(scipy.integrate, integrators.SCIPY_METHODS[method])(
-        f, t, x, edge, rtol=rtol, atol=atol, **({"max_step": h} if h else {}))
+        f, t, x, edge, rtol=rtol, atol=atol, **options)
     while solver.status == "running":
         message = solver.step()
         if solver.status == "failed":

@@ -215,6 +215,9 @@ def _simulate_events(model, p, s: Settings, times, corners, progress):
         return out
 
     loop = EventLoop(model, lambda t, x, want: evaluate(t, x, want), p, s)
+    if getattr(model, "HAS_JACOBIAN", False):
+        loop.jacobian = lambda t, y: integrate.jacobian_matrix(
+            evaluate(t, list(y), "jacobian"), n, 1)[:, :, 0]
     states, end = with_events(loop, rhs, x0[:, 0], times, corners, s.method, s.step, s.rtol,
                               s.atol, progress)
     if loop.terminated is not None:
