@@ -92,9 +92,12 @@ def text(plan: Plan, system: System) -> str:
     head += " (dynamics)" if plan.problem == "dynamics" else f": {plan.problem}"
     lines.append(f"{head}: {_count(n_steps, 'step')}, {_count(n_blocks, 'loop block')}")
     if plan.problem == "dynamics":
-        lines.append(f"given: time, {_count(len(system.states), 'state')} "
-                     f"({', '.join(plan.inputs) or 'none'}), "
-                     f"{_count(len(system.params), 'parameter')}")
+        states = [n for n in plan.inputs if n not in system.discrete]
+        discrete = [n for n in plan.inputs if n in system.discrete]
+        lines.append(f"given: time, {_count(len(states), 'state')} "
+                     f"({', '.join(states) or 'none'}), "
+                     + (f"{len(discrete)} discrete ({', '.join(discrete)}), " if discrete else "")
+                     + f"{_count(len(system.params), 'parameter')}")
     else:
         lines.append(f"given: {', '.join(plan.inputs) or 'nothing'}; "
                      f"{_count(len(system.params), 'parameter')}")
