@@ -647,6 +647,22 @@ def _all_blocks(steps):
                 yield from _all_blocks(sub.steps)
 
 
+def _time_events(plan: Plan, system: System, emitter: Emitter) -> list[str]:
+    """The times where a relation of `time` and parameters only (`if time >= t0 + 1`, `when
+    time > t1`) changes: time events, which the integration steps onto."""
+    params = {symbol(n) for n in system.params}
+    relations = [g for g, _ in equation_crossings(plan, system)]
+    relations += [g for w in system.whens if w.cond is not None for g in _relations(w.cond)]
+    out = []
+    for g in relations:
+        if not g.has(TIME) or not g.free_symbols - {TIME} <= params:
+            continue
+        solutions = sp.solve(g, TIME)
+        if len(solutions) == 1:
+            out.append(f"[{emitter.code(solutions[0])}]")
+    return out
+
+
 def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
     """The source corner times whose arguments are parameters only."""
     out = []
@@ -764,7 +780,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
                e.hosts.items()],
         settings=settings,
         sweeps=sweeps,
-        corners=_corners(plan, system, e),
+        corners=_corners(plan, system, e) + _time_events(plan, system, e)
+        if goal_outputs is None else [],
         units=units,
         names=[(v.name, e.names[v.name]) for v in system.variables],
         places=list(e.places.items()),

@@ -287,3 +287,19 @@ def test_true_and_false_are_no_numbers(cli, write):
     assert r.code == 1
     assert first(r) == (3, 7, "`true` is the value of a yes/no setting (`events = true;`), not "
                               "a number")
+
+
+def test_a_relation_of_time_and_parameters_is_a_time_event(cli, write, tmp_path):
+    path = write("t.spec", """
+        component Late {
+            param t0 = 0.3;
+            var x;
+            der(x) = if time >= t0 + 0.2 then 1 else 0;
+            simulate { stop = 1; output = 0.25; record = (x); }
+        }
+    """)
+    npz = tmp_path / "t.npz"
+    assert cli("run", path, "--out", npz).code == 0
+    data = np.load(npz)
+    assert data["events_time"].tolist() == [0.5]  # stepped onto, not located
+    assert np.allclose(data["x"][:, 0], [0, 0, 0, 0.25, 0.5], atol=1e-12)
