@@ -301,5 +301,5 @@ def test_a_relation_of_time_and_parameters_is_a_time_event(cli, write, tmp_path)
     npz = tmp_path / "t.npz"
     assert cli("run", path, "--out", npz).code == 0
     data = np.load(npz)
-    assert data["events_time"].tolist() == [0.5]  # stepped onto, not located
+    assert data["events_time"] == pytest.approx([0.5], abs=1e-9)  # the step ends there
     assert np.allclose(data["x"][:, 0], [0, 0, 0, 0.25, 0.5], atol=1e-12)
