@@ -41,14 +41,6 @@ def compiling():
             gc.enable()
 
 
-def structured(system):
-    """The system problems are planned on: after index reduction, so that a goal of a
-    high-index model sees its states as its dynamics do."""
-    from .structure import reduce_index
-
-    return reduce_index(system)
-
-
 def plan_problem(system, problem: Problem):
     from .emit import record_list
     from .planner import plan_dynamics, plan_goal
@@ -68,10 +60,11 @@ def generate(program: Program, ctype: ComponentType, problem: Problem):
     """(source of the module, plan, system)."""
     from .emit import emit_module, record_list
     from .flatten import flatten
-
     from .start import start_equations, start_problem
+    from .structure import reduce_index
 
-    system = structured(flatten(program, ctype))
+    # goals too are planned after index reduction: a goal sees the states its dynamics keep
+    system = reduce_index(flatten(program, ctype))
     plan = plan_problem(system, problem)
     record = record_list(system, system.simulate) if not problem.is_goal else []
     start = None if problem.is_goal else start_problem(system, plan, start_equations(system))

@@ -8,8 +8,7 @@ import sys
 
 from ..runtime.errors import ModelError
 from ..runtime.simulation import compute as evaluate_goal
-from .build import (DYNAMICS, choose_problem, compile_model, compiling, generate, plan_problem,
-                    structured)
+from .build import DYNAMICS, choose_problem, compile_model, compiling, generate, plan_problem
 from .diagnostics import Diagnostic, SpecError, did_you_mean, error, render
 from .resolve import ComponentType, Program, load_program
 
@@ -39,14 +38,14 @@ def model_error(exc: ModelError) -> SpecError:
 
 def check(args) -> int:
     from .flatten import flatten
-
     from .start import start_equations, start_problem
+    from .structure import reduce_index
 
     program, ctype = front_end(args)
     with compiling():  # sizes, indices and connections need the component unrolled
         system = flatten(program, ctype, import_hosts=False)
         if ctype.simulate is not None:  # and a start problem needs the plan of the dynamics
-            reduced = structured(system)
+            reduced = reduce_index(system)
             start = start_equations(reduced)
             if start:
                 start_problem(reduced, plan_problem(reduced, DYNAMICS), start)
@@ -74,11 +73,12 @@ def check(args) -> int:
 def plan(args) -> int:
     from . import plan_format
     from .flatten import flatten
+    from .structure import reduce_index
 
     program, ctype = front_end(args)
     problem = _plan_problem(program, ctype, args.goal)
     with compiling():
-        system = structured(flatten(program, ctype, import_hosts=False))
+        system = reduce_index(flatten(program, ctype, import_hosts=False))
         if args.why_not:
             return _why_not(system, problem, args.why_not)
         the_plan = plan_problem(system, problem)

@@ -205,13 +205,12 @@ class Elaborator:
 def root_variant(program: Program, root: ComponentType) -> Variant:
     """The variant of the component a command works on (its constants at their defaults),
     made once per program; SpecError with every problem of sizes and indices."""
-    cache = program.__dict__.setdefault("_variants", {})
-    if root.name not in cache:
+    if root.name not in program.variants:
         reporter = Reporter()
         variant = Elaborator(program, reporter).variant(root)
         reporter.raise_if_errors()
-        cache[root.name] = variant
-    return cache[root.name]
+        program.variants[root.name] = variant
+    return program.variants[root.name]
 
 
 def _at(env: dict[str, int]) -> str:

@@ -28,8 +28,6 @@ NEW_KEYWORDS = frozenset(
     "package for in connect flow discrete when reinit initial state noEvent sample terminate"
     .split()
 )
-# Of those, the words that no rule of the grammar uses yet: the lexer reports them as names.
-_UNUSED_KEYWORDS: frozenset[str] = frozenset()
 
 
 _TOKEN_WORDS = {
@@ -531,20 +529,9 @@ def _collect_docs(text: str) -> dict[int, str]:
     return docs
 
 
-def _reserved_name(token: Token) -> Token:
-    """A name that version 2 reserves for what the grammar does not parse yet."""
-    if token.value in _UNUSED_KEYWORDS:
-        _transformer.errors.append(Diagnostic(
-            "error", f"`{token}` is a reserved word since version 2 of the language and cannot "
-            "be used as a name; rename it",
-            Span(_transformer.file, token.line, token.column, token.end_line, token.end_column)))
-    return token
-
-
 _GRAMMAR = (FsPath(__file__).parent / "grammar.lark").read_text()
 _transformer = _ToAst()
-_lark = Lark(_GRAMMAR, parser="lalr", lexer="basic", transformer=_transformer,
-             lexer_callbacks={"NAME": _reserved_name})
+_lark = Lark(_GRAMMAR, parser="lalr", lexer="basic", transformer=_transformer)
 _TERMINAL_PATTERNS = {t.name: t.pattern for t in _lark.terminals}
 
 

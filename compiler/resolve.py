@@ -70,6 +70,7 @@ class Program:
     types: dict[str, ComponentType]  # by qualified name
     dims: dict[int, Dim | None]  # id(declaration) -> dimension of its unit
     instance_types: dict[int, str] = field(default_factory=dict)  # id(Instance) -> qualified
+    variants: dict[str, object] = field(default_factory=dict)  # elaborated roots, by name
 
     def component(self, name: str | None) -> ComponentType:
         """The component a command works on: by its short (when unique) or qualified name, or
