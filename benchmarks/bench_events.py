@@ -32,7 +32,7 @@ def main():
     ball.write_text(BALL)
     rows = []
     for name, path in (("bouncing ball, 1,000 bounces", ball),
-                       ("MSL Rectifier, 0.1 s", ROOT / "specs" / "msl" / "rectifier.spec")):
+                       ("MSL Rectifier, 0.1 s", ROOT / "specs" / "msl" / "Rectifier.spec")):
         seconds, out = timed_cli("run", path)
         events = int(re.search(r", (\d+) events?,", out).group(1))
         rows.append((name, events, f"{seconds:.1f}", f"{events / seconds:.0f}"))

@@ -21,6 +21,10 @@ from . import syntax as ast
 from .diagnostics import Reporter, Span
 from .resolve import ComponentType, Program
 
+_RELATIONS = {"==": lambda a, b: a == b, "!=": lambda a, b: a != b, "<": lambda a, b: a < b,
+              "<=": lambda a, b: a <= b, ">": lambda a, b: a > b, ">=": lambda a, b: a >= b,
+              "and": lambda a, b: bool(a) and bool(b), "or": lambda a, b: bool(a) or bool(b)}
+
 
 MAX_ARRAY_SIZE = 10_000_000  # arrays are unrolled: each element is a variable of its own
 
@@ -154,6 +158,14 @@ class Elaborator:
             raise _Stop
         if isinstance(e, ast.Unary) and e.op == "-":
             return -self.number(e.operand, const, env)
+        if isinstance(e, ast.Unary) and e.op == "not":
+            return float(not self.number(e.operand, const, env))
+        if isinstance(e, ast.IfExpr):
+            chosen = e.then if self.number(e.cond, const, env) else e.else_
+            return self.number(chosen, const, env)
+        if isinstance(e, ast.Binary) and e.op in _RELATIONS:
+            a, b = self.number(e.left, const, env), self.number(e.right, const, env)
+            return float(_RELATIONS[e.op](a, b))
         if isinstance(e, ast.Binary) and e.op in "+-*/^":
             a, b = self.number(e.left, const, env), self.number(e.right, const, env)
             try:
@@ -178,7 +190,7 @@ class Elaborator:
             args = [self.number(a, const, env) for a in e.args]
             return {"min": min, "max": max, "abs": lambda *a: abs(a[0])}[e.func](*args)
         self.error("this needs a constant expression (numbers, consts and `for` indices with "
-                   "+ - * / ^)", e.span)
+                   "+ - * / ^, relations and `if`)", e.span)
         raise _Stop
 
     def integer(self, e, const, env, what: str) -> int:

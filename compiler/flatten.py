@@ -214,7 +214,7 @@ def build_templates(program: Program, variant: Variant, reporter,
         return path.dotted
 
     directory = os.path.dirname(os.path.abspath(ctype.file))
-    convert = ToSympy(local, variant.functions, directory)
+    convert = ToSympy(local, variant.functions, directory, variant.consts)
 
     def is_var(name: str) -> bool:
         if name.startswith("der("):
@@ -228,10 +228,13 @@ def build_templates(program: Program, variant: Variant, reporter,
         params[name] = ParamTemplate(name, "param", convert(default) if default else None,
                                      p.unit.text if p.unit else None, p.doc, p.span)
     for name, k in ctype.consts.items():
-        params[name] = ParamTemplate(name, "const", convert(k.value),
+        params[name] = ParamTemplate(name, "const", sp.Float(variant.consts[name]),
                                      k.unit.text if k.unit else None, k.doc, k.span)
 
+    folded = tuple(sorted(variant.consts.items()))  # consts are numbers in the templates
+
     def template_of(eq: ast.Equation, key, names) -> EquationTemplate:
+        key = (key, folded) if folded else key
         template = shared.get(key)
         if template is None:
             slots = {name: f"%{k}" for k, name in enumerate(names)}
@@ -240,7 +243,7 @@ def build_templates(program: Program, variant: Variant, reporter,
                 name = local(path)
                 return slots.get(name, name) if name is not None else None
 
-            placeholder = ToSympy(slot, variant.functions, directory)
+            placeholder = ToSympy(slot, variant.functions, directory, variant.consts)
             residual = placeholder(eq.lhs) - placeholder(eq.rhs)
             template = EquationTemplate(
                 residual, _variables_of(residual, lambda n: is_var(_unslot(n, names))),
@@ -248,6 +251,15 @@ def build_templates(program: Program, variant: Variant, reporter,
             shared[key] = template
         return template
 
+    asserts = []
+    for a in variant.asserts:
+        cond = convert(a.cond)
+        if cond is sp.true:  # decided by consts: holds in every run
+            continue
+        if cond is sp.false:
+            # before the equations, which its consts may well make undefined
+            raise error(f"this assertion fails whatever the run: {a.message}", a.span)
+        asserts.append(Assertion(cond, _variables_of(cond, is_var), a.message, a.span))
     equations: list = []
     for eq, key, names in variant.equations:
         pairs = _pole_pairs(variant, eq)
@@ -287,10 +299,6 @@ def build_templates(program: Program, variant: Variant, reporter,
         )
         for r in variant.relations
     ]
-    asserts = []
-    for a in variant.asserts:
-        cond = convert(a.cond)
-        asserts.append(Assertion(cond, _variables_of(cond, is_var), a.message, a.span))
     inits = [(i.target.dotted, convert(i.value), i.span) for i in variant.inits]
     modifiers = {
         name: [(target, convert(value), span) for target, value, span in element.modifiers]

@@ -154,10 +154,12 @@ class ToSympy:
     """Converts expressions of one component type. `name_of(path)` gives the local name of a
     path that denotes a variable, parameter or constant (and None for a built-in constant)."""
 
-    def __init__(self, name_of, functions: dict[str, ast.FnDecl], directory: str = "."):
+    def __init__(self, name_of, functions: dict[str, ast.FnDecl], directory: str = ".",
+                 constants: dict[str, float] | None = None):
         self.name_of = name_of
         self.functions = functions
         self.directory = directory  # where `table` finds its files
+        self.constants = constants or {}  # the component's `const`s, folded in as numbers
 
     def __call__(self, e, bound: dict[str, sp.Expr] | None = None) -> sp.Expr:
         bound = bound or {}
@@ -169,6 +171,9 @@ class ToSympy:
         if isinstance(e, ast.Path):
             if len(e.parts) == 1 and e.parts[0] in bound:
                 return bound[e.parts[0]]
+            if len(e.parts) == 1 and not e.is_indexed and e.parts[0] in self.constants:
+                value = self.constants[e.parts[0]]
+                return sp.Integer(int(value)) if float(value).is_integer() else sp.Float(value)
             local = self.name_of(e)
             if local is None:
                 return sp.pi if e.parts[0] == "pi" else sp.E
@@ -222,9 +227,10 @@ class ToSympy:
             return sp.And(a, b)
         if op == "or":
             return sp.Or(a, b)
-        return {
-            "==": sp.Eq, "!=": sp.Ne, "<": sp.Lt, "<=": sp.Le, ">": sp.Gt, ">=": sp.Ge,
-        }[op](a, b, evaluate=False)
+        relation = {"==": sp.Eq, "!=": sp.Ne, "<": sp.Lt, "<=": sp.Le, ">": sp.Gt, ">=": sp.Ge}[op]
+        # a relation of constants is decided now (a `const` choosing a branch); others are kept
+        # as written, to be watched
+        return relation(a, b, evaluate=bool(a.is_number and b.is_number))
 
 
 _TABLES: dict[tuple, tuple[list, list]] = {}

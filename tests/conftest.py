@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 import textwrap
 from dataclasses import dataclass
 from pathlib import Path
@@ -81,18 +82,12 @@ MSL = ROOT.parent / "shared" / "msl"
 
 
 def assert_in_tube(columns: dict, reference_name: str, until: float | None = None):
-    """The Modelica Association's tube test (shared/msl/README.md): every reference signal,
-    with ours interpolated to the reference times, within max(1e-3 max|y_ref|, 2e-3 |y_ref|)
-    (up to the time `until`, where given)."""
-    import numpy as np
+    """The Modelica Association's tube test (shared/msl/README.md), as `make msl` applies it."""
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from msl import tube_errors
 
     reference = MSL / f"{reference_name}.csv"
     if not reference.exists():
         pytest.skip("the reference results of shared/msl are not beside the project")
-    header, data = read_csv(reference)
-    if until is not None:
-        data = data[data[:, 0] <= until]
-    for k, name in enumerate(header[1:], start=1):
-        y = np.interp(data[:, 0], columns["time"], columns[name])
-        tube = np.maximum(1e-3 * np.max(np.abs(data[:, k])), 2e-3 * np.abs(data[:, k]))
-        assert np.all(np.abs(y - data[:, k]) <= tube), name
+    errors = tube_errors(columns, reference, until)
+    assert all(e <= 1 for e in errors.values()), errors

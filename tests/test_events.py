@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import ROOT, assert_in_tube, read_csv, values
+from conftest import ROOT, read_csv, values
 from test_diagnostics import first
 
 BALL = """
@@ -240,27 +240,6 @@ def test_the_plan_says_how_a_sweep_with_events_runs(cli, write):
     r = cli("plan", write("t.spec", THERMOSTAT))
     assert "events: 2 `when`s, 0 relations of `if`s watched; a sweep with events runs member " \
            "by member" in r.out
-
-
-def test_msl_controlled_temperature_passes_the_tube(cli, tmp_path):
-    """An on-off controller with a discrete output switching a heating resistor."""
-    out = tmp_path / "ct.csv"
-    r = cli("run", ROOT / "specs" / "msl" / "controlled_temperature.spec", "--out", out)
-    assert r.code == 0, r.err
-    header, data = read_csv(out)
-    assert_in_tube({name: data[:, k] for k, name in enumerate(header)},
-                   "ControlledTemperature")
-
-
-def test_msl_rectifier_passes_the_tube_over_its_first_period(cli, tmp_path):
-    """Six ideal diodes switching at events, an inductor cut set reduced: the first period."""
-    out = tmp_path / "r.csv"
-    r = cli("run", ROOT / "specs" / "msl" / "rectifier.spec", "--set", "tstop=0.02", "--out",
-            out)
-    assert r.code == 0, r.err
-    header, data = read_csv(out)
-    assert_in_tube({name: data[:, k] for k, name in enumerate(header)}, "Rectifier",
-                   until=0.02)
 
 
 def test_a_crossing_between_the_ends_of_a_long_step_is_not_missed(cli, write, tmp_path):

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import ROOT, assert_in_tube, read_csv, values
+from conftest import ROOT, read_csv, values
 from test_diagnostics import first
 
 GEAR = """
@@ -157,12 +157,6 @@ def test_states_that_stop_determining_the_others_are_an_error(cli, write, tmp_pa
     assert "the states that index reduction chose (vy, y) stop determining the others here; " \
            "prefer other states with a hint (`state " in r.err
     assert first(r)[:2] == (10, 5)
-
-
-@pytest.mark.parametrize("spec, signals", [
-    ("first.spec", "First"), ("cauer.spec", "CauerLowPassAnalog")])
-def test_msl_examples_written_as_their_originals_pass_the_tube(cli, tmp_path, spec, signals):
-    assert_in_tube(run(cli, ROOT / "specs" / "msl" / spec, tmp_path), signals)
 
 
 def test_initial_equations(cli, write, tmp_path):

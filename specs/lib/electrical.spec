@@ -104,3 +104,98 @@ component IdealDiode extends OnePort {
     v = s*(if s < 0 then 1 else Ron) + Vknee;
     i = s*(if s < 0 then Goff else 1) + Goff*Vknee;
 }
+
+/// A voltage source driven by a signal: `v` is its input.
+component SignalVoltage extends OnePort {
+}
+
+/// A current source driven by a signal: `i` is its input.
+component SignalCurrent extends OnePort {
+}
+
+/// A voltage ramp: `offset` before `startTime`, rising by `V` during `duration`, then held.
+component RampVoltage extends OnePort {
+    param V = 1 [V] "height of the ramp";
+    param duration = 1 [s] "duration of the ramp";
+    param offset = 0 [V] "voltage before the ramp";
+    param startTime = 0 [s] "start of the ramp";
+    v = offset + V*ramp(time, startTime, startTime + duration);
+}
+
+/// A pulse voltage: `offset + V` for `width` in every `period` from `startTime`, else `offset`.
+component PulseVoltage extends OnePort {
+    param V = 1 [V] "height of the pulses";
+    param width = 0.5 [s] "duration of a pulse";
+    param period = 1 [s] "period of the pulses";
+    param offset = 0 [V] "voltage between the pulses";
+    param startTime = 0 [s] "start of the first pulse";
+    v = offset + V*pulse(time, width, period, startTime);
+}
+
+/// A current step: `offset` before `startTime`, `offset + I` from then on.
+component StepCurrent extends OnePort {
+    param I = 1 [A] "height of the step";
+    param offset = 0 [A] "current before the step";
+    param startTime = 0 [s] "time of the step";
+    i = offset + I*step(time, startTime);
+}
+
+/// A sine current: `offset + I*sin(2*pi*f*(time - startTime) + phase)` from `startTime`.
+component SineCurrent extends OnePort {
+    param I = 1 [A] "amplitude";
+    param f = 1 [Hz] "frequency";
+    param phase = 0 [rad] "phase";
+    param offset = 0 [A] "current offset";
+    param startTime = 0 [s] "time the sine begins";
+    i = offset + I*step(time, startTime)*sin(2*pi*f*(time - startTime) + phase);
+}
+
+/// An ideal switch that closes when its input `control` is 1: a conductance `Goff` open, a
+/// resistance `Ron` closed.
+component IdealClosingSwitch extends OnePort {
+    param Ron = 1e-5 [Ohm] "resistance when closed";
+    param Goff = 1e-5 [S] "conductance when open";
+    var control "1: closed, 0: open (the input)";
+    i = (if control > 0.5 then v/Ron else Goff*v);
+}
+
+/// A voltmeter: the voltage `v` between its pins, no current.
+component VoltageSensor extends OnePort {
+    i = 0;
+}
+
+/// An ammeter: the current `i` through it, no voltage drop.
+component CurrentSensor extends OnePort {
+    v = 0;
+}
+
+/// An ideal operational amplifier (a nullor): no voltage and no current between the inputs,
+/// the output takes whatever current the circuit needs against the ground.
+component IdealOpAmp {
+    var v_in [V] "voltage between the inputs", v_p [V], i_p [A], v_n [V], i_n [A],
+        v_out [V] "output voltage against ground", i_out [A] "current into the output";
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    pole out = (v_out, flow i_out);
+    v_in = v_p - v_n;
+    v_in = 0;
+    i_p = 0;
+    i_n = 0;
+}
+
+/// An operational amplifier of finite gain whose output saturates at the supply voltages:
+/// `v_out = min(max(V0*v_in, Vns), Vps)`, no input current.
+component LimitedOpAmp {
+    param V0 = 15000 "open-loop gain";
+    param Vps = 15 [V] "positive supply (upper output limit)";
+    param Vns = -15 [V] "negative supply (lower output limit)";
+    var v_in [V] "voltage between the inputs", v_p [V], i_p [A], v_n [V], i_n [A],
+        v_out [V] "output voltage against ground", i_out [A] "current into the output";
+    pole p = (v_p, flow i_p);
+    pole n = (v_n, flow i_n);
+    pole out = (v_out, flow i_out);
+    v_in = v_p - v_n;
+    v_out = min(max(V0*v_in, Vns), Vps);
+    i_p = 0;
+    i_n = 0;
+}

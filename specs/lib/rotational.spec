@@ -78,3 +78,51 @@ component Torque {
     tau_flange = -tau;
     tau_s = tau;
 }
+
+/// A torque step without support: `offsetTorque` before `startTime`, then
+/// `offsetTorque + stepTorque`, driving the flange (the housing takes the reaction).
+component TorqueStep {
+    param stepTorque = 1 [N*m] "height of the step";
+    param offsetTorque = 0 [N*m] "torque before the step";
+    param startTime = 0 [s] "time of the step";
+    var tau [N*m] "driving torque", phi [rad], tau_flange [N*m];
+    pole flange = (phi, flow tau_flange);
+    tau = offsetTorque + stepTorque*step(time, startTime);
+    tau_flange = -tau;
+}
+
+/// A spring and a damper in parallel: `tau = c*(phi_rel - phi_rel0) + d*w_rel`.
+component SpringDamper extends Compliant {
+    param c = 1e5 [N*m/rad] "spring constant";
+    param d = 0 [N*m*s/rad] "damping constant";
+    param phi_rel0 = 0 [rad] "angle at rest";
+    var w_rel [rad/s] "relative speed";
+    state phi_rel;
+    w_rel = der(phi_rel);
+    tau = c*(phi_rel - phi_rel0) + d*w_rel;
+}
+
+/// A spring-damper with backlash: no torque while `|phi_rel - phi_rel0| < b/2`, a spring and
+/// a damper on contact; the damping never pulls the flanges together. Contacts are events.
+component ElastoBacklash extends Compliant {
+    param c = 1e5 [N*m/rad] "contact stiffness";
+    param d = 0 [N*m*s/rad] "contact damping";
+    param b = 0 [rad] "total backlash";
+    param phi_rel0 = 0 [rad] "relative angle at the middle of the backlash";
+    var w_rel [rad/s] "relative speed", gap [rad] "penetration beyond the backlash",
+        tauc [N*m] "spring and damping torque on contact";
+    state phi_rel;
+    w_rel = der(phi_rel);
+    gap = (if phi_rel - phi_rel0 > b/2 then phi_rel - phi_rel0 - b/2
+           else if phi_rel - phi_rel0 < -b/2 then phi_rel - phi_rel0 + b/2 else 0);
+    tauc = c*gap + d*w_rel;
+    tau = (if gap > 0 then max(tauc, 0) else if gap < 0 then min(tauc, 0) else 0);
+}
+
+/// An angle and speed sensor: no torque.
+component SpeedSensor {
+    var phi [rad] "angle", w [rad/s] "angular velocity, the output", tau [N*m];
+    pole flange = (phi, flow tau);
+    w = der(phi);
+    tau = 0;
+}
