@@ -251,8 +251,10 @@ class Emitter:
                  f"{fn}, {env_tuple}, START_{n}, BLOCK_{n}, {t}, {check_fn}, {float_fn})")
         places = ", ".join(place_of(e.span) for e in block.residuals)
         constraint = _constraint_hint(self.system, block)
+        options = (f", {constraint!r}" if constraint else "") + \
+            (", linear=True" if _is_linear(block) else "")
         self.blocks.append(f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, [{places}]"
-                           + (f", {constraint!r})" if constraint else ")"))
+                           f"{options})")
 
     def _forward(self, s: Assign, gradient, body: _Writer, named: set[str], letter: str) -> None:
         """gradient[s.target]: its derivatives by the seeds, from those of what it reads
@@ -586,6 +588,23 @@ def _on_floats(code: str) -> str:
             rewritten = code[match.start():k + 1]
         out.append(code[position:match.start()] + rewritten)
         position = k + 1
+
+
+def _is_linear(block: Block) -> bool:
+    """Whether every equation of the block is affine in the block's unknowns: no partial
+    derivative by one of them depends on one of them (a branch chosen by one of them counts)."""
+    unknowns = set(block.tears) | {s.target for s in block.steps}
+    solved = [(s.equation, s.equation.template.variables[s.position]) for s in block.steps]
+    for eq, target in solved + [(r, None) for r in block.residuals]:
+        template = eq.template
+        for local in template.variables:
+            if local == target or eq.qualified(local) not in unknowns:
+                continue
+            partial = template.partial(target, local)
+            if any(eq.qualified(sym.name) in unknowns for sym in partial.free_symbols
+                   if sym.name in template.symbols):
+                return False
+    return True
 
 
 def _magnitude(residual: sp.Expr) -> sp.Expr:

@@ -43,6 +43,31 @@ def solve(system, start, names, block, place, t, absolute=0.0, floats=None):
                          failure.place, failure.time, failure.member) from None
 
 
+def solve_linear(system, start, names, block, place, t):
+    """Solve a block whose residuals are affine in x: one Newton step from `start` is the
+    solution, up to round-off. (An iteration would chase that round-off: where the residual is
+    a small difference of large intermediate terms, such as the accelerations of bodies under
+    large balanced forces, it cannot be measured against the residual's own terms.)"""
+    x = np.array(start, dtype=float)
+    statistics["solves"] += 1
+    residual, jacobian, _ = system(_values(x))
+    n = len(names)
+    batch = np.broadcast_shapes(*(np.shape(a) for a in (*residual, *(j for row in jacobian
+                                                                       for j in row), x[0])))
+    if x.shape[1:] != batch:
+        x = np.broadcast_to(x.reshape((n,) + (1,) * len(batch)) if x.ndim == 1 else x,
+                            (n,) + batch).copy()
+    r = _as_array(residual, n, batch)
+    dx = _solve(_matrix(jacobian, n, batch), r, batch)
+    if dx is None:
+        _fail("the Jacobian of the block is singular", names, x, r, block, place, t)
+    x = x - dx
+    if not np.all(np.isfinite(x)):
+        _fail("the iteration produced NaN", names, x, r, block, place, t)
+    system(_values(x))  # the caller keeps the values of this last evaluation
+    return x
+
+
 HOMOTOPY_SOLVES = 60
 
 

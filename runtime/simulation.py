@@ -183,17 +183,22 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
         x0 = start_state(model, lambda t, x, want: evaluate(t, as_input(x), want), x0, s.start,
                          s.rtol, s.atol)
     if s.init == "steady":
-        try:
-            x0 = steady_state(rhs, x0, s.start, model.STATES, s.atol, jacobian)
-        except ModelError as exc:  # at the `init = steady` setting, unless it is the model's own
-            place = exc.place or getattr(model, "SETTING_PLACES", {}).get("init")
-            raise ModelError(exc.message, place, exc.time, exc.member) from None
+        x0 = _steady_start(model, rhs, x0, s, jacobian)
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress, jacobian)
     # Recording solves the loop blocks again, sample after sample from the start: bound anew,
     # their iterations start where the integration started, not where it ended (a constraint
     # block with two roots, x = +-sqrt(1 - y^2), would otherwise record the other branch).
     return _record(model, model.bind(p), times, states, batch, as_input, s.rtol, s.atol)
+
+
+def _steady_start(model, rhs, x0, s: Settings, jacobian):
+    """`init = steady`: the states where their derivatives are 0, from the `init` values."""
+    try:
+        return steady_state(rhs, x0, s.start, model.STATES, s.atol, jacobian)
+    except ModelError as exc:  # at the `init = steady` setting, unless it is the model's own
+        place = exc.place or getattr(model, "SETTING_PLACES", {}).get("init")
+        raise ModelError(exc.message, place, exc.time, exc.member) from None
 
 
 def _simulate_events(model, p, s: Settings, times, corners, progress):
@@ -218,6 +223,10 @@ def _simulate_events(model, p, s: Settings, times, corners, progress):
     if getattr(model, "HAS_JACOBIAN", False):
         loop.jacobian = lambda t, y: integrate.jacobian_matrix(
             evaluate(t, list(y), "jacobian"), n, 1)[:, :, 0]
+    if s.init == "steady":
+        jacobian = None if loop.jacobian is None else (
+            lambda t, x: evaluate(t, list(np.ravel(x)), "jacobian"))
+        x0 = _steady_start(model, rhs, x0, s, jacobian)
     states, end = with_events(loop, rhs, x0[:, 0], times, corners, s.method, s.step, s.rtol,
                               s.atol, progress)
     if loop.terminated is not None:

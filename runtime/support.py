@@ -17,6 +17,7 @@ class BlockInfo:
     tears: tuple[str, ...]
     places: list  # of the residual equations, in order
     constraint: str = ""  # for a block of constraints among states: what a failure means
+    linear: bool = False  # its residuals are affine in the tears: one Newton step solves it
     regular: float = 0.0  # the best conditioning such a block has had in this process
 
 
@@ -39,6 +40,9 @@ def solve_block(system, env, start, info: BlockInfo, t, checks=None, floats=None
     with_floats = None if floats is None else (lambda x: residuals_and_jacobian(x, floats))
 
     def from_(x0):
+        if info.linear:
+            return newton.solve_linear(residuals_and_jacobian, x0, info.tears, info.number,
+                                       info.places, t)
         return newton.solve(residuals_and_jacobian, x0, info.tears, info.number, info.places, t,
                             floats=with_floats)
 

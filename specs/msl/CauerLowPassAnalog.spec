@@ -33,8 +33,10 @@ component CauerLowPassAnalog {
     init L1.i = 0;
     init L2.i = 0;
     simulate {
+        start = 0;
         stop = 60;
         output = 0.012;
+        rtol = 1e-6;
         record = (C1.v, C3.v, C5.v, L1.i, L2.i);
     }
 }

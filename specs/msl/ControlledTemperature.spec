@@ -36,8 +36,10 @@ component ControlledTemperature {
     onOffController.u = resistor.T - 273.15;                 // the sensor, in degC
     idealSwitch.control = 1 - onOffController.y;             // open while off
     simulate {
+        start = 0;
         stop = 10;
         output = 0.001;
+        rtol = 1e-6;
         record = (heatCapacitor.T, onOffController.y);
     }
 }

@@ -27,8 +27,8 @@ component DCPM_Start {
     simulate {
         start = 0;
         stop = 2;
-        output = 5e-5;
-        rtol = 1e-7;
+        output = 0.0001;
+        rtol = 1e-6;
         record = (dcpm.la.i, loadInertia.phi, loadInertia.w);
     }
 }

@@ -33,8 +33,10 @@ component First {
     init inertia3.w = 0;
     initial { spring.phi_rel = 0; }
     simulate {
+        start = 0;
         stop = 1;
-        output = 0.0005;
+        output = 0.001;
+        rtol = 1e-6;
         record = (damper.phi_rel, damper.w_rel, inertia3.phi, inertia3.w);
     }
 }

@@ -29,8 +29,10 @@ component Oscillator {
     init mass2.s = -0.5;
     init mass2.v = 0;
     simulate {
+        start = 0;
         stop = 1;
-        output = 0.0005;
+        output = 0.001;
+        rtol = 1e-6;
         record = (damper1.s_rel, damper1.v_rel, mass1.s, mass1.v);
     }
 }

@@ -46,8 +46,10 @@ component Rectifier {
         Capacitor2.v = VAC*sqrt(2)/2;
     }
     simulate {
+        start = 0;
         stop = tstop;
-        output = 1e-5;
+        output = 1e-05;
+        rtol = 1e-6;
         record = (Capacitor1.v, Capacitor2.v, Inductor2.i, Inductor3.i);
     }
 }
