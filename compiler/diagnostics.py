@@ -81,7 +81,8 @@ def _place(d: Diagnostic):
 
 def did_you_mean(name: str, candidates: Iterable[str]) -> str:
     """`; did you mean `x`?` when a candidate is close to `name`, else the empty string."""
-    close = difflib.get_close_matches(name, sorted(set(candidates)), n=1, cutoff=0.6)
+    # never the name itself: it is unknown here because its declaration was refused
+    close = difflib.get_close_matches(name, sorted(set(candidates) - {name}), n=1, cutoff=0.6)
     return f"; did you mean `{close[0]}`?" if close else ""
 
 

@@ -84,7 +84,12 @@ class EventLoop:
     def fire(self, t, x, before, sampled=()):
         """Apply the `when`s that turn true at t (and those of the sample instants `sampled`),
         with event iteration; the new state."""
+        from . import support
+
         x = np.array(x, dtype=float)
+        # the branches of the `if`s as they are from this instant on: a `when` that reads one
+        # sees its new side (`before` was evaluated on the old)
+        support.capture_modes(lambda: self.evaluate(t, list(x), "derivatives"))
         now = self.conditions(t, x)
         firing = [k for k, (b, c) in enumerate(zip(before, now)) if c and not b] + list(sampled)
         rounds = 0
@@ -121,6 +126,7 @@ class EventLoop:
             if self.terminated is not None:
                 return new
             x = new
+            support.capture_modes(lambda: self.evaluate(t, list(x), "derivatives"))
             after = self.conditions(t, x)
             firing = [k for k, (b, c) in enumerate(zip(now, after)) if c and not b]
             now = after
@@ -161,10 +167,13 @@ def _integrate(loop, rhs, x0, times, corners, method, step, rtol, atol, progress
                                         rtol, atol, progress)
         if loop.terminated is not None:
             break
-        if edge in sampled_at:
-            x = loop.fire_logged(edge, x, loop.conditions(edge, x), sampled_at[edge])
+        if edge < stop or edge in sampled_at:
+            # a corner or a sample instant: the branches and sources change here, and with
+            # them the `when` conditions (left of it, with the branches of the last segment)
+            count = len(loop.log)
+            x = loop.fire_logged(edge, x, loop.conditions(edge, x), sampled_at.get(edge, ()))
             at = np.searchsorted(times, edge)
-            if at < len(times) and times[at] == edge:
+            if len(loop.log) > count and at < len(times) and times[at] == edge:
                 out[at] = x  # right-continuous: the value after the event
     end = t
     if loop.terminated is not None:

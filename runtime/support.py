@@ -84,7 +84,11 @@ def _still_determined(system, x, env, info: BlockInfo, t) -> None:
     J = np.array([[np.broadcast_to(np.asarray(j, dtype=float), x.shape[1:]) for j in row]
                   for row in jacobian])  # (n, n) or (n, n, batch)
     terms = np.abs(J).sum(axis=1)
-    if scales is not None:
+    if info.linear:
+        # affine in its tears: its Jacobian is the coefficient matrix itself, measured against
+        # its own best (scaled by the terms, a row of large balanced forces would look singular)
+        terms = np.ones_like(terms)
+    elif scales is not None:
         terms = terms + np.array([np.broadcast_to(np.abs(np.asarray(s_, dtype=float)),
                                                   x.shape[1:]) for s_ in scales])
     with np.errstate(divide="ignore", invalid="ignore"):

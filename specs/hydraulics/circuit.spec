@@ -26,6 +26,15 @@ component PressureSource {
     p = p0;
 }
 
+/// A source of constant flow, such as a fixed-displacement pump: it delivers `Q` into the port
+/// whatever the pressure.
+component FlowSource {
+    param Q = 1e-4 [m^3/s] "flow delivered";
+    var p [Pa], q [m^3/s] "flow into the source (-Q)";
+    pole port = (p, flow q);
+    q = -Q;
+}
+
 /// The tank: a port held at the tank pressure.
 component Tank {
     param p0 = 0 [Pa] "tank pressure";
@@ -46,7 +55,7 @@ component SpoolValve4 {
     param w = 0.5*pi*8e-3 [m] "area gradient of an edge (the part of the spool's circumference)";
     param u0 = 2e-6 [m] "underlap of each edge (negative: overlap)";
     param Cd = 0.61 "discharge coefficient of the edges";
-    param rho = 870 [kg/m^3] "density of the oil";
+    param rho = 853 [kg/m^3] "density of the oil (HLP32 at 40 degC, as the servovalve's Oil at 0 Pa)";
     param A_leak = 1e-10 [m^2] "leakage area of a closed edge";
     param dp_lin = 1e4 [Pa] "pressure drop below which the orifice law turns linear";
     var z [m] "spool position, the input",
@@ -89,7 +98,8 @@ component Cylinder {
     param c_stop = 1e8 [N/m] "stiffness of the end stops";
     param d_stop = 1e5 [N*s/m] "damping of the end stops";
     param s_start = 0.1 [m] "piston position at the start";
-    param p_start = 0 [Pa] "pressure in both chambers at the start";
+    param pa_start = 0 [Pa] "pressure in chamber a at the start";
+    param pb_start = 0 [Pa] "pressure in chamber b at the start";
     var s [m] "piston position", v [m/s] "piston velocity", p_a [Pa] "pressure in chamber a",
         q_a [m^3/s] "flow into chamber a", p_b [Pa] "pressure in chamber b",
         q_b [m^3/s] "flow into chamber b", F_stop [N] "force of the end stops on the piston",
@@ -106,8 +116,8 @@ component Cylinder {
     m*der(v) = p_a*A_a - p_b*A_b - d*v + F_stop + f;
     init s = s_start;
     init v = 0;
-    init p_a = p_start;
-    init p_b = p_start;
+    init p_a = pa_start;
+    init p_b = pb_start;
 }
 
 /// A straight pipe of N lumped segments: each a volume (the capacitance `l*A/B` of its oil) at
@@ -118,7 +128,7 @@ component Pipeline {
     param L = 1 [m] "length";
     param d = 0.01 [m] "inner diameter";
     param B = 1.4e9 [Pa] "bulk modulus of the oil";
-    param rho = 870 [kg/m^3] "density of the oil";
+    param rho = 853 [kg/m^3] "density of the oil (HLP32 at 40 degC, as the servovalve's Oil at 0 Pa)";
     param nu = 32e-6 [m^2/s] "kinematic viscosity of the oil";
     param p_start = 0 [Pa] "pressure along the pipe at the start";
     param A = pi*d^2/4 [m^2] "cross-section";

@@ -73,7 +73,7 @@ component HeatingResistor extends OnePort {
 component IdealOpeningSwitch extends OnePort {
     param Ron = 1e-5 [Ohm] "resistance when closed";
     param Goff = 1e-5 [S] "conductance when open";
-    var control "1: open, 0: closed (the input)";
+    var control [1] "1: open, 0: closed (the input)";
     i = (if control > 0.5 then Goff*v else v/Ron);
 }
 
@@ -100,7 +100,7 @@ component IdealDiode extends OnePort {
     param Ron = 1e-5 [Ohm] "forward resistance";
     param Goff = 1e-5 [S] "backward conductance";
     param Vknee = 0 [V] "forward threshold voltage";
-    var s "parameter of the curve";
+    var s [1] "parameter of the curve (a voltage where blocking, a current where conducting, in V or A)";
     v = s*(if s < 0 then 1 else Ron) + Vknee;
     i = s*(if s < 0 then Goff else 1) + Goff*Vknee;
 }
@@ -155,7 +155,7 @@ component SineCurrent extends OnePort {
 component IdealClosingSwitch extends OnePort {
     param Ron = 1e-5 [Ohm] "resistance when closed";
     param Goff = 1e-5 [S] "conductance when open";
-    var control "1: closed, 0: open (the input)";
+    var control [1] "1: closed, 0: open (the input)";
     i = (if control > 0.5 then v/Ron else Goff*v);
 }
 

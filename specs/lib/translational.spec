@@ -119,7 +119,7 @@ component MassWithStops {
     param v_small = 1e-6 [m/s] "rebound speed below which the mass stays on the stop";
     var s [m] "position", v [m/s] "velocity", a [m/s^2] "acceleration",
         f [N] "force into the flange", s_f [m];
-    discrete stuck = 0 "-1: held by the lower stop, 1: by the upper one, 0: free";
+    discrete stuck = 0 [1] "-1: held by the lower stop, 1: by the upper one, 0: free";
     pole flange = (s_f, flow f);
     s_f = s;
     v = der(s);
@@ -145,13 +145,13 @@ component Friction {
     param F_coulomb = 1 [N] "sliding friction force";
     param F_stiction = 1.2 [N] "break-away force";
     param c_stick = 1e6 [N/m] "stiffness of the stuck contact";
-    param d_stick = 1e3 [N*s/m] "damping of the stuck contact";
+    param d_stick = 1e4 [N*s/m] "damping of the stuck contact (at least 2*sqrt(c_stick*m) for the mass m it holds: an overshoot of the contact force breaks it away)";
     param v_small = 1e-6 [m/s] "speed the flange must exceed once before it can stick again";
     param s0 = 0 [m] "position of the flange at the start, stuck";
     var s [m] "position of the flange", v [m/s] "velocity of the flange",
         f [N] "force the friction takes, against the motion", f_flange [N];
-    discrete mode = 0 "0: stuck, 1: sliding forward, -1: sliding backward";
-    discrete armed = 0 "1 once the sliding speed has exceeded v_small";
+    discrete mode = 0 [1] "0: stuck, 1: sliding forward, -1: sliding backward";
+    discrete armed = 0 [1] "1 once the sliding speed has exceeded v_small";
     discrete s_stuck = s0 [m] "where it stuck";
     pole flange = (s, flow f_flange);
     f_flange = f;

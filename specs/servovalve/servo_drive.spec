@@ -27,7 +27,8 @@ component ServoDrive {
     hydraulics.Tank tank(p0 = pt);
     hydraulics.Pipeline lineA(N = 2, L = L_line, d = d_line, p_start = (ps + pt)/2);
     hydraulics.Pipeline lineB(N = 2, L = L_line, d = d_line, p_start = (ps + pt)/2);
-    hydraulics.Cylinder cylinder(s_start = x0, p_start = (ps + pt)/2, d = 2000);
+    hydraulics.Cylinder cylinder(s_start = x0, pa_start = (ps + pt)/2, pb_start = (ps + pt)/2,
+                                d = 2000);
     translational.Mass load(m = m_load);
     translational.ForceFixed loadForce;
 
