@@ -252,7 +252,7 @@ class Emitter:
         places = ", ".join(place_of(e.span) for e in block.residuals)
         constraint = _constraint_hint(self.system, block)
         options = (f", {constraint!r}" if constraint else "") + \
-            (", linear=True" if _is_linear(block) else "")
+            (", linear=True" if block.linear else "")
         self.blocks.append(f"BLOCK_{n} = rt.BlockInfo({n}, {tuple(tears)!r}, [{places}]"
                            f"{options})")
 
@@ -588,23 +588,6 @@ def _on_floats(code: str) -> str:
             rewritten = code[match.start():k + 1]
         out.append(code[position:match.start()] + rewritten)
         position = k + 1
-
-
-def _is_linear(block: Block) -> bool:
-    """Whether every equation of the block is affine in the block's unknowns: no partial
-    derivative by one of them depends on one of them (a branch chosen by one of them counts)."""
-    unknowns = set(block.tears) | {s.target for s in block.steps}
-    solved = [(s.equation, s.equation.template.variables[s.position]) for s in block.steps]
-    for eq, target in solved + [(r, None) for r in block.residuals]:
-        template = eq.template
-        for local in template.variables:
-            if local == target or eq.qualified(local) not in unknowns:
-                continue
-            partial = template.partial(target, local)
-            if any(eq.qualified(sym.name) in unknowns for sym in partial.free_symbols
-                   if sym.name in template.symbols):
-                return False
-    return True
 
 
 def _magnitude(residual: sp.Expr) -> sp.Expr:

@@ -68,6 +68,23 @@ class Block:
     def span(self) -> Span:
         return min((e.span for e in self.equations), key=lambda s: (s.file, s.line, s.column))
 
+    @cached_property
+    def linear(self) -> bool:
+        """Every equation is affine in the block's unknowns (no partial derivative by one of
+        them depends on one of them, nor a branch): one Newton step solves it, exactly."""
+        unknowns = set(self.tears) | {s.target for s in self.steps}
+        solved = [(s.equation, s.equation.template.variables[s.position]) for s in self.steps]
+        for eq, target in solved + [(r, None) for r in self.residuals]:
+            template = eq.template
+            for local in template.variables:
+                if local == target or eq.qualified(local) not in unknowns:
+                    continue
+                partial = template.partial(target, local)
+                if any(eq.qualified(sym.name) in unknowns for sym in partial.free_symbols
+                       if sym.name in template.symbols):
+                    return False
+        return True
+
 
 @dataclass(frozen=True)
 class Check:

@@ -161,6 +161,8 @@ def _block(step: Block, number: str, lines, static: str) -> None:
     for t in step.tears:
         start = "no start value: starts at 0" if t in step.no_start else "starts at its init"
         lines.append(f"{'':>8}iterate  {t}  ({start})")
+    if step.linear:
+        lines.append(f"{'':>8}linear in its unknowns: one Newton step solves it")
     for k, s in enumerate(step.steps, start=1):
         body = f"{s.target} := {_expr(s.expr)}"
         lines.append(f"{number + '.' + str(k):>10}  {body:<52}  {_place(s.span)}")
@@ -191,7 +193,7 @@ def _step_json(step):
                 "message": step.assertion.message, **base}
     return {
         "kind": "block", "number": step.number, "unknowns": list(step.unknowns),
-        "tears": list(step.tears), "no_start": list(step.no_start),
+        "tears": list(step.tears), "no_start": list(step.no_start), "linear": step.linear,
         "steps": [_step_json(s) for s in step.steps],
         "residuals": [{"expr": _expr(e.residual()), "place": _span_json(e.span)}
                       for e in step.residuals],
