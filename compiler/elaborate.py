@@ -76,6 +76,9 @@ class Variant:
     arrays: dict[str, int] = field(default_factory=dict)  # array name -> its size
     functions: dict[str, ast.FnDecl] = field(default_factory=dict)  # bodies with concrete paths
     whens: list[ast.When] = field(default_factory=list)
+    # array parameters whose default list does not fit the size their consts give: an error
+    # only where nothing gives them a value instead (name -> (message, place of the default))
+    bad_defaults: dict[str, tuple[str, Span]] = field(default_factory=dict)
 
     def pole(self, name: str) -> tuple[str, PoleElement] | None:
         """(prefix, pole) of a concrete pole name: `("", p)` for an own pole `p`, `("s[3].",
@@ -220,6 +223,8 @@ def root_variant(program: Program, root: ComponentType) -> Variant:
     if root.name not in program.variants:
         reporter = Reporter()
         variant = Elaborator(program, reporter).variant(root)
+        for message, span in dict.fromkeys(variant.bad_defaults.values()):
+            reporter.error(message, span)
         reporter.raise_if_errors()
         program.variants[root.name] = variant
     return program.variants[root.name]
@@ -278,9 +283,15 @@ class _Unroller:
             if n is not None:
                 v.arrays[name] = n
         for name, p in c.params.items():
+            misfit = isinstance(p.default, ast.ArrayLit) and name in v.arrays \
+                and len(p.default.items) != v.arrays[name]
             for k, element in enumerate(v.elements(name), start=1):
                 default = None
-                if p.default is not None:
+                if misfit:
+                    v.bad_defaults[element] = (
+                        f"`{name}` has {v.arrays[name]} elements, but {len(p.default.items)} "
+                        "values are given", p.default.span)
+                elif p.default is not None:
                     default = self.guarded(lambda: self.element_value(p.default, name, k))
                 v.params[element] = (p, default)
         for name, var in c.vars.items():
@@ -369,6 +380,12 @@ class _Unroller:
                     self.guarded(lambda: self.expr(value, {}, element=(size, j)))
                 if item is not None:
                     modifiers.append((name, item, span))
+        given = {name for name, _, _ in modifiers}
+        for name, (message, span) in inner_variant.bad_defaults.items():
+            if name not in given:
+                array = name.split("[")[0]
+                self.e.error(message, span, [(f"the instance `{element}` gives `{array}` no "
+                                              "value of its own", inst.span)])
         self.v.instances[element] = InstanceElement(inst, inner_variant, modifiers)
 
     # ---- statements ---------------------------------------------------------------------

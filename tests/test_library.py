@@ -101,6 +101,22 @@ def test_signal_sources_give_their_waveforms(simulate):
     assert close(c["r4.v"][t != 0.3], 2 * np.where(t < 0.3, 1, 5)[t != 0.3], 1e-9)
 
 
+def test_table_sources_interpolate_their_points(simulate):
+    c = simulate("""
+        electrical.TableVoltage tv(npoints = 3, times = [0.2, 0.5, 0.8], values = [1, 4, -2]);
+        electrical.TableCurrent ti(times = [0, 1], values = [0, 2]);
+        electrical.Resistor r1(R = 1);
+        electrical.Resistor r2(R = 3);
+        electrical.Ground g;
+        connect(tv.p, r1.p);
+        connect(ti.n, r2.p);
+        connect(tv.n, ti.p, r1.n, r2.n, g.p);
+        simulate { stop = 1; output = 0.01; record = (r1.v, r2.v); }""")
+    t = c["time"]
+    assert close(c["r1.v"], np.interp(t, [0.2, 0.5, 0.8], [1, 4, -2]), 1e-9)
+    assert close(c["r2.v"], 3 * 2 * t, 1e-9)
+
+
 def test_ideal_diode_rectifies_a_half_wave_at_events(cli, simulate):
     c = simulate("""
         electrical.SineVoltage source(V = 10, f = 50);
@@ -285,6 +301,24 @@ def test_torque_through_an_ideal_gear_accelerates_the_reflected_inertia(simulate
     a = 3 / (0.5 + 8 / 4 ** 2)  # the load's inertia reflected through the ratio squared
     assert close(c["motor.w"], a * c["time"], 1e-6)
     assert close(c["speed.w"], a * c["time"] / 4, 1e-6)
+
+
+def test_bearing_friction_holds_below_its_break_away_torque(simulate):
+    body = """
+        rotational.Inertia disk(J = 0.5);
+        rotational.BearingFriction bearing(tau_coulomb = 2, tau_stiction = 3);
+        rotational.TorqueStep drive(stepTorque = {torque});
+        connect(drive.flange, disk.flange_a);
+        connect(disk.flange_b, bearing.flange);
+        init disk.phi = 0;
+        init disk.w = 0;
+        simulate {{ stop = 1; output = 0.001; record = (disk.phi, disk.w); }}"""
+    held = simulate(body.format(torque=2.5))
+    assert np.max(np.abs(held["disk.phi"])) < 1e-4
+    turning = simulate(body.format(torque=4))
+    late = turning["time"] > 0.1
+    slope = np.polyfit(turning["time"][late], turning["disk.w"][late], 1)[0]
+    assert slope == pytest.approx((4 - 2) / 0.5, rel=1e-3)
 
 
 def test_rotational_spring_damper_settles_at_the_static_twist(simulate):

@@ -100,9 +100,11 @@ component IdealDiode extends OnePort {
     param Ron = 1e-5 [Ohm] "forward resistance";
     param Goff = 1e-5 [S] "backward conductance";
     param Vknee = 0 [V] "forward threshold voltage";
-    var s [1] "parameter of the curve (a voltage where blocking, a current where conducting, in V or A)";
-    v = s*(if s < 0 then 1 else Ron) + Vknee;
-    i = s*(if s < 0 then Goff else 1) + Goff*Vknee;
+    const unitVoltage = 1 [V];
+    const unitCurrent = 1 [A];
+    var s [1] "parameter of the curve: volts while blocking, amperes while conducting";
+    v = s*(if s < 0 then unitVoltage else Ron*unitCurrent) + Vknee;
+    i = s*(if s < 0 then Goff*unitVoltage else unitCurrent) + Goff*Vknee;
 }
 
 /// A voltage source driven by a signal: `v` is its input.
@@ -130,6 +132,23 @@ component PulseVoltage extends OnePort {
     param offset = 0 [V] "voltage between the pulses";
     param startTime = 0 [s] "start of the first pulse";
     v = offset + V*pulse(time, width, period, startTime);
+}
+
+/// A voltage through a table of `n` points in time, linear between them and held outside
+/// (each point a corner the integrator steps onto).
+component TableVoltage extends OnePort {
+    const npoints = 2 "number of points";
+    param times[npoints] = [0, 1] [s] "times of the points, increasing";
+    param values[npoints] = [0, 1] [V] "voltages at the points";
+    v = interp(time, times, values);
+}
+
+/// A current through a table of `n` points in time, linear between them and held outside.
+component TableCurrent extends OnePort {
+    const npoints = 2 "number of points";
+    param times[npoints] = [0, 1] [s] "times of the points, increasing";
+    param values[npoints] = [0, 1] [A] "currents at the points";
+    i = interp(time, times, values);
 }
 
 /// A current step: `offset` before `startTime`, `offset + I` from then on.

@@ -126,3 +126,33 @@ component SpeedSensor {
     w = der(phi);
     tau = 0;
 }
+
+/// Coulomb friction with stiction in a bearing, between a flange and the housing: sliding, the
+/// torque `tau_coulomb` opposes the rotation; stuck, the flange is held by a stiff contact at
+/// the angle where it stuck, until the torque it takes exceeds the break-away torque
+/// `tau_stiction`. Sticking (the speed reversing) and breaking away are events.
+component BearingFriction {
+    param tau_coulomb = 1 [N*m] "sliding friction torque";
+    param tau_stiction = 1.2 [N*m] "break-away torque";
+    param c_stick = 1e5 [N*m/rad] "stiffness of the stuck contact";
+    param d_stick = 1e3 [N*m*s/rad] "damping of the stuck contact (at least 2*sqrt(c_stick*J) for the inertia J it holds)";
+    param w_small = 1e-6 [rad/s] "speed the flange must exceed once before it can stick again";
+    param phi0 = 0 [rad] "angle of the flange at the start, stuck";
+    var phi [rad] "angle of the flange", w [rad/s] "speed of the flange",
+        tau [N*m] "torque the friction takes, against the rotation", tau_flange [N*m];
+    discrete mode = 0 [1] "0: stuck, 1: sliding forward, -1: sliding backward";
+    discrete armed = 0 [1] "1 once the sliding speed has exceeded w_small";
+    discrete phi_stuck = phi0 [rad] "where it stuck";
+    pole flange = (phi, flow tau_flange);
+    tau_flange = tau;
+    w = der(phi);
+    tau = (if mode == 0 then c_stick*(phi - phi_stuck) + d_stick*w else mode*tau_coulomb);
+    when mode == 0 and tau > tau_stiction { mode := 1; armed := 0; }
+    when mode == 0 and tau < -tau_stiction { mode := -1; armed := 0; }
+    when mode != 0 and mode*w > w_small { armed := 1; }
+    when armed == 1 and mode*w < 0 {
+        mode := 0;
+        armed := 0;
+        phi_stuck := phi;
+    }
+}
