@@ -159,3 +159,30 @@ def test_a_reserved_word_of_version_2_used_as_a_name(cli, write):
         assert first(r) == (2, 7, f"`{word}` is a reserved word since version 2 of the language "
                                   "and cannot be used as a name; rename it")
         assert_caret(r, f"  var {word};", 7)
+
+
+def test_a_default_list_that_misfits_its_size_counts_only_where_it_is_used(cli, write):
+    """A table component's default points for its default size: an instance of another size
+    that gives its own points is fine; one that does not is told where."""
+    write("table.spec", """
+        component Table {
+            const n = 2;
+            param xs[n] = [0, 1];
+            param ys[n] = [0, 1];
+            var y;
+            y = interp(time, xs, ys);
+        }
+    """)
+    good = write("good.spec", """
+        import "table.spec";
+        component G { Table t(n = 3, xs = [0, 1, 2], ys = [1, 2, 3]); }
+    """)
+    assert cli("check", good).code == 0
+    bad = write("bad.spec", """
+        import "table.spec";
+        component B { Table t(n = 3, xs = [0, 1, 2]); }
+    """)
+    r = cli("check", bad)
+    assert r.code == 1
+    assert "table.spec:4:20: error: `ys` has 3 elements, but 2 values are given" in r.err
+    assert "bad.spec:2:21: note: the instance `t` gives `ys` no value of its own" in r.err
