@@ -117,6 +117,40 @@ def test_table_sources_interpolate_their_points(simulate):
     assert close(c["r2.v"], 3 * 2 * t, 1e-9)
 
 
+def test_signal_sources_and_a_heating_resistor(simulate):
+    """Signal-driven sources follow their input; a heating resistor's resistance follows its
+    temperature, and its losses heat what its port is connected to."""
+    c = simulate("""
+        electrical.SignalVoltage sv;
+        electrical.SignalCurrent sc;
+        electrical.ConstantCurrent cc(I = 0.5);
+        electrical.Resistor r1(R = 2);
+        electrical.Resistor r2(R = 4);
+        electrical.HeatingResistor heater(R_ref = 10, T_ref = 300, alpha = 0.004);
+        thermal.FixedTemperature hot(T = 350);
+        thermal.HeatCapacitor sink(C = 1e3);
+        thermal.PrescribedHeatFlow cooling;
+        electrical.Ground g;
+        connect(sv.p, r1.p);
+        connect(sc.n, r2.p);
+        connect(cc.n, heater.p);
+        connect(sv.n, sc.p, cc.p, r1.n, r2.n, heater.n, g.p);
+        connect(heater.heatPort, hot.port);
+        connect(cooling.port, sink.port);
+        sv.v = 3*time;
+        sc.i = 2*time;
+        cooling.Q_flow = -10;
+        init sink.T = 300;
+        simulate { stop = 1; record = (r1.i, r2.v, heater.v, hot.Q, sink.T); }""")
+    t = c["time"]
+    assert close(c["r1.i"], 1.5 * t, 1e-9)
+    assert close(c["r2.v"], 8 * t, 1e-9)
+    R = 10 * (1 + 0.004 * 50)  # at the 350 K of its port
+    assert close(c["heater.v"], 0.5 * R, 1e-9)
+    assert close(c["hot.Q"], 0.5 ** 2 * R, 1e-9)  # its losses flow into the port held at 350 K
+    assert close(c["sink.T"], 300 - 10 * t / 1e3, 1e-6)
+
+
 def test_ideal_diode_rectifies_a_half_wave_at_events(cli, simulate):
     c = simulate("""
         electrical.SineVoltage source(V = 10, f = 50);
@@ -191,6 +225,27 @@ def test_mass_on_a_spring_oscillates_with_its_period(simulate):
     t = c["time"]
     assert close(c["mass.s"], 0.1 * np.cos(10 * t), 1e-6)
     assert close(c["mass.v"], -np.sin(10 * t), 1e-5)
+
+
+def test_force_with_support_and_position_sensor(simulate):
+    """A force between a mass and a support that is itself a free mass: action and reaction,
+    the centre of mass at rest."""
+    c = simulate("""
+        translational.Force f;
+        translational.Mass a(m = 2);
+        translational.Mass b(m = 6);
+        translational.PositionSensor where;
+        connect(f.flange, a.flange_a, where.flange);
+        connect(f.support, b.flange_a);
+        f.f = 12;
+        init a.s = 0;
+        init a.v = 0;
+        init b.s = 0;
+        init b.v = 0;
+        simulate { stop = 1; record = (where.s, b.s); }""")
+    t = c["time"]
+    assert close(c["where.s"], 12 / 2 * t ** 2 / 2, 1e-6)
+    assert close(c["b.s"], -12 / 6 * t ** 2 / 2, 1e-6)
 
 
 def test_damper_and_spring_damper(simulate):
@@ -335,6 +390,23 @@ def test_rotational_spring_damper_settles_at_the_static_twist(simulate):
         simulate { stop = 2; record = (shaft.phi_rel, shaft.tau); }""")
     assert c["shaft.phi_rel"][-1] == pytest.approx(2 / 100, rel=1e-5)
     assert c["shaft.tau"][-1] == pytest.approx(2, rel=1e-5)
+
+
+def test_rotational_elasto_backlash_turns_freely_through_its_play(simulate):
+    c = simulate("""
+        rotational.Fixed fixed;
+        rotational.ElastoBacklash play(c = 1e3, b = 0.1);
+        rotational.Inertia disk(J = 0.01);
+        connect(fixed.flange, play.flange_a);
+        connect(play.flange_b, disk.flange_a);
+        init disk.phi = 0;
+        init disk.w = 1;
+        simulate { stop = 0.3; output = 0.0005; record = (disk.phi, disk.w, play.tau); }""")
+    free = c["time"] < 0.05 - 1e-6  # the play's end, 0.05 rad away at 1 rad/s
+    assert close(c["disk.phi"][free], c["time"][free], 1e-6)
+    assert np.all(c["play.tau"][free] == 0)
+    # on contact an undamped spring throws it back at the speed it came with
+    assert np.min(c["disk.w"]) == pytest.approx(-1, rel=1e-3)
 
 
 # ---- thermal ----------------------------------------------------------------------------------
