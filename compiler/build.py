@@ -118,6 +118,7 @@ def load_module(code: list[types.CodeType], name: str, filename: str) -> types.M
     module.__file__ = filename
     for part in code:
         exec(part, module.__dict__)
+    module.__polesynth_code__ = code  # the native backend traces the same code
     return module
 
 

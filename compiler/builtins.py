@@ -37,8 +37,9 @@ SWEEP_KINDS: dict[str, int] = {"linspace": 3, "normal": 3, "uniform": 3}
 METHODS = ("euler", "rk4", "rk45", "bdf", "radau", "lsoda")
 FIXED_STEP_METHODS = ("euler", "rk4")
 INIT_MODES = ("rest", "steady")
+BACKENDS = ("native", "python")
 SETTINGS = ("start", "stop", "method", "step", "rtol", "atol", "output", "record", "init", "seed",
-            "eventtol", "maxevents", "events")
+            "eventtol", "maxevents", "events", "backend")
 
 
 def arity(name: str) -> tuple[int, int | None] | None:

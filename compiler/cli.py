@@ -48,6 +48,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
     run.add_argument("--out", metavar="FILE", help="write results as CSV (.csv) or NumPy (.npz)")
     run.add_argument("--plot", metavar="FILE", help="write a plot as PNG (.png) or SVG (.svg)")
+    run.add_argument("--backend", choices=("native", "python"),
+                     help="native (compiled, the default where it applies) or python; "
+                          "overrides the simulate block's `backend`")
     return parser
 
 

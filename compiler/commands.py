@@ -264,7 +264,7 @@ def run(args) -> int:
     _check_sets(model, values)
     try:
         with Progress(model.COMPONENT) as progress:
-            results = simulate(model, values, progress)
+            results = simulate(model, values, progress, args.backend)
         if args.out:
             results.write(args.out)
         if args.plot:
@@ -273,6 +273,8 @@ def run(args) -> int:
             plot(results, args.plot)
     except ModelError as exc:
         raise model_error(exc) from None
+    if results.fallback is not None:
+        print(f"polesynth: note: on the Python backend: {results.fallback}", file=sys.stderr)
     print(results.report())
     for path in (args.out, args.plot):
         if path:

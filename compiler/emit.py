@@ -821,7 +821,7 @@ def _simulate_code(system: System, simulate: ast.Simulate | None, e: Emitter):
                       and root.member(path.dotted) is None else path.dotted, root.functions)
     settings = []
     for s in simulate.settings:
-        if s.name in ("method", "init"):
+        if s.name in ("method", "init", "backend"):
             settings.append((s.name, repr(s.value.dotted), place_of(s.span)))
         elif s.name == "events":
             settings.append((s.name, repr(s.value.dotted == "true"), place_of(s.span)))

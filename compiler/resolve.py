@@ -979,8 +979,9 @@ class _Checker:
             if not (isinstance(value, ast.Path) and value.dotted in ("true", "false")):
                 self.reporter.error("`events` is `true` or `false`", s.span)
             return
-        if s.name in ("method", "init"):
-            choices = builtins.METHODS if s.name == "method" else builtins.INIT_MODES
+        if s.name in ("method", "init", "backend"):
+            choices = {"method": builtins.METHODS, "init": builtins.INIT_MODES,
+                       "backend": builtins.BACKENDS}[s.name]
             if not (isinstance(value, ast.Path) and len(value.parts) == 1
                     and value.parts[0] in choices):
                 shown = value.dotted if isinstance(value, ast.Path) else "this"

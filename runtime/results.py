@@ -26,6 +26,8 @@ class Results:
     # with `events = true`: per member, [(time, values just before, values just after)], each
     # a dict of the recorded names
     event_rows: list | None = None
+    backend: str = "python"  # or the native engine that ran it: "IDAS", "CVODES"
+    fallback: str | None = None  # why the native backend did not apply, where it was asked for
 
     def column_names(self, name: str) -> list[str]:
         if self.members.size == 1 and not self.members.labels[0]:
@@ -142,8 +144,9 @@ class Results:
         if self.events is not None:
             count = sum(len(log) for log in self.events)
             events = f", {count} event{'s' if count != 1 else ''}"
+        engine = f" (native: {self.backend})" if self.backend != "python" else ""
         lines.append(f"{self.component}: {what}, t = {self.times[0]:g} .. {self.times[-1]:g} s, "
-                     f"{self.method}{events}, {self.seconds:.2f} s")
+                     f"{self.method}{engine}{events}, {self.seconds:.2f} s")
         if self.members.monte_carlo:
             for name, s in self.summary().items():
                 unit = f" {self.units[name]}" if name in self.units else ""

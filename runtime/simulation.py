@@ -13,7 +13,8 @@ from .results import Results
 from .sweeps import Members, expand
 
 DEFAULTS = {"start": 0.0, "method": "lsoda", "rtol": 1e-6, "atol": 1e-9, "init": "rest",
-            "seed": 0}
+            "seed": 0, "backend": "native"}
+BACKENDS = ("native", "python")
 
 
 @dataclass(frozen=True)
@@ -30,6 +31,7 @@ class Settings:
     eventtol: float | None = None
     maxevents: float | None = None
     events: bool = False  # rows on both sides of each event in the CSV
+    backend: str = "native"
 
 
 def read_settings(model, p) -> Settings:
@@ -65,8 +67,11 @@ def read_settings(model, p) -> Settings:
     if eventtol is not None and not eventtol > 0:
         fail(f"`eventtol` must be positive, not {eventtol:g}", "eventtol")
     maxevents = scalar("maxevents") if "maxevents" in raw else None
+    if raw["backend"] not in BACKENDS:
+        fail(f"`backend` is `native` or `python`, not `{raw['backend']}`", "backend")
     return Settings(start, stop, raw["method"], step, rtol, atol, output, raw["init"],
-                    int(scalar("seed")), eventtol, maxevents, bool(raw.get("events", False)))
+                    int(scalar("seed")), eventtol, maxevents, bool(raw.get("events", False)),
+                    raw["backend"])
 
 
 def output_times(s: Settings) -> np.ndarray:
@@ -86,12 +91,34 @@ def members_of(model, given: dict) -> Members:
     return expand(sweeps, seed)
 
 
-def run(model, given: dict | None = None, progress=None) -> Results:
-    """Simulate as the model's `simulate` block says; `given` overrides parameter values."""
+def run(model, given: dict | None = None, progress=None, backend: str | None = None) -> Results:
+    """Simulate as the model's `simulate` block says; `given` overrides parameter values,
+    `backend` the block's choice of backend."""
     given = dict(given or {})
     began = clock.perf_counter()
     with np.errstate(all="ignore"):  # NaN and overflow are reported as errors, not as warnings
-        return _run(model, given, began, progress)
+        return _run(model, given, began, progress, backend)
+
+
+def _native(model, s: Settings, p: dict):
+    """(the native model or None, why not where the native backend was asked for)."""
+    if s.backend != "native":
+        return None, None
+    from . import native
+
+    reason = native.static_reason(model)
+    if reason is None and s.method in ("euler", "rk4"):
+        reason = f"the fixed-step method `{s.method}` runs on the Python backend for now"
+    if reason is not None:
+        return None, reason
+    found = getattr(model, "_native_model", None)  # traced once a process
+    if found is None:
+        try:
+            found = native.Native(model, _member(p, 0))
+        except native.NotNative as exc:
+            found = str(exc)
+        model._native_model = found
+    return (None, found) if isinstance(found, str) else (found, None)
 
 
 # Up to this many members, each runs on plain floats: on arrays this small, numpy's cost per
@@ -99,16 +126,35 @@ def run(model, given: dict | None = None, progress=None) -> Results:
 SCALAR_BATCH = 8
 
 
-def _run(model, given, began, progress):
+def _run(model, given, began, progress, backend):
+    from dataclasses import replace
+
     members = members_of(model, given)
     p = model.parameters({**given, **members.values})
     s = read_settings(model, p)
+    if backend is not None:
+        s = replace(s, backend=backend)
     times = output_times(s)
     batch = members.size
     if progress is not None:
         progress.span(s.start, s.stop, batch)
     corners = sorted({float(c) for item in model.corners(p, s.start, s.stop)
                       for c in np.ravel(item)})
+    native, fallback = _native(model, s, p)
+    if native is not None:
+        from .native import IntegratorFailed
+
+        try:
+            series = _simulate(model, p, s, times, corners, progress, batch, scalar=batch == 1,
+                               native=native)
+            return Results(model.COMPONENT, times, series, members, model.UNITS,
+                           clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
+                           backend=native.engine)
+        except IntegratorFailed as exc:
+            # the Python backend runs it instead: it succeeds, or it says where and why not
+            fallback = f"{exc.message}"
+        except ModelError as exc:
+            raise (exc if exc.member is None else _for_member(exc, members, exc.member)) from None
     if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
         # events: every member on its own
         runs, logs = [], []
@@ -125,7 +171,8 @@ def _run(model, given, began, progress):
         series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
         return Results(model.COMPONENT, times, series, members, model.UNITS,
                        clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
-                       [log for log, _ in logs], [rows for _, rows in logs] if s.events else None)
+                       [log for log, _ in logs], [rows for _, rows in logs] if s.events else None,
+                       fallback=fallback)
     if batch <= SCALAR_BATCH:
         runs = []
         for k in range(batch):
@@ -141,7 +188,8 @@ def _run(model, given, began, progress):
         except ModelError as exc:
             raise (exc if exc.member is None else _for_member(exc, members, exc.member)) from None
     return Results(model.COMPONENT, times, series, members, model.UNITS,
-                   clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""))
+                   clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
+                   fallback=fallback)
 
 
 def _for_member(exc: ModelError, members: Members, k: int) -> ModelError:
@@ -158,8 +206,10 @@ def _member(p: dict, k: int) -> dict:
     return {name: float(np.asarray(v).ravel()[k]) if np.ndim(v) else v for name, v in p.items()}
 
 
-def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scalar: bool):
-    """The recorded series, (len(times), batch) each, of one run of `batch` members."""
+def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scalar: bool,
+              native=None):
+    """The recorded series, (len(times), batch) each, of one run of `batch` members (on the
+    native backend where `native` is given)."""
     evaluate = model.bind(p)
     n = len(model.STATES)
     x0 = np.empty((n, batch))
@@ -184,6 +234,12 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
                          s.rtol, s.atol)
     if s.init == "steady":
         x0 = _steady_start(model, rhs, x0, s, jacobian)
+    if native is not None:
+        from . import native as backend
+
+        values, states = backend.simulate(native, model, p, s, times, corners, x0, batch,
+                                          progress)
+        return _store_all(model, evaluate, times, values, states, s.rtol, s.atol)
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress, jacobian)
     # Recording solves the loop blocks again, sample after sample from the start: bound anew,
@@ -250,28 +306,59 @@ def _simulate_events(model, p, s: Settings, times, corners, progress):
 
 def _record(model, evaluate, times, states, batch, as_input, rtol, atol):
     series = {name: np.empty((len(times), batch)) for name in model.RECORD}
-    leftovers = getattr(model, "LEFTOVERS", [])
     for k, t in enumerate(times):
         if not np.all(np.isfinite(states[k])):
-            bad = [n for n, row in zip(model.STATES, states[k]) if not np.all(np.isfinite(row))]
-            raise ModelError(f"state `{bad[0]}` is not a finite number (the integration diverged)",
-                             None, t)
+            _diverged(model, states[k], t)
         _, values = evaluate(t, as_input(states[k]), "record")
-        rest = values[len(model.RECORD):]
-        for (text, place), residual, scale in zip(leftovers, rest[::2], rest[1::2]):
-            off = np.abs(np.asarray(residual, dtype=float))
-            if np.any(~(off <= atol + rtol * np.abs(np.asarray(scale, dtype=float)))):
-                member = int(np.argmax(off)) if np.ndim(off) else None
-                raise ModelError(
-                    f"this equation does not hold: its variables are all computed by other "
-                    f"equations, and `{text}` is {float(np.max(off)):.3g} off (more than atol + "
-                    "rtol times its terms)",
-                    place, t, member)
-        for name, v in zip(model.RECORD, values):
-            series[name][k] = v
-            if not np.all(np.isfinite(series[name][k])):
-                _explain_nonfinite(model, evaluate, t, states[k])
+        _store(model, evaluate, series, k, t, values, states[k], rtol, atol)
     return series
+
+
+def _store_all(model, evaluate, times, values, states, rtol, atol):
+    """The recorded series from every sample's values at once (values, samples, members), once
+    the states are numbers and the equations left over by the plan hold; a sample where one of
+    these fails is looked at as the Python backend looks at it, to say what and where."""
+    leftovers = getattr(model, "LEFTOVERS", [])
+    n = len(model.RECORD)
+    bad = ~np.isfinite(states).all(axis=(1, 2)) | ~np.isfinite(values[:n]).all(axis=(0, 2))
+    rest = values[n:]
+    for j in range(len(leftovers)):
+        off, scale = np.abs(rest[2 * j]), np.abs(rest[2 * j + 1])
+        bad |= (off > atol + rtol * scale).any(axis=1)
+    if bad.any():
+        k = int(np.argmax(bad))
+        series = {name: np.empty((len(times), values.shape[2])) for name in model.RECORD}
+        _store(model, evaluate, series, k, float(times[k]), list(values[:, k]), states[k], rtol,
+               atol)
+    return {name: values[i] for i, name in enumerate(model.RECORD)}
+
+
+def _diverged(model, x, t):
+    bad = [n for n, row in zip(model.STATES, x) if not np.all(np.isfinite(row))]
+    raise ModelError(f"state `{bad[0]}` is not a finite number (the integration diverged)",
+                     None, t)
+
+
+def _store(model, evaluate, series, k, t, values, x, rtol, atol):
+    """Sample k's recorded values into `series`, once the equations left over by the plan are
+    seen to hold there and every value is a number."""
+    if not np.all(np.isfinite(x)):
+        _diverged(model, x, t)
+    rest = values[len(model.RECORD):]
+    for (text, place), residual, scale in zip(getattr(model, "LEFTOVERS", []), rest[::2],
+                                              rest[1::2]):
+        off = np.abs(np.asarray(residual, dtype=float))
+        if np.any(~(off <= atol + rtol * np.abs(np.asarray(scale, dtype=float)))):
+            member = int(np.argmax(off)) if np.ndim(off) else None
+            raise ModelError(
+                f"this equation does not hold: its variables are all computed by other "
+                f"equations, and `{text}` is {float(np.max(off)):.3g} off (more than atol + "
+                "rtol times its terms)",
+                place, t, member)
+    for name, v in zip(model.RECORD, values):
+        series[name][k] = v
+        if not np.all(np.isfinite(series[name][k])):
+            _explain_nonfinite(model, evaluate, t, x)
 
 
 def steady_state(rhs, x0, t, names, atol, jacobian=None):

@@ -223,8 +223,9 @@ def test_mass_on_a_spring_oscillates_with_its_period(simulate):
         init mass.v = 0;
         simulate { stop = 2; output = 0.001; record = (mass.s, mass.v); }""")
     t = c["time"]
-    assert close(c["mass.s"], 0.1 * np.cos(10 * t), 1e-6)
-    assert close(c["mass.v"], -np.sin(10 * t), 1e-5)
+    # three undamped periods at rtol 1e-6: the phase error of a BDF method grows with them
+    assert close(c["mass.s"], 0.1 * np.cos(10 * t), 5e-6)
+    assert close(c["mass.v"], -np.sin(10 * t), 5e-5)
 
 
 def test_force_with_support_and_position_sensor(simulate):

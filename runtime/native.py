@@ -1,0 +1,413 @@
+"""The native backend: the generated model traced into CasADi expressions and integrated by
+SUNDIALS at compiled speed, every member of a sweep on its own steps, in threads.
+
+The generated module is the single source: its code is executed once more with CasADi symbols
+for the parameters, the time and the states (`numpy` and the runtime replaced by the shims
+below), which records the model as an expression graph. Each loop block becomes algebraic
+variables (its tears) and residuals of a DAE that IDAS integrates (CVODES where there is no
+block), so that no Python runs per step and recording reads the tears the integrator has. What
+the graph cannot hold (a host function, a value the code branches on in Python) raises
+NotNative, and the run falls back to the Python backend, saying why.
+"""
+
+from __future__ import annotations
+
+import builtins
+import math
+import os
+import types
+
+import numpy as np
+
+from .errors import ModelError
+from .support import BlockInfo
+
+# above this many computed variables, tracing the model into a graph takes longer than the
+# Python backend's whole run of a model that size
+MAX_VARIABLES = 20_000
+
+
+# the tears solve their block where each residual is within this many times the tolerance of
+# its terms and tears (IDAS solves them to about that; a source that jumps is far off)
+CONSISTENT = 1.0
+# (rtol, atol) of a tear that counts as solved where it is recorded
+SOLVED = np.array([1e-10, 1e-15])
+
+
+ACCURACY = 2
+
+
+class NotNative(Exception):
+    """The model cannot run on the native backend; the message says why."""
+
+
+class IntegratorFailed(ModelError):
+    """SUNDIALS gave up on a segment; the Python backend, run instead, locates the trouble."""
+
+
+def static_reason(model) -> str | None:
+    """Why the native backend does not apply to the module, known without tracing; None if it
+    may."""
+    if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
+        return "events (`when`s and watched relations) run on the Python backend for now"
+    hosts = [name for name in vars(model) if name.startswith("host_")]
+    if hosts:
+        return "a host function takes part (it has no expression to compile)"
+    if not model.STATES:
+        return "a model without states has nothing to integrate"
+    size = len(getattr(model, "PLACES", {}))
+    if size > MAX_VARIABLES:
+        return f"the model is large ({size} variables, more than {MAX_VARIABLES:,})"
+    return None
+
+
+# ---- tracing ------------------------------------------------------------------------------------
+
+def _casadi():
+    import casadi
+
+    return casadi
+
+
+class _Trace:
+    """What tracing the model records: the algebraic variables (the blocks' tears) with their
+    residuals, and the assertions."""
+
+    def __init__(self, ca):
+        self.ca = ca
+        self.tears: list = []          # SX symbols
+        self.tear_names: list[str] = []
+        self.residuals: list = []
+        self.scales: list = []         # the sum of the magnitudes of each residual's terms
+        self.checks: list = []         # (condition, message, place)
+
+    # the runtime's functions, as the generated code calls them
+    def solve_block(self, fn, env, start, info: BlockInfo, t, checks=None, floats=None):
+        tears = [self.ca.SX.sym(f"tear{len(self.tears) + k}") for k in range(len(info.tears))]
+        self.tears.extend(tears)
+        self.tear_names.extend(info.tears)
+        residuals, _, scales, values = fn(tears, env)
+        self.residuals.extend(residuals)
+        self.scales.extend(scales if scales is not None else [0.0] * len(residuals))
+        if checks is not None:
+            checks(*values)
+        return values
+
+    def check(self, condition, message, place, t):
+        self.checks.append((condition, message, place))
+
+    def mode(self, key, value):
+        return value
+
+    def missing(self, name, place):
+        raise NotNative(f"parameter `{name}` has no value")
+
+    def call_host(self, *args):
+        raise NotNative("a host function takes part")
+
+    member_by_member = call_host
+
+
+def _runtime(trace: _Trace, ca) -> types.SimpleNamespace:
+    """The `rt` the traced code sees: the sources on symbols, the rest from the trace."""
+    where = ca.if_else
+
+    def step(t, t0):
+        return where(t >= t0, 1.0, 0.0)
+
+    def ramp(t, t0, t1):
+        width = t1 - t0
+        rising = (t - t0) / where(width > 0, width, 1.0)
+        return where(t < t0, 0.0, where(t >= t1, 1.0, rising))
+
+    def cycle_start(t, period, t0):
+        k = ca.fmax(ca.floor((t - t0) / period), 0.0)
+        k = where(t >= t0 + (k + 1) * period, k + 1, where(t < t0 + k * period, k - 1, k))
+        return t0 + ca.fmax(k, 0.0) * period
+
+    def trapezoid(t, t0, rise, hold, fall, period=None):
+        if period is not None:
+            t0 = cycle_start(t, period, t0)
+        t2 = t0 + rise + hold
+        return ramp(t, t0, t0 + rise) - ramp(t, t2, t2 + fall)
+
+    def pulse(t, width, period, t0):
+        start = cycle_start(t, period, t0)
+        return where(ca.logic_and(t >= start, t < start + width), 1.0, 0.0)
+
+    def sawtooth(t, period, t0):
+        start = cycle_start(t, period, t0)
+        return where(t >= start, (t - start) / period, 0.0)
+
+    def sine(t, f, phase):
+        return ca.sin(2 * math.pi * f * t + phase)
+
+    def interp(x, xs, ys):
+        # right-continuous where a point is given twice, the end values outside
+        out = ys[0]
+        for k in range(len(xs) - 1):
+            x0, x1, y0, y1 = xs[k], xs[k + 1], ys[k], ys[k + 1]
+            slope = (y1 - y0) / where(x1 > x0, x1 - x0, 1.0)
+            out = where(x >= x0, where(x1 > x0, y0 + slope * (x - x0), y1), out)
+        return where(x >= xs[-1], ys[-1], out)
+
+    return types.SimpleNamespace(
+        BlockInfo=BlockInfo, ModelError=ModelError, step=step, ramp=ramp, trapezoid=trapezoid,
+        pulse=pulse, sawtooth=sawtooth, sine=sine, interp=interp, fsign=ca.sign,
+        solve_block=trace.solve_block, check=trace.check, mode=trace.mode,
+        missing=trace.missing, call_host=trace.call_host,
+        member_by_member=trace.member_by_member, host=lambda *a: None)
+
+
+def _numpy(ca) -> types.SimpleNamespace:
+    """The `np` the traced code sees: numpy's functions as the generated code uses them."""
+    return types.SimpleNamespace(
+        where=ca.if_else, sin=ca.sin, cos=ca.cos, tan=ca.tan, arcsin=ca.asin, arccos=ca.acos,
+        arctan=ca.atan, sinh=ca.sinh, cosh=ca.cosh, tanh=ca.tanh, arcsinh=ca.asinh,
+        arctanh=ca.atanh, exp=ca.exp, log=ca.log, abs=ca.fabs, sign=ca.sign, sqrt=ca.sqrt,
+        arctan2=ca.atan2, minimum=ca.fmin, maximum=ca.fmax, logical_and=ca.logic_and,
+        logical_or=ca.logic_or, logical_not=ca.logic_not, pi=math.pi, e=math.e, nan=math.nan,
+        inf=math.inf, array=lambda values, dtype=None: list(values))  # the blocks' start lists
+
+
+class Native:
+    """The model as CasADi functions: the DAE (states x, tears z, parameters p, time t), the
+    recorded values and the assertions."""
+
+    def __init__(self, model, example: dict):
+        ca = self.ca = _casadi()
+        code = getattr(model, "__polesynth_code__", None)
+        if code is None:
+            raise NotNative("the model's code is not at hand")
+        trace = _Trace(ca)
+        rt, np_ = _runtime(trace, ca), _numpy(ca)
+
+        def importer(name, globals=None, locals=None, fromlist=(), level=0):
+            if name == "numpy":
+                return np_
+            if name == "polesynth":
+                return types.SimpleNamespace(runtime=rt)
+            return builtins.__import__(name, globals, locals, fromlist, level)
+
+        namespace = {"__builtins__": {**vars(builtins), "__import__": importer},
+                     "__name__": model.__name__ + "_traced"}
+        for part in code:
+            exec(part, namespace)
+
+        self.states = list(model.STATES)
+        self.record = list(model.RECORD)
+        t = ca.SX.sym("t")
+        t_cap = ca.SX.sym("t_cap")  # the end of the segment, just before it: the left limit
+        x = ca.SX.sym("x", len(self.states))
+        # what bind() computes once from the parameters (on the Python backend, static loop
+        # blocks and assertions included) is the graph's parameters: `values_of` reads them
+        env, symbols, self.positions = [], [], []
+        for k, value in enumerate(_bound_env(model.bind(example))):
+            if isinstance(value, (int, float, np.ndarray)) and not isinstance(value, bool):
+                symbols.append(ca.SX.sym(f"e{k}"))
+                self.positions.append(k)
+                env.append(symbols[-1])
+            else:
+                env.append(value)
+        try:
+            derivatives, records = namespace["evaluate"](tuple(env), ca.fmin(t, t_cap),
+                                                         ca.vertsplit(x), "record")
+        except NotNative:
+            raise
+        except Exception as exc:  # a construct the graph cannot hold
+            raise NotNative(f"the generated code does not trace ({type(exc).__name__}: "
+                            f"{exc})") from None
+        z = ca.vertcat(*trace.tears) if trace.tears else ca.SX(0, 1)
+        self.tear_names = trace.tear_names
+        self.engine = "IDAS" if trace.tears else "CVODES"
+        pp = ca.vertcat(*symbols, t_cap)
+        ode = ca.vertcat(*[ca.SX(v) if not isinstance(v, ca.SX) else v for v in derivatives])
+        self.dae = {"x": x, "z": z, "p": pp, "t": t, "ode": ode}
+        if trace.tears:
+            self.dae["alg"] = ca.vertcat(*trace.residuals)
+            # each residual against what it may be off by: a fraction of its terms, and
+            # what moving the tears by their tolerance (rtol of each, or atol) changes it by
+            g = self.dae["alg"]
+            tol = ca.SX.sym("tol", 2)  # rtol, atol
+            terms = ca.vertcat(*[ca.fabs(v) for v in trace.scales])
+            slack = ca.mtimes(ca.fabs(ca.jacobian(g, z)), tol[0] * ca.fabs(z) + tol[1])
+            self.consistency = ca.Function("consistency", [t, x, z, pp, tol], [
+                ca.fabs(g) / (tol[0] * terms + slack + 1e-300)])
+            # two Newton steps on the tears at fixed states: from what IDAS interpolates
+            # between its steps (off by about rtol) to the block's solution at the sample
+            step = ca.Function("newton", [t, x, z, pp], [z - ca.solve(ca.jacobian(g, z), g)])
+            self.polish = ca.Function("polish", [t, x, z, pp],
+                                      [step(t, x, step(t, x, z, pp), pp)])
+        values = [v if isinstance(v, ca.SX) else ca.SX(float(v)) for v in records]
+        self.output = ca.Function("record", [t, x, z, pp], [ca.vertcat(*values)]
+                                  if values else [ca.SX(0, 1)])
+        self._mapped: dict = {}  # functions of (t, x, z, p[, tol]) over samples
+        self._segments: dict = {}
+        self.checks = trace.checks  # those on the parameters alone bind() checked
+        if self.checks:
+            self.check_values = ca.Function("checks", [t, x, z, pp],
+                                            [ca.vertcat(*[c for c, _, _ in self.checks])])
+
+    def over_samples(self, name: str, count: int):
+        """The function `name` (of t, x, z, p) mapped over `count` samples of one member, the
+        parameters given once."""
+        key = (name, count)
+        if key not in self._mapped:
+            f = getattr(self, name)
+            self._mapped[key] = f.map(name, "serial", count, list(range(3, f.n_in())), [])
+        return self._mapped[key]
+
+    def segment(self, t0: float, grid, s, batch: int):
+        """The integrator from t0 over the grid, mapped over `batch` members in threads;
+        made once per process for each segment and settings."""
+        key = (t0, tuple(grid), s.rtol, s.atol, s.step, batch)
+        if key not in self._segments:
+            F = self.integrator(t0, grid, s)
+            if batch > 1:
+                F = F.map(batch, "thread", min(threads(), batch))
+            self._segments[key] = F
+        return self._segments[key]
+
+    def integrator(self, t0: float, grid, s) -> object:
+        ca = self.ca
+        # SUNDIALS' BDF holds its local error to the tolerances in its own norm; at half of
+        # them its global error is about what LSODA's is at the tolerances themselves
+        opts = {"abstol": s.atol / ACCURACY, "reltol": s.rtol / ACCURACY,
+                "max_num_steps": 1_000_000}
+        if s.step is not None:
+            opts["max_step_size"] = s.step
+        if self.tear_names:
+            # the error test on the states, as the Python backend's integrators do it (an
+            # algebraic variable that starts moving fast would otherwise stall the first
+            # step); the recorded tears are polished by Newton at each sample instead, and
+            # they are consistent where a segment starts
+            opts.update({"suppress_algebraic": True, "calc_ic": False})
+            return ca.integrator("segment", "idas", self.dae, t0, list(grid), opts)
+        return ca.integrator("segment", "cvodes", self.dae, t0, list(grid), opts)
+
+
+def _bound_env(bound) -> tuple:
+    """The values bind() computed once, as the function it returns holds them."""
+    closure = dict(zip(bound.__code__.co_freevars, (c.cell_contents for c in
+                                                    bound.__closure__ or ())))
+    return closure.get("env", ())
+
+
+def threads() -> int:
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+               else os.cpu_count() or 1)
+
+
+# ---- running ------------------------------------------------------------------------------------
+
+def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, progress=None):
+    """Integrate every member from the states x0 (n, batch) over `times`, segment by segment
+    between the corners: (the recorded values (values, samples, members), the states (samples,
+    n, members)), the assertions checked at every sample. The tears where the run starts, and
+    where a source jumps at a corner, come from the Python model's own solve (damped Newton and
+    homotopy), so that IDAS starts consistent; elsewhere from the segment before."""
+    ca = native.ca
+    python = model.bind(p)  # its assertions on the parameters are checked here
+    env = _bound_env(python)
+    P = np.array([np.broadcast_to(np.asarray(env[k], dtype=float), (batch,))
+                  for k in native.positions]).reshape(-1, batch)
+    identifiers = {name: ident for ident, name in model.NAMES.items()}
+    tears = [identifiers[name] for name in native.tear_names]
+    n, m = len(native.states), len(tears)
+    as_input = (lambda x: x[:, 0].tolist()) if batch == 1 else (lambda x: x)
+
+    def consistent_tears(t, x):
+        if not tears:
+            return np.zeros((0, batch))
+        values = python(t, as_input(x), "all")
+        return np.array([np.broadcast_to(np.asarray(values[i], dtype=float), (batch,))
+                         for i in tears])
+
+    start, stop = float(times[0]), float(times[-1])
+    edges = [start] + [c for c in corners if start < c < stop] + [stop]
+    X = np.empty((len(times), n, batch))
+    Z = np.empty((len(times), m, batch))
+    x = np.array(x0, dtype=float).reshape(n, batch)
+    z = None
+    tol = np.array([s.rtol, s.atol])
+    for a, b in zip(edges, edges[1:]):
+        if z is None or np.any(np.array(native.consistency(a, x, z, np.vstack(
+                [P, np.full((1, batch), b)]), tol)) > CONSISTENT):
+            z = consistent_tears(a, x)
+        at = np.searchsorted(times, a)
+        if at < len(times) and times[at] == a:  # the value after a corner is the right one
+            X[at], Z[at] = x, z
+        inside = np.flatnonzero((times > a) & (times <= b))
+        grid = list(times[inside])
+        if not grid or grid[-1] != b:
+            grid.append(b)
+        segment = native.segment(a, grid, s, batch)
+        cap = np.full((1, batch), np.nextafter(b, a))
+        try:
+            out = segment(x0=x, z0=z, p=np.vstack([P, cap]))
+        except RuntimeError as exc:
+            raise IntegratorFailed(f"the native integrator ({native.engine}) failed between "
+                                   f"t = {a:g} and {b:g} s: {_sundials_reason(exc)}", None,
+                                   a) from None
+        xf = np.array(out["xf"]).reshape(n, batch, len(grid))
+        zf = np.array(out["zf"]).reshape(m, batch, len(grid)) if m else np.zeros((0, batch,
+                                                                                   len(grid)))
+        if progress is not None:  # a segment at a time: its samples all arrive at once
+            for t in grid:
+                progress(t)
+        X[inside] = xf[:, :, :len(inside)].transpose(2, 0, 1)
+        Z[inside] = zf[:, :, :len(inside)].transpose(2, 0, 1)
+        x, z = xf[:, :, -1], (zf[:, :, -1] if m else None)
+    # the recorded values and the assertions, member by member over every sample at once
+    T = times[None, :]
+    recorded, held = [], []
+    for j in range(batch):
+        pj = np.append(P[:, j], stop)[:, None]
+        xj, zj = X[:, :, j].T, Z[:, :, j].T
+        if m:
+            zj = _polished(native, T, xj, zj, pj, lambda k: consistent_tears(
+                float(times[k]), X[k])[:, j])
+        args = (T, xj, zj, pj)
+        recorded.append(np.array(native.over_samples("output", len(times))(*args)))
+        if native.checks:
+            held.append(np.array(native.over_samples("check_values", len(times))(*args)))
+    values = np.stack(recorded, axis=-1)  # (recorded values, samples, members)
+    if native.checks:
+        ok = np.stack(held, axis=-1).astype(bool)  # (checks, samples, members)
+        if not ok.all():
+            c, k, j = _first_failure(ok)
+            _, message, place = native.checks[c]
+            raise ModelError(f"assertion failed: {message}" if message else "assertion failed",
+                             place, float(times[k]), j if batch > 1 else None)
+    return values, X
+
+
+def _polished(native, T, x, z, p, solve):
+    """The tears at every sample (columns): two Newton steps from what IDAS interpolates, to
+    the block's solution at the sample's states, as the Python backend records them (to the
+    round-off of its terms: a high gain makes a tear's tolerance a large error in what it
+    drives); where they do not get there (a kink crossed), as `solve(k)` (the Python backend)
+    has them at sample k."""
+    count = T.shape[1]
+    z = np.array(native.over_samples("polish", count)(T, x, z, p))
+    off = np.max(np.array(native.over_samples("consistency", count)(T, x, z, p, SOLVED)),
+                 axis=0)
+    bad = ~(off <= CONSISTENT)
+    for k in np.flatnonzero(bad):
+        z[:, k] = solve(k)
+    return z
+
+
+def _first_failure(ok):
+    """(check, sample, member) of the earliest failed assertion."""
+    checks, samples, members = np.nonzero(~ok)
+    first = int(np.argmin(samples))
+    return int(checks[first]), int(samples[first]), int(members[first])
+
+
+def _sundials_reason(exc: RuntimeError) -> str:
+    text = str(exc)
+    for line in text.splitlines():
+        if "returned" in line:
+            return line.strip().split(": ", 1)[-1]
+    return text.strip().splitlines()[-1] if text.strip() else "no reason given"

@@ -1,0 +1,80 @@
+"""The native backend and the Python backend give the same trajectories: every scenario and
+example spec run on both; where the native backend does not apply, the run says so and the
+results are the Python backend's."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conftest import ROOT
+
+NATIVE = ["examples/decay.spec", "examples/integrators.spec", "examples/ladder.spec",
+          "examples/sources.spec", "msl/CauerLowPassAnalog.spec", "msl/DCPM_Start.spec",
+          "msl/Filter.spec", "msl/First.spec", "msl/Oscillator.spec",
+          "servovalve/fig4_step.spec", "servovalve/fig5_pressure.spec",
+          "servovalve/fig6_jump.spec", "servovalve/fig7_jump_pressure.spec"]
+# events run on the Python backend (the native one falls back, saying so)
+PYTHON_ONLY = ["msl/ControlledTemperature.spec", "msl/Rectifier.spec",
+               "servovalve/end_stop.spec", "servovalve/drive_step.spec",
+               "servovalve/drive_sweep.spec"]
+
+
+def run(path, backend):
+    from polesynth.compiler.api import load
+    from polesynth.runtime.simulation import run as simulate
+
+    return simulate(load(str(ROOT / "specs" / path)).module, {}, None, backend)
+
+
+@pytest.mark.parametrize("path", NATIVE)
+def test_both_backends_give_the_same_trajectories(path):
+    native, python = run(path, "native"), run(path, "python")
+    assert native.backend in ("IDAS", "CVODES") and python.backend == "python"
+    assert np.array_equal(native.times, python.times)
+    for name in python.series:
+        a, b = native[name], python[name]
+        scale = max(np.max(np.abs(b)), 1e-300)
+        # within the integrators' tolerances: a thousandth of each signal's range
+        assert np.max(np.abs(a - b)) <= 1e-3 * scale, name
+
+
+def test_the_servovalve_agrees_within_a_hundred_thousandth_of_the_stroke():
+    native, python = run("servovalve/fig4_step.spec", "native"), \
+        run("servovalve/fig4_step.spec", "python")
+    stroke = 6.8e-4
+    assert np.max(np.abs(native["sv.z"] - python["sv.z"])) <= 1e-5 * stroke
+
+
+@pytest.mark.parametrize("path", PYTHON_ONLY[:3])
+def test_a_model_with_events_says_it_runs_on_the_python_backend(cli, tmp_path, path):
+    r = cli("run", ROOT / "specs" / path, "--set", "tstop=0.005" if "Rectifier" in path
+            else "Uamp=10" if "end_stop" in path else "TDif=2")
+    assert r.code == 0, r.err
+    assert "note: on the Python backend: events (`when`s and watched relations) run on the " \
+           "Python backend for now" in r.err
+    assert "(native:" not in r.out
+
+
+def test_backend_python_in_the_simulate_block_and_on_the_command_line(cli, write):
+    path = write("d.spec", """
+        component D {
+            var x;
+            der(x) = -x;
+            init x = 1;
+            simulate { stop = 1; backend = python; }
+        }
+    """)
+    r = cli("run", path)
+    assert r.code == 0 and "(native:" not in r.out and "note:" not in r.err
+    r = cli("run", path, "--backend", "native")
+    assert r.code == 0 and "lsoda (native: CVODES)" in r.out
+    bad = write("e.spec", """
+        component E {
+            var x;
+            der(x) = -x;
+            simulate { stop = 1; backend = fortran; }
+        }
+    """)
+    r = cli("check", bad)
+    assert r.code == 1 and "`backend` is one of `native`, `python`, not `fortran`" in r.err
