@@ -118,6 +118,7 @@ def text(plan: Plan, system: System) -> str:
             lines.append(f"events: {_count(len(system.whens), '`when`')}, "
                          f"{_count(switches, 'relation')} of `if`s watched; a sweep with events "
                          "runs member by member")
+        lines.append(_backend_line(plan, system, bool(system.whens or switches)))
     if system.connections:
         lines.append(f"connections: {_count(len(system.connections), 'set')}, each its across "
                      "members equal and its flows summing to 0")
@@ -150,6 +151,27 @@ def _steps(steps, lines, prefix, system: System) -> None:
             lines.append(f"{number:>6}  {body:<{width}}  {_place(step.span)}{static}")
         else:
             _block(step, number, lines, static)
+
+
+def _backend_line(plan: Plan, system: System, events: bool) -> str:
+    """Where a run of the plan goes: the native backend, or the Python backend and why."""
+    from ..runtime.native import reason
+
+    settings = {st.name: st.value for st in system.simulate.settings} if system.simulate else {}
+    chosen = settings.get("backend")
+    if chosen is not None and chosen.dotted == "python":
+        return "backend: python, as the simulate block says"
+    method = settings["method"].dotted if "method" in settings else "lsoda"
+    tears = sum(len(s.tears) for s in plan.steps if isinstance(s, Block) and not s.static)
+    why = reason(events, any(isinstance(s, Call) for s in plan.steps),
+                 len([n for n in plan.inputs if n not in system.discrete]),
+                 len(plan.computed()), method)
+    if why is not None:
+        return f"backend: python: {why}"
+    if tears:
+        return (f"backend: native (CasADi, SUNDIALS IDAS: the {_count(tears, 'tear')} of the "
+                "loop blocks as algebraic variables; the members of a sweep in parallel threads)")
+    return "backend: native (CasADi, SUNDIALS CVODES; the members of a sweep in parallel threads)"
 
 
 def _block(step: Block, number: str, lines, static: str) -> None:
@@ -223,6 +245,13 @@ def to_json(plan: Plan, system: System) -> str:
         },
         "steps": [_step_json(s) for s in plan.steps],
     }
+    if plan.problem == "dynamics":
+        from .emit import equation_crossings
+
+        line = _backend_line(plan, system, bool(system.whens or equation_crossings(plan, system)))
+        native = line.startswith("backend: native")
+        data["backend"] = {"name": "native" if native else "python",
+                           "why": line.split(": ", 2)[-1] if not native else None}
     return json.dumps(data, indent=2) + "\n"
 
 

@@ -31,7 +31,7 @@ MAX_VARIABLES = 20_000
 # its terms and tears (IDAS solves them to about that; a source that jumps is far off)
 CONSISTENT = 1.0
 # (rtol, atol) of a tear that counts as solved where it is recorded
-SOLVED = np.array([1e-10, 1e-15])
+SOLVED = np.array([1e-8, 1e-15])
 
 
 ACCURACY = 2
@@ -45,20 +45,27 @@ class IntegratorFailed(ModelError):
     """SUNDIALS gave up on a segment; the Python backend, run instead, locates the trouble."""
 
 
-def static_reason(model) -> str | None:
-    """Why the native backend does not apply to the module, known without tracing; None if it
-    may."""
-    if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
+def reason(events: bool, hosts: bool, states: int, variables: int, method: str) -> str | None:
+    """Why the native backend does not apply to a model (what the plan and the run say), or
+    None where it does."""
+    if events:
         return "events (`when`s and watched relations) run on the Python backend for now"
-    hosts = [name for name in vars(model) if name.startswith("host_")]
     if hosts:
         return "a host function takes part (it has no expression to compile)"
-    if not model.STATES:
+    if not states:
         return "a model without states has nothing to integrate"
-    size = len(getattr(model, "PLACES", {}))
-    if size > MAX_VARIABLES:
-        return f"the model is large ({size} variables, more than {MAX_VARIABLES:,})"
+    if variables > MAX_VARIABLES:
+        return f"the model is large ({variables} variables, more than {MAX_VARIABLES:,})"
+    if method in ("euler", "rk4"):
+        return f"the fixed-step method `{method}` runs on the Python backend for now"
     return None
+
+
+def static_reason(model, method: str) -> str | None:
+    """reason() for a generated module run with `method`."""
+    return reason(bool(getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None)),
+                  any(name.startswith("host_") for name in vars(model)), len(model.STATES),
+                  len(getattr(model, "PLACES", {})), method)
 
 
 # ---- tracing ------------------------------------------------------------------------------------
@@ -247,14 +254,24 @@ class Native:
         if self.checks:
             self.check_values = ca.Function("checks", [t, x, z, pp],
                                             [ca.vertcat(*[c for c, _, _ in self.checks])])
+        # a sample in one call: the tears polished and whether they solve their block, the
+        # recorded values and the assertions with them
+        polished, solved = z, ca.SX(1)
+        if trace.tears:
+            polished = self.polish(t, x, z, pp)
+            solved = ca.mmax(self.consistency(t, x, polished, pp, SOLVED)) <= CONSISTENT
+        self.sample = ca.Function("sample", [t, x, z, pp], [
+            polished, solved, self.output(t, x, polished, pp),
+            self.check_values(t, x, polished, pp) if self.checks else ca.SX(0, 1)])
 
-    def over_samples(self, name: str, count: int):
-        """The function `name` (of t, x, z, p) mapped over `count` samples of one member, the
-        parameters given once."""
-        key = (name, count)
+    def over_members(self, count: int, batch: int):
+        """`sample` over `count` samples of each of `batch` members (their parameters given
+        once each), the members in threads."""
+        key = ("members", count, batch)
         if key not in self._mapped:
-            f = getattr(self, name)
-            self._mapped[key] = f.map(name, "serial", count, list(range(3, f.n_in())), [])
+            f = self.sample.map("samples", "serial", count, [3], [])
+            self._mapped[key] = f if batch == 1 else f.map(batch, "thread",
+                                                             min(threads(), batch))
         return self._mapped[key]
 
     def segment(self, t0: float, grid, s, batch: int):
@@ -281,7 +298,7 @@ class Native:
             # algebraic variable that starts moving fast would otherwise stall the first
             # step); the recorded tears are polished by Newton at each sample instead, and
             # they are consistent where a segment starts
-            opts.update({"suppress_algebraic": True, "calc_ic": False})
+            opts.update({"suppress_algebraic": True, "calc_ic": True})
             return ca.integrator("segment", "idas", self.dae, t0, list(grid), opts)
         return ca.integrator("segment", "cvodes", self.dae, t0, list(grid), opts)
 
@@ -323,6 +340,16 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
         return np.array([np.broadcast_to(np.asarray(values[i], dtype=float), (batch,))
                          for i in tears])
 
+    members: dict = {}
+
+    def member_tears(j, t, x):
+        """The tears of member j alone at (t, x), by the Python backend."""
+        if j not in members:
+            members[j] = model.bind({name: (np.ravel(v)[j] if np.ndim(v) else v)
+                                     for name, v in p.items()})
+        values = members[j](t, list(x), "all")
+        return np.array([float(np.ravel(values[i])[0]) for i in tears])
+
     start, stop = float(times[0]), float(times[-1])
     edges = [start] + [c for c in corners if start < c < stop] + [stop]
     X = np.empty((len(times), n, batch))
@@ -358,44 +385,31 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
         X[inside] = xf[:, :, :len(inside)].transpose(2, 0, 1)
         Z[inside] = zf[:, :, :len(inside)].transpose(2, 0, 1)
         x, z = xf[:, :, -1], (zf[:, :, -1] if m else None)
-    # the recorded values and the assertions, member by member over every sample at once
-    T = times[None, :]
-    recorded, held = [], []
-    for j in range(batch):
-        pj = np.append(P[:, j], stop)[:, None]
-        xj, zj = X[:, :, j].T, Z[:, :, j].T
-        if m:
-            zj = _polished(native, T, xj, zj, pj, lambda k: consistent_tears(
-                float(times[k]), X[k])[:, j])
-        args = (T, xj, zj, pj)
-        recorded.append(np.array(native.over_samples("output", len(times))(*args)))
+    # the recorded values and the assertions of every sample of every member in one call;
+    # where the polished tears do not solve their block (a kink crossed), the Python backend's
+    # solve of that sample instead
+    count = len(times)
+    T = np.tile(times, batch)[None, :]
+    columns = lambda A: A.transpose(1, 2, 0).reshape(A.shape[1], batch * count)  # noqa: E731
+    PP = np.vstack([P, np.full((1, batch), stop)])
+    z_all, solved, values, held = (np.array(v) for v in native.over_members(count, batch)(
+        T, columns(X), columns(Z), PP))
+    for c in np.flatnonzero(solved.ravel() == 0):
+        j, k = divmod(int(c), count)
+        zk = member_tears(j, float(times[k]), X[k, :, j])
+        args = (float(times[k]), X[k, :, j], zk, PP[:, j])
+        values[:, c] = np.array(native.output(*args)).ravel()
         if native.checks:
-            held.append(np.array(native.over_samples("check_values", len(times))(*args)))
-    values = np.stack(recorded, axis=-1)  # (recorded values, samples, members)
+            held[:, c] = np.array(native.check_values(*args)).ravel()
+    values = values.reshape(-1, batch, count).transpose(0, 2, 1)  # (values, samples, members)
     if native.checks:
-        ok = np.stack(held, axis=-1).astype(bool)  # (checks, samples, members)
+        ok = held.reshape(-1, batch, count).transpose(0, 2, 1).astype(bool)
         if not ok.all():
             c, k, j = _first_failure(ok)
             _, message, place = native.checks[c]
             raise ModelError(f"assertion failed: {message}" if message else "assertion failed",
                              place, float(times[k]), j if batch > 1 else None)
     return values, X
-
-
-def _polished(native, T, x, z, p, solve):
-    """The tears at every sample (columns): two Newton steps from what IDAS interpolates, to
-    the block's solution at the sample's states, as the Python backend records them (to the
-    round-off of its terms: a high gain makes a tear's tolerance a large error in what it
-    drives); where they do not get there (a kink crossed), as `solve(k)` (the Python backend)
-    has them at sample k."""
-    count = T.shape[1]
-    z = np.array(native.over_samples("polish", count)(T, x, z, p))
-    off = np.max(np.array(native.over_samples("consistency", count)(T, x, z, p, SOLVED)),
-                 axis=0)
-    bad = ~(off <= CONSISTENT)
-    for k in np.flatnonzero(bad):
-        z[:, k] = solve(k)
-    return z
 
 
 def _first_failure(ok):

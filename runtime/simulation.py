@@ -106,9 +106,7 @@ def _native(model, s: Settings, p: dict):
         return None, None
     from . import native
 
-    reason = native.static_reason(model)
-    if reason is None and s.method in ("euler", "rk4"):
-        reason = f"the fixed-step method `{s.method}` runs on the Python backend for now"
+    reason = native.static_reason(model, s.method)
     if reason is not None:
         return None, reason
     found = getattr(model, "_native_model", None)  # traced once a process
