@@ -30,7 +30,7 @@ MAX_VARIABLES = 20_000
 # the tears solve their block where each residual is within this many times the tolerance of
 # its terms and tears (IDAS solves them to about that; a source that jumps is far off)
 CONSISTENT = 1.0
-# (rtol, atol) of a tear that counts as solved where it is recorded
+# (rtol, atol) of the last Newton step of a tear that counts as solved where it is recorded
 SOLVED = np.array([1e-8, 1e-15])
 
 
@@ -240,11 +240,15 @@ class Native:
             slack = ca.mtimes(ca.fabs(ca.jacobian(g, z)), tol[0] * ca.fabs(z) + tol[1])
             self.consistency = ca.Function("consistency", [t, x, z, pp, tol], [
                 ca.fabs(g) / (tol[0] * terms + slack + 1e-300)])
-            # two Newton steps on the tears at fixed states: from what IDAS interpolates
-            # between its steps (off by about rtol) to the block's solution at the sample
-            step = ca.Function("newton", [t, x, z, pp], [z - ca.solve(ca.jacobian(g, z), g)])
-            self.polish = ca.Function("polish", [t, x, z, pp],
-                                      [step(t, x, step(t, x, z, pp), pp)])
+            # two chord-Newton steps on the tears at fixed states (one Jacobian): from what
+            # IDAS interpolates between its steps (off by about rtol) to the block's solution
+            # at the sample
+            residual = ca.Function("residual", [t, x, z, pp], [g])
+            J = ca.jacobian(g, z)
+            once = z - _equilibrated_solve(ca, J, g)
+            last = _equilibrated_solve(ca, J, residual(t, x, once, pp))  # what is left
+            self.polish = ca.Function("polish", [t, x, z, pp], [once - last, last],
+                                      {"cse": True})
         values = [v if isinstance(v, ca.SX) else ca.SX(float(v)) for v in records]
         self.output = ca.Function("record", [t, x, z, pp], [ca.vertcat(*values)]
                                   if values else [ca.SX(0, 1)])
@@ -258,11 +262,18 @@ class Native:
         # recorded values and the assertions with them
         polished, solved = z, ca.SX(1)
         if trace.tears:
-            polished = self.polish(t, x, z, pp)
-            solved = ca.mmax(self.consistency(t, x, polished, pp, SOLVED)) <= CONSISTENT
+            # solved where the last step is below SOLVED (a kink crossed leaves a large one)
+            polished, last = self.polish(t, x, z, pp)
+            solved = ca.mmax(ca.fabs(last) - SOLVED[0] * ca.fabs(polished) - SOLVED[1]) <= 0
         self.sample = ca.Function("sample", [t, x, z, pp], [
             polished, solved, self.output(t, x, polished, pp),
-            self.check_values(t, x, polished, pp) if self.checks else ca.SX(0, 1)])
+            self.check_values(t, x, polished, pp) if self.checks else ca.SX(0, 1)],
+            {"cse": True})
+        # the DAE as SUNDIALS calls it, its common subexpressions computed once
+        self.dae_function = ca.Function(
+            "dae", [t, x, z, pp, ca.SX(0, 1)],
+            [ode, self.dae.get("alg", ca.SX(0, 1)), ca.SX(0, 1), ca.SX(0, 1)],
+            ca.dyn_in(), ca.dyn_out(), {"cse": True})
 
     def over_members(self, count: int, batch: int):
         """`sample` over `count` samples of each of `batch` members (their parameters given
@@ -299,8 +310,18 @@ class Native:
             # step); the recorded tears are polished by Newton at each sample instead, and
             # they are consistent where a segment starts
             opts.update({"suppress_algebraic": True, "calc_ic": True})
-            return ca.integrator("segment", "idas", self.dae, t0, list(grid), opts)
-        return ca.integrator("segment", "cvodes", self.dae, t0, list(grid), opts)
+            return ca.integrator("segment", "idas", self.dae_function, t0, list(grid), opts)
+        return ca.integrator("segment", "cvodes", self.dae_function, t0, list(grid), opts)
+
+
+def _equilibrated_solve(ca, A, b):
+    """A^-1 b with A's rows, then its columns, scaled to 1 first: the symbolic solve does not
+    pivot, and a block's Jacobian spans many decades (a pressure's against a flow's)."""
+    n = A.shape[0]
+    rows = ca.vertcat(*[1 / (ca.mmax(ca.fabs(A[i, :])) + 1e-300) for i in range(n)])
+    scaled = ca.diag(rows) @ A
+    columns = ca.vertcat(*[1 / (ca.mmax(ca.fabs(scaled[:, j])) + 1e-300) for j in range(n)])
+    return columns * ca.solve(scaled @ ca.diag(columns), rows * b)
 
 
 def _bound_env(bound) -> tuple:
