@@ -354,13 +354,6 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
     n, m = len(native.states), len(tears)
     as_input = (lambda x: x[:, 0].tolist()) if batch == 1 else (lambda x: x)
 
-    def consistent_tears(t, x):
-        if not tears:
-            return np.zeros((0, batch))
-        values = python(t, as_input(x), "all")
-        return np.array([np.broadcast_to(np.asarray(values[i], dtype=float), (batch,))
-                         for i in tears])
-
     members: dict = {}
 
     def member_tears(j, t, x):
@@ -370,6 +363,15 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
                                      for name, v in p.items()})
         values = members[j](t, list(x), "all")
         return np.array([float(np.ravel(values[i])[0]) for i in tears])
+
+    def consistent_tears(t, x):
+        if not tears:
+            return np.zeros((0, batch))
+        if batch <= 8:  # on floats, member by member: numpy costs more on arrays that small
+            return np.array([member_tears(j, t, x[:, j]) for j in range(batch)]).T
+        values = python(t, as_input(x), "all")
+        return np.array([np.broadcast_to(np.asarray(values[i], dtype=float), (batch,))
+                         for i in tears])
 
     start, stop = float(times[0]), float(times[-1])
     edges = [start] + [c for c in corners if start < c < stop] + [stop]
