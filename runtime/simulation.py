@@ -148,11 +148,12 @@ def _run(model, given, began, progress, backend):
             return Results(model.COMPONENT, times, series, members, model.UNITS,
                            clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
                            backend=native.engine)
-        except IntegratorFailed as exc:
-            # the Python backend runs it instead: it succeeds, or it says where and why not
-            fallback = f"{exc.message}"
         except ModelError as exc:
-            raise (exc if exc.member is None else _for_member(exc, members, exc.member)) from None
+            # the Python backend runs it instead: it checks at every evaluation, not at the
+            # samples only, and so says exactly where and when a run fails (or, where SUNDIALS
+            # gave up on a model that the Python backend's integrators get through, succeeds)
+            fallback = exc.message if isinstance(exc, IntegratorFailed) else \
+                f"the native run stopped ({exc.message})"
     if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
         # events: every member on its own
         runs, logs = [], []

@@ -78,3 +78,70 @@ def test_backend_python_in_the_simulate_block_and_on_the_command_line(cli, write
     """)
     r = cli("check", bad)
     assert r.code == 1 and "`backend` is one of `native`, `python`, not `fortran`" in r.err
+
+
+def test_the_plan_says_which_backend_and_why(cli, write):
+    path = write("m.spec", """
+        component M {
+            var x, y;
+            der(x) = -x;
+            y = (if x > 0.5 then 1 else 0);
+            init x = 1;
+            simulate { stop = 1; record = (x, y); }
+        }
+        component F {
+            var x;
+            der(x) = -x;
+            init x = 1;
+            simulate { stop = 1; method = rk4; step = 0.01; }
+        }
+        component N {
+            var x, a, b;
+            der(x) = -x;
+            a + b = x;
+            a - b^3 = 0;
+            init x = 1;
+            simulate { stop = 1; record = (x, a); }
+        }
+    """)
+    events = cli("plan", path, "--component", "M").out
+    assert "backend: python: events (`when`s and watched relations) run on the Python " \
+           "backend for now" in events
+    fixed = cli("plan", path, "--component", "F").out
+    assert "backend: python: the fixed-step method `rk4` runs on the Python backend for now" \
+        in fixed
+    native = cli("plan", path, "--component", "N").out
+    assert "backend: native (CasADi, SUNDIALS IDAS: the 1 tear of the loop blocks as " \
+           "algebraic variables" in native
+
+
+def test_a_failing_assertion_on_the_native_backend_names_its_place_and_time(cli, write):
+    path = write("a.spec", """
+        component A {
+            var x;
+            der(x) = 1;
+            init x = 0;
+            assert x < 0.5 "x stays below 0.5";
+            simulate { stop = 1; output = 0.1; }
+        }
+    """)
+    r = cli("run", path)
+    assert r.code == 1
+    # where it first fails, not at the sample after: the Python backend checks every evaluation
+    assert "a.spec:5:5: error: assertion failed: x stays below 0.5 at t = 0.5" in r.err
+
+
+def test_where_sundials_gives_up_the_python_backend_says_why(cli, write):
+    """x' = x^2 from 1 blows up at t = 1: the native integrator fails, the Python backend runs
+    instead and reports the divergence at its place and time."""
+    path = write("b.spec", """
+        component B {
+            var x;
+            der(x) = x^2;
+            init x = 1;
+            simulate { stop = 2; }
+        }
+    """)
+    r = cli("run", path)
+    assert r.code == 1
+    assert "error:" in r.err and "Traceback" not in r.err
