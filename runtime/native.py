@@ -48,8 +48,6 @@ class IntegratorFailed(ModelError):
 def reason(events: bool, hosts: bool, states: int, variables: int, method: str) -> str | None:
     """Why the native backend does not apply to a model (what the plan and the run say), or
     None where it does."""
-    if events:
-        return "events (`when`s and watched relations) run on the Python backend for now"
     if hosts:
         return "a host function takes part (it has no expression to compile)"
     if not states:
@@ -87,24 +85,37 @@ class _Trace:
         self.residuals: list = []
         self.scales: list = []         # the sum of the magnitudes of each residual's terms
         self.checks: list = []         # (condition, message, place)
+        self.blocks: dict = {}         # block number -> its tears
+        self.modes: dict = {}          # watched relation as written -> its parameter
+        self.again = False             # tracing the code a second time
 
     # the runtime's functions, as the generated code calls them
     def solve_block(self, fn, env, start, info: BlockInfo, t, checks=None, floats=None):
-        tears = [self.ca.SX.sym(f"tear{len(self.tears) + k}") for k in range(len(info.tears))]
-        self.tears.extend(tears)
-        self.tear_names.extend(info.tears)
+        again = info.number in self.blocks  # a second pass over the code: the same tears
+        if not again:
+            self.blocks[info.number] = [self.ca.SX.sym(f"tear{len(self.tears) + k}")
+                                        for k in range(len(info.tears))]
+        tears = self.blocks[info.number]
         residuals, _, scales, values = fn(tears, env)
-        self.residuals.extend(residuals)
-        self.scales.extend(scales if scales is not None else [0.0] * len(residuals))
-        if checks is not None:
-            checks(*values)
+        if not again:
+            self.tears.extend(tears)
+            self.tear_names.extend(info.tears)
+            self.residuals.extend(residuals)
+            self.scales.extend(scales if scales is not None else [0.0] * len(residuals))
+            if checks is not None:
+                checks(*values)
         return values
 
     def check(self, condition, message, place, t):
-        self.checks.append((condition, message, place))
+        if not self.again:
+            self.checks.append((condition, message, place))
 
     def mode(self, key, value):
-        return value
+        """A watched relation: a parameter of the graph, fixed between events as on the
+        Python backend (its value at the last event)."""
+        if key not in self.modes:
+            self.modes[key] = self.ca.SX.sym(f"mode{len(self.modes)}")
+        return self.modes[key]
 
     def missing(self, name, place):
         raise NotNative(f"parameter `{name}` has no value")
@@ -219,6 +230,11 @@ class Native:
         try:
             derivatives, records = namespace["evaluate"](tuple(env), ca.fmin(t, t_cap),
                                                          ca.vertsplit(x), "record")
+            crossings, conditions = [], []
+            if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
+                trace.again = True
+                crossings, conditions = namespace["evaluate"](tuple(env), ca.fmin(t, t_cap),
+                                                              ca.vertsplit(x), "events")
         except NotNative:
             raise
         except Exception as exc:  # a construct the graph cannot hold
@@ -227,7 +243,8 @@ class Native:
         z = ca.vertcat(*trace.tears) if trace.tears else ca.SX(0, 1)
         self.tear_names = trace.tear_names
         self.engine = "IDAS" if trace.tears else "CVODES"
-        pp = ca.vertcat(*symbols, t_cap)
+        self.mode_keys = list(trace.modes)
+        pp = ca.vertcat(*symbols, *trace.modes.values(), t_cap)
         ode = ca.vertcat(*[ca.SX(v) if not isinstance(v, ca.SX) else v for v in derivatives])
         self.dae = {"x": x, "z": z, "p": pp, "t": t, "ode": ode}
         if trace.tears:
@@ -269,11 +286,23 @@ class Native:
             polished, solved, self.output(t, x, polished, pp),
             self.check_values(t, x, polished, pp) if self.checks else ca.SX(0, 1)],
             {"cse": True})
+        # the crossing functions and the `when` conditions, for the event loop
+        sx = lambda v: v if isinstance(v, ca.SX) else ca.SX(float(v))  # noqa: E731
+        self.events = ca.Function("events", [t, x, z, pp], [
+            ca.vertcat(*[sx(g) for g in crossings]) if crossings else ca.SX(0, 1),
+            ca.vertcat(*[sx(c) for c in conditions]) if conditions else ca.SX(0, 1)])
         # the DAE as SUNDIALS calls it, its common subexpressions computed once
         self.dae_function = ca.Function(
             "dae", [t, x, z, pp, ca.SX(0, 1)],
             [ode, self.dae.get("alg", ca.SX(0, 1)), ca.SX(0, 1), ca.SX(0, 1)],
             ca.dyn_in(), ca.dyn_out(), {"cse": True})
+
+    def events_over(self, count: int):
+        """`events` over `count` samples of one member, the parameters given once."""
+        key = ("events", count)
+        if key not in self._mapped:
+            self._mapped[key] = self.events.map("events", "serial", count, [3], [])
+        return self._mapped[key]
 
     def over_members(self, count: int, batch: int):
         """`sample` over `count` samples of each of `batch` members (their parameters given
@@ -296,12 +325,36 @@ class Native:
             self._segments[key] = F
         return self._segments[key]
 
-    def integrator(self, t0: float, grid, s) -> object:
+    def locator(self, s, start=None):
+        """The integration over (a, a + w) on LOCATE_POINTS equal steps of the scaled time
+        tau = (t - a)/w, a and w its last two parameters: one integrator for every round of
+        locating every event (a new one where the derivatives at the start are given)."""
+        key = ("locator", s.rtol, s.atol, s.step)
+        if key not in self._segments or start is not None:
+            ca = self.ca
+            f = self.dae_function
+            tau = ca.SX.sym("tau")
+            x = ca.SX.sym("x", f.size1_in(1))
+            z = ca.SX.sym("z", f.size1_in(2))
+            pp = ca.SX.sym("p", f.size1_in(3))
+            a, w = ca.SX.sym("a"), ca.SX.sym("w")
+            ode, alg, _, _ = f(a + w * tau, x, z, pp, ca.SX(0, 1))
+            scaled = ca.Function("located", [tau, x, z, ca.vertcat(pp, a, w), ca.SX(0, 1)],
+                                 [w * ode, alg, ca.SX(0, 1), ca.SX(0, 1)], ca.dyn_in(),
+                                 ca.dyn_out())
+            grid = list(np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS)
+            made = self.integrator(0.0, grid, s, scaled, start)
+            if start is not None:
+                return made
+            self._segments[key] = made
+        return self._segments[key]
+
+    def integrator(self, t0: float, grid, s, dae=None, start=None) -> object:
         ca = self.ca
         # SUNDIALS' BDF holds its local error to the tolerances in its own norm; at half of
         # them its global error is about what LSODA's is at the tolerances themselves
         opts = {"abstol": s.atol / ACCURACY, "reltol": s.rtol / ACCURACY,
-                "max_num_steps": 1_000_000}
+                "max_num_steps": 100_000}
         if s.step is not None:
             opts["max_step_size"] = s.step
         if self.tear_names:
@@ -309,9 +362,13 @@ class Native:
             # algebraic variable that starts moving fast would otherwise stall the first
             # step); the recorded tears are polished by Newton at each sample instead, and
             # they are consistent where a segment starts
-            opts.update({"suppress_algebraic": True, "calc_ic": True})
-            return ca.integrator("segment", "idas", self.dae_function, t0, list(grid), opts)
-        return ca.integrator("segment", "cvodes", self.dae_function, t0, list(grid), opts)
+            opts.update({"suppress_algebraic": True, "calc_ic": start is None})
+            if start is not None:
+                opts["init_xdot"] = list(start)
+            return ca.integrator("segment", "idas", dae or self.dae_function, t0, list(grid),
+                                 opts)
+        return ca.integrator("segment", "cvodes", dae or self.dae_function, t0, list(grid),
+                             opts)
 
 
 def _equilibrated_solve(ca, A, b):
@@ -448,3 +505,226 @@ def _sundials_reason(exc: RuntimeError) -> str:
         if "returned" in line:
             return line.strip().split(": ", 1)[-1]
     return text.strip().splitlines()[-1] if text.strip() else "no reason given"
+
+
+# ---- events -------------------------------------------------------------------------------------
+
+LOCATE_POINTS = 32  # the grid of a round of locating an event
+MAX_STALLS = 20  # events in a row without the time moving on
+
+
+def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progress=None):
+    """One member with its events, on the native backend: IDAS (or CVODES) integrates from one
+    event to the next with the watched relations fixed (parameters of the graph), the crossing
+    functions are compared at every output time, a crossing is located by rounds of a
+    time-scaled integration over a grid, and the `when`s fire as on the Python backend (its
+    event loop, with the Python model). (the recorded values (values, samples), the states
+    (samples, n), the event log, the states on both sides of each event, where the run ended)."""
+    from . import support
+    from .events import EventLoop, _crossed, _last_side
+
+    python = model.bind(p)
+    loop = EventLoop(model, lambda t, x, want: python(t, list(x), want), p, s)
+    env = _bound_env(python)
+    E = [float(np.ravel(env[k])[0]) for k in native.positions]
+    identifiers = {name: ident for ident, name in model.NAMES.items()}
+    tears = [identifiers[name] for name in native.tear_names]
+    n, m = len(native.states), len(tears)
+    start, stop = float(times[0]), float(times[-1])
+    sampled_at: dict[float, list[int]] = {}
+    for t_, k in loop.sample_instants(start, stop):
+        sampled_at.setdefault(t_, []).append(k)
+    edges = sorted({c for c in corners if start < c < stop}
+                   | {t_ for t_ in sampled_at if start < t_ < stop}) + [stop]
+
+    def tears_at(t, x):
+        if not m:
+            return np.zeros(0)
+        values = python(t, list(x), "all")
+        return np.array([float(np.ravel(values[i])[0]) for i in tears])
+
+    def modes_at(t, x):
+        support.capture_modes(lambda: python(t, list(x), "derivatives"))
+        return [float(bool(support.FROZEN.get(k, False))) for k in native.mode_keys]
+
+    def params(modes, cap):
+        return np.array(E + modes + [cap])
+
+    X = np.full((len(times), n), np.nan)
+    Z = np.full((len(times), m), np.nan)
+    PP = np.zeros((len(times), len(E) + len(native.mode_keys) + 1))
+
+    def keep(t, x, z, pp):
+        k = np.searchsorted(times, t)
+        if k < len(times) and times[k] == t:
+            X[k], Z[k], PP[k] = x, z, pp
+            if progress is not None:
+                progress(t)
+
+    t, x = start, np.array(x0, dtype=float).ravel()
+    if start in sampled_at:
+        x = loop.fire_logged(start, x, loop.conditions(start, x), sampled_at[start])
+    modes = modes_at(t, x)
+    z = tears_at(t, x)
+    keep(t, x, z, params(modes, stop))
+    ends: list[float] = []
+    try:
+        for edge in edges:
+            while t < edge and loop.terminated is None:
+                t, x, z, modes = _until_event(native, loop, t, x, z, modes, edge, times, params,
+                                              keep, tears_at, modes_at, s, _crossed, _last_side)
+                ends.append(t)
+                if len(ends) > MAX_STALLS and ends[-1] - ends[-1 - MAX_STALLS] < \
+                        1e-6 * (stop - start) and t < edge:
+                    # stretches that end at once at crossings of their own making: the Python
+                    # backend's event loop takes over
+                    raise IntegratorFailed(f"the native event loop does not get past t = {t:g} "
+                                           "s", None, t)
+            if loop.terminated is not None:
+                break
+            if edge < stop or edge in sampled_at:
+                # a corner or a sample instant: the sources and the branches change here; the
+                # conditions before it are those of its left limit
+                cap = params(modes, np.nextafter(edge, -np.inf))
+                g_left, before = (np.array(v).ravel() for v in native.events(edge, x, z, cap))
+                count = len(loop.log)
+                x = loop.fire_logged(edge, x, [bool(c) for c in before],
+                                     sampled_at.get(edge, ()))
+                old, modes = modes, modes_at(edge, x)
+                z = tears_at(edge, x)
+                if modes != old and len(loop.log) == count and len(g_left):
+                    # a branch of a relation of time switched at the corner: the crossing
+                    # function nearest to 0 there says which
+                    text, place = loop.model.CROSSINGS[int(np.argmin(np.abs(g_left)))]
+                    loop.log.append((edge, text, place))
+                    loop.pairs.append((edge, x, x))
+                if len(loop.log) > count or edge < stop:
+                    keep(edge, x, z, params(modes, edges[min(edges.index(edge) + 1,
+                                                               len(edges) - 1)]))
+    finally:
+        support.release_modes()
+    end = t
+    if loop.terminated is not None:
+        keep_rows = times <= end
+        times = np.append(times[keep_rows & (times < end)], end)
+        X = np.vstack([X[keep_rows & (np.arange(len(X)) < len(times) - 1)], x[None, :]])
+        Z = np.vstack([Z[:len(times) - 1], z[None, :]])
+        PP = np.vstack([PP[:len(times) - 1], params(modes, end)[None, :]])
+    count = len(times)
+    sample = native.sample.map(count)
+    z_all, solved, values, held = (np.array(v) for v in sample(
+        times[None, :], X.T, Z.T, PP.T))
+    for k in np.flatnonzero(solved.ravel() == 0):
+        zk = tears_at(float(times[k]), X[k])
+        values[:, k] = np.array(native.output(float(times[k]), X[k], zk, PP[k])).ravel()
+        if native.checks:
+            held[:, k] = np.array(native.check_values(float(times[k]), X[k], zk, PP[k])).ravel()
+    if native.checks:
+        ok = held.astype(bool)
+        if not ok.all():
+            c, k = (int(i[0]) for i in np.nonzero(~ok.T)[::-1])
+            _, message, place = native.checks[c]
+            raise ModelError(f"assertion failed: {message}" if message else "assertion failed",
+                             place, float(times[k]))
+    log = list(loop.log) + ([(end, f"terminate: {loop.terminated}", None)]
+                            if loop.terminated is not None else [])
+    return values, X, log, loop.pairs, times
+
+
+def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_at, modes_at, s,
+                 crossed, last_side):
+    """From t toward `edge`: to the edge, or to the first crossing, located and fired.
+    (t, x, z, modes) where it stopped."""
+    pp = params(modes, np.nextafter(edge, t))
+    grid = list(times[(times > t) & (times <= edge)])
+    if not grid or grid[-1] != edge:
+        grid.append(edge)
+    out = _integrate(native, lambda retry: native.integrator(t, grid, s, start=_xdot(
+        native, t, x, z, pp)) if retry else native.segment(t, grid, s, 1), t, x, z, pp,
+        f"between t = {t:g} and {edge:g} s")
+    xs = np.array(out["xf"]).reshape(len(x), len(grid))
+    zs = np.array(out["zf"]).reshape(len(z), len(grid))
+    g_before, c_before = (np.array(v).ravel() for v in native.events(t, x, z, pp))
+    g_all = np.array(native.events_over(len(grid))(np.array(grid)[None, :], xs, zs, pp)[0])
+    # a crossing function exactly 0 where the stretch starts (after an event put it there)
+    # is on the side it moves to: else every stretch would end at once at a new "crossing"
+    g = np.where(g_before == 0, g_all[:, 0], g_before)
+    for j, tj in enumerate(grid):
+        changed = [i for i in range(len(g)) if crossed(g[i], g_all[i, j])]
+        if changed:
+            a = grid[j - 1] if j else t
+            xa = xs[:, j - 1] if j else x
+            za = zs[:, j - 1] if j else z
+            t_event, x_event, z_event, first = _locate(native, a, tj, xa, za, pp, g, changed,
+                                                       loop.tolerance, crossed, s)
+            # the conditions before the event: as at the start, since no watched relation
+            # changed in between
+            before = c_before
+            text, place = loop.model.CROSSINGS[first]
+            again = loop.log and loop.log[-1][1] == text and \
+                abs(loop.log[-1][0] - t_event) <= 10 * loop.tolerance  # branches settling
+            if text.startswith("a branch") and not again:
+                loop.log.append((t_event, text, place))
+                loop.pairs.append((t_event, x_event, x_event))
+            x_new = loop.fire_logged(t_event, x_event, [bool(c) for c in before])
+            modes = modes_at(t_event, x_new)
+            z_new = tears_at(t_event, x_new)
+            keep(t_event, x_new, z_new, params(modes, edge))
+            return t_event, x_new, z_new, modes
+        keep(tj, xs[:, j], zs[:, j], pp)
+        g = last_side(g, g_all[:, j])
+    return edge, xs[:, -1], zs[:, -1], modes
+
+
+def _integrate(native, make, t, x, z, pp, what: str):
+    """One member by the integrator `make(False)`. Where IDAS's own consistent initialization
+    fails on tears that are consistent already (its line search finds no step to take), again
+    by `make(True)`: the derivatives at the start given, no initialization."""
+    try:
+        return make(False)(x0=x, z0=z, p=pp)
+    except RuntimeError as exc:
+        first = exc
+    if native.tear_names:
+        try:
+            return make(True)(x0=x, z0=z, p=pp)
+        except RuntimeError as exc:
+            first = exc
+    raise IntegratorFailed(f"the native integrator ({native.engine}) failed {what}: "
+                           f"{_sundials_reason(first)}", None, t) from None
+
+
+def _xdot(native, t, x, z, pp):
+    """The derivatives of the states at (t, x, z)."""
+    return np.array(native.dae_function(t, x, z, pp, native.ca.DM(0, 1))[0]).ravel()
+
+
+def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
+    """The earliest crossing of `changed` in (a, b]: rounds of the time-scaled integration
+    from the last point before it over LOCATE_POINTS points, until the bracket is no longer
+    than `tolerance`. (its time, the states and tears there, which crossing)."""
+    locate = native.locator(s)
+    while True:
+        width = b - a
+        scaled = np.concatenate([pp, [a, width]])
+        out = _integrate(native, lambda retry: native.locator(s, width * _xdot(
+            native, a, xa, za, pp)) if retry else locate, a, xa, za, scaled,
+            f"locating an event between t = {a:g} and {b:g} s")
+        xs = np.array(out["xf"]).reshape(len(xa), LOCATE_POINTS)
+        zs = np.array(out["zf"]).reshape(len(za), LOCATE_POINTS)
+        ts = a + width * np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS
+        ts[-1] = b
+        g_all = np.array(native.events_over(LOCATE_POINTS)(ts[None, :], xs, zs, pp)[0])
+        hit = None
+        for j in range(LOCATE_POINTS):
+            now = [i for i in changed if crossed(g_a[i], g_all[i, j])]
+            if now:
+                hit = (j, now[0])
+                break
+        if hit is None:  # only at b itself (the last round's end): take it
+            return b, xa, za, changed[0]
+        j, first = hit
+        if ts[j] - (ts[j - 1] if j else a) <= tolerance or width <= tolerance:
+            return float(ts[j]), xs[:, j], zs[:, j], first
+        a, b = (ts[j - 1], ts[j]) if j else (a, ts[j])
+        if j:
+            xa, za = xs[:, j - 1], zs[:, j - 1]

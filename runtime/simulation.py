@@ -143,6 +143,9 @@ def _run(model, given, began, progress, backend):
         from .native import IntegratorFailed
 
         try:
+            if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
+                return _native_events(model, native, p, s, times, corners, progress, members,
+                                      began)
             series = _simulate(model, p, s, times, corners, progress, batch, scalar=batch == 1,
                                native=native)
             return Results(model.COMPONENT, times, series, members, model.UNITS,
@@ -189,6 +192,48 @@ def _run(model, given, began, progress, backend):
     return Results(model.COMPONENT, times, series, members, model.UNITS,
                    clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
                    fallback=fallback)
+
+
+def _native_events(model, native, p, s, times, corners, progress, members, began):
+    """Every member on its own with its events, on the native backend."""
+    from .native import simulate_events
+
+    runs, logs, rows = [], [], []
+    for k in range(members.size):
+        pk = _member(p, k)
+        evaluate = model.bind(pk)
+        x0 = np.array([[v] for v in model.initial_state(pk)], dtype=float)
+        if getattr(model, "START_EQUATIONS", None):
+            x0 = start_state(model, lambda t, x, want: evaluate(t, list(np.ravel(x)), want), x0,
+                             s.start, s.rtol, s.atol)
+        if s.init == "steady":
+            n = len(model.STATES)
+            rhs = lambda t, x: np.array([[float(v)] for v in evaluate(  # noqa: E731
+                t, list(np.ravel(x)))]).reshape(n, 1)
+            jacobian = (lambda t, x: evaluate(t, list(np.ravel(x)), "jacobian")) \
+                if getattr(model, "HAS_JACOBIAN", False) else None
+            x0 = _steady_start(model, rhs, x0, s, jacobian)
+        try:
+            values, states, log, pairs, ended = simulate_events(
+                native, model, pk, s, times, corners, x0[:, 0], progress)
+        except ModelError as exc:
+            raise _for_member(exc, members, k) if members.size > 1 else exc from None
+        if members.size == 1:
+            times = ended
+        series = _store_all(model, evaluate, times, values[:, :, None], states[:, :, None],
+                            s.rtol, s.atol)
+        runs.append(series)
+        logs.append(log)
+        if s.events:  # the recorded values on both sides of each event
+            sides = []
+            for t, before, after in pairs:
+                sides.append((t, *(dict(zip(model.RECORD, map(float, evaluate(
+                    t, list(x), "record")[1]))) for x in (before, after))))
+            rows.append(sides)
+    series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
+    return Results(model.COMPONENT, times, series, members, model.UNITS,
+                   clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""), logs,
+                   rows if s.events else None, backend=native.engine)
 
 
 def _for_member(exc: ModelError, members: Members, k: int) -> ModelError:

@@ -14,10 +14,8 @@ NATIVE = ["examples/decay.spec", "examples/integrators.spec", "examples/ladder.s
           "msl/Filter.spec", "msl/First.spec", "msl/Oscillator.spec",
           "servovalve/fig4_step.spec", "servovalve/fig5_pressure.spec",
           "servovalve/fig6_jump.spec", "servovalve/fig7_jump_pressure.spec"]
-# events run on the Python backend (the native one falls back, saying so)
-PYTHON_ONLY = ["msl/ControlledTemperature.spec", "msl/Rectifier.spec",
-               "servovalve/end_stop.spec", "servovalve/drive_step.spec",
-               "servovalve/drive_sweep.spec"]
+# with events: the native event loop against the Python backend's
+EVENTS = ["msl/ControlledTemperature.spec"]
 
 
 def run(path, backend):
@@ -46,14 +44,31 @@ def test_the_servovalve_agrees_within_a_hundred_thousandth_of_the_stroke():
     assert np.max(np.abs(native["sv.z"] - python["sv.z"])) <= 1e-5 * stroke
 
 
-@pytest.mark.parametrize("path", PYTHON_ONLY[:3])
-def test_a_model_with_events_says_it_runs_on_the_python_backend(cli, tmp_path, path):
-    r = cli("run", ROOT / "specs" / path, "--set", "tstop=0.005" if "Rectifier" in path
-            else "Uamp=10" if "end_stop" in path else "TDif=2")
-    assert r.code == 0, r.err
-    assert "note: on the Python backend: events (`when`s and watched relations) run on the " \
-           "Python backend for now" in r.err
-    assert "(native:" not in r.out
+@pytest.mark.parametrize("path", EVENTS)
+def test_with_events_both_backends_give_the_same_trajectories_and_events(path):
+    native, python = run(path, "native"), run(path, "python")
+    assert native.backend in ("IDAS", "CVODES")
+    assert [len(log) for log in native.events] == [len(log) for log in python.events]
+    for ours, theirs in zip(native.events, python.events):
+        for (t1, what1, _), (t2, what2, _) in zip(ours, theirs):
+            # a slow temperature crosses its threshold where a small difference of the
+            # integrators moves the crossing most
+            assert what1 == what2 and abs(t1 - t2) <= 1e-5 * native.times[-1]
+    for name in python.series:
+        a, b = native[name], python[name]
+        assert np.max(np.abs(a - b)) <= 1e-3 * max(np.max(np.abs(b)), 1e-300), name
+
+
+def test_the_spool_on_its_stop_agrees_on_both_backends():
+    """The events (the spool reaching its stop) at the same times; the spool within a
+    millionth of its stroke (the flapper's fast transient just after the impact differs more)."""
+    native, python = run("servovalve/end_stop.spec", "native"), \
+        run("servovalve/end_stop.spec", "python")
+    assert native.backend == "IDAS"
+    for ours, theirs in zip(native.events, python.events):
+        assert [w for _, w, _ in ours] == [w for _, w, _ in theirs]
+        assert np.allclose([t for t, _, _ in ours], [t for t, _, _ in theirs], atol=1e-6)
+    assert np.max(np.abs(native["sv.z"] - python["sv.z"])) <= 1e-6 * 6.8e-4
 
 
 def test_backend_python_in_the_simulate_block_and_on_the_command_line(cli, write):
@@ -105,8 +120,7 @@ def test_the_plan_says_which_backend_and_why(cli, write):
         }
     """)
     events = cli("plan", path, "--component", "M").out
-    assert "backend: python: events (`when`s and watched relations) run on the Python " \
-           "backend for now" in events
+    assert "backend: native (CasADi, SUNDIALS CVODES" in events
     fixed = cli("plan", path, "--component", "F").out
     assert "backend: python: the fixed-step method `rk4` runs on the Python backend for now" \
         in fixed
