@@ -325,11 +325,12 @@ class Native:
             self._segments[key] = F
         return self._segments[key]
 
-    def locator(self, s, start=None):
-        """The integration over (a, a + w) on LOCATE_POINTS equal steps of the scaled time
-        tau = (t - a)/w, a and w its last two parameters: one integrator for every round of
-        locating every event (a new one where the derivatives at the start are given)."""
-        key = ("locator", s.rtol, s.atol, s.step)
+    def scaled(self, count: int, s, start=None):
+        """The integration over (a, a + w) to `count` equal steps of the scaled time
+        tau = (t - a)/w, a and w its last two parameters: one integrator for every stretch of
+        that many samples and every round of locating an event (a new one where the
+        derivatives at the start are given)."""
+        key = ("scaled", count, s.rtol, s.atol, s.step)
         if key not in self._segments or start is not None:
             ca = self.ca
             f = self.dae_function
@@ -339,10 +340,10 @@ class Native:
             pp = ca.SX.sym("p", f.size1_in(3))
             a, w = ca.SX.sym("a"), ca.SX.sym("w")
             ode, alg, _, _ = f(a + w * tau, x, z, pp, ca.SX(0, 1))
-            scaled = ca.Function("located", [tau, x, z, ca.vertcat(pp, a, w), ca.SX(0, 1)],
+            scaled = ca.Function("scaled", [tau, x, z, ca.vertcat(pp, a, w), ca.SX(0, 1)],
                                  [w * ode, alg, ca.SX(0, 1), ca.SX(0, 1)], ca.dyn_in(),
                                  ca.dyn_out())
-            grid = list(np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS)
+            grid = list(np.arange(1, count + 1) / count)
             made = self.integrator(0.0, grid, s, scaled, start)
             if start is not None:
                 return made
@@ -354,7 +355,8 @@ class Native:
         # SUNDIALS' BDF holds its local error to the tolerances in its own norm; at half of
         # them its global error is about what LSODA's is at the tolerances themselves
         opts = {"abstol": s.atol / ACCURACY, "reltol": s.rtol / ACCURACY,
-                "max_num_steps": 100_000}
+                "max_num_steps": 100_000,
+                "disable_internal_warnings": True}  # a failure is ours to report, once
         if s.step is not None:
             opts["max_step_size"] = s.step
         if self.tear_names:
@@ -636,12 +638,11 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
     """From t toward `edge`: to the edge, or to the first crossing, located and fired.
     (t, x, z, modes) where it stopped."""
     pp = params(modes, np.nextafter(edge, t))
-    grid = list(times[(times > t) & (times <= edge)])
-    if not grid or grid[-1] != edge:
-        grid.append(edge)
-    out = _integrate(native, lambda retry: native.integrator(t, grid, s, start=_xdot(
-        native, t, x, z, pp)) if retry else native.segment(t, grid, s, 1), t, x, z, pp,
-        f"between t = {t:g} and {edge:g} s")
+    grid = _stretch(t, edge, times)
+    width, count = grid[-1] - t, len(grid)
+    out = _integrate(native, lambda retry: native.scaled(count, s, width * _xdot(
+        native, t, x, z, pp)) if retry else native.scaled(count, s), t, x, z,
+        np.concatenate([pp, [t, width]]), f"between t = {t:g} and {grid[-1]:g} s")
     xs = np.array(out["xf"]).reshape(len(x), len(grid))
     zs = np.array(out["zf"]).reshape(len(z), len(grid))
     g_before, c_before = (np.array(v).ravel() for v in native.events(t, x, z, pp))
@@ -673,24 +674,64 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
             return t_event, x_new, z_new, modes
         keep(tj, xs[:, j], zs[:, j], pp)
         g = last_side(g, g_all[:, j])
-    return edge, xs[:, -1], zs[:, -1], modes
+    return grid[-1], xs[:, -1], zs[:, -1], modes
+
+
+STRETCH = 1024  # samples a stretch of the native event loop integrates at most
+
+
+def _stretch(t, edge, times) -> list:
+    """The times a stretch from t integrates to: up to the next sample where t is none (after
+    an event), else a power of two (up to STRETCH) of equally spaced samples, else to the edge;
+    equal steps, so that an integrator of the time scaled to them serves every stretch of that
+    length. (Long stretches: each start of IDAS costs accuracy as well as time.)"""
+    after = times[(times > t) & (times <= edge)]
+    if not len(after):
+        return [edge]
+    step = after[0] - t
+    if len(after) > 1 and abs((after[1] - after[0]) - step) > 1e-9 * step:
+        return [float(after[0])]  # t is between two samples
+    n = 1
+    while n < min(STRETCH, len(after)) and \
+            abs((after[n] - after[n - 1]) - step) <= 1e-9 * step:
+        n += 1
+    n = 1 << (n.bit_length() - 1)  # a power of two: a few integrators serve every stretch
+    return [float(v) for v in after[:n]]
 
 
 def _integrate(native, make, t, x, z, pp, what: str):
     """One member by the integrator `make(False)`. Where IDAS's own consistent initialization
     fails on tears that are consistent already (its line search finds no step to take), again
     by `make(True)`: the derivatives at the start given, no initialization."""
-    try:
-        return make(False)(x0=x, z0=z, p=pp)
-    except RuntimeError as exc:
-        first = exc
-    if native.tear_names:
+    with _quiet():
         try:
-            return make(True)(x0=x, z0=z, p=pp)
+            return make(False)(x0=x, z0=z, p=pp)
         except RuntimeError as exc:
             first = exc
+        if native.tear_names:
+            try:
+                return make(True)(x0=x, z0=z, p=pp)
+            except RuntimeError as exc:
+                first = exc
     raise IntegratorFailed(f"the native integrator ({native.engine}) failed {what}: "
                            f"{_sundials_reason(first)}", None, t) from None
+
+
+class _quiet:
+    """Standard error closed while SUNDIALS tries: it prints what it gave up on, and a
+    failure that the retry mends is no news (one that it does not is reported, once)."""
+
+    def __enter__(self):
+        import sys
+
+        sys.stderr.flush()
+        self.saved = os.dup(2)
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 2)
+
+    def __exit__(self, *exc):
+        os.dup2(self.saved, 2)
+        os.close(self.saved)
 
 
 def _xdot(native, t, x, z, pp):
@@ -702,11 +743,11 @@ def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
     """The earliest crossing of `changed` in (a, b]: rounds of the time-scaled integration
     from the last point before it over LOCATE_POINTS points, until the bracket is no longer
     than `tolerance`. (its time, the states and tears there, which crossing)."""
-    locate = native.locator(s)
+    locate = native.scaled(LOCATE_POINTS, s)
     while True:
         width = b - a
         scaled = np.concatenate([pp, [a, width]])
-        out = _integrate(native, lambda retry: native.locator(s, width * _xdot(
+        out = _integrate(native, lambda retry: native.scaled(LOCATE_POINTS, s, width * _xdot(
             native, a, xa, za, pp)) if retry else locate, a, xa, za, scaled,
             f"locating an event between t = {a:g} and {b:g} s")
         xs = np.array(out["xf"]).reshape(len(xa), LOCATE_POINTS)
@@ -720,8 +761,8 @@ def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
             if now:
                 hit = (j, now[0])
                 break
-        if hit is None:  # only at b itself (the last round's end): take it
-            return b, xa, za, changed[0]
+        if hit is None:  # the finer integration does not cross before b: the event is at b
+            return b, xs[:, -1], zs[:, -1], changed[0]
         j, first = hit
         if ts[j] - (ts[j - 1] if j else a) <= tolerance or width <= tolerance:
             return float(ts[j]), xs[:, j], zs[:, j], first
