@@ -118,7 +118,7 @@ def text(plan: Plan, system: System) -> str:
             lines.append(f"events: {_count(len(system.whens), '`when`')}, "
                          f"{_count(switches, 'relation')} of `if`s watched; a sweep with events "
                          "runs member by member")
-        lines.append(_backend_line(plan, system, bool(system.whens or switches)))
+        lines.append(_backend_line(plan, system))
     if system.connections:
         lines.append(f"connections: {_count(len(system.connections), 'set')}, each its across "
                      "members equal and its flows summing to 0")
@@ -153,7 +153,7 @@ def _steps(steps, lines, prefix, system: System) -> None:
             _block(step, number, lines, static)
 
 
-def _backend_line(plan: Plan, system: System, events: bool) -> str:
+def _backend_line(plan: Plan, system: System) -> str:
     """Where a run of the plan goes: the native backend, or the Python backend and why."""
     from ..runtime.native import reason
 
@@ -163,7 +163,7 @@ def _backend_line(plan: Plan, system: System, events: bool) -> str:
         return "backend: python, as the simulate block says"
     method = settings["method"].dotted if "method" in settings else "lsoda"
     tears = sum(len(s.tears) for s in plan.steps if isinstance(s, Block) and not s.static)
-    why = reason(events, any(isinstance(s, Call) for s in plan.steps),
+    why = reason(any(isinstance(s, Call) for s in plan.steps),
                  len([n for n in plan.inputs if n not in system.discrete]),
                  len(plan.computed()), method)
     if why is not None:
@@ -246,9 +246,7 @@ def to_json(plan: Plan, system: System) -> str:
         "steps": [_step_json(s) for s in plan.steps],
     }
     if plan.problem == "dynamics":
-        from .emit import equation_crossings
-
-        line = _backend_line(plan, system, bool(system.whens or equation_crossings(plan, system)))
+        line = _backend_line(plan, system)
         native = line.startswith("backend: native")
         data["backend"] = {"name": "native" if native else "python",
                            "why": line.split(": ", 2)[-1] if not native else None}

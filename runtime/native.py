@@ -45,7 +45,7 @@ class IntegratorFailed(ModelError):
     """SUNDIALS gave up on a segment; the Python backend, run instead, locates the trouble."""
 
 
-def reason(events: bool, hosts: bool, states: int, variables: int, method: str) -> str | None:
+def reason(hosts: bool, states: int, variables: int, method: str) -> str | None:
     """Why the native backend does not apply to a model (what the plan and the run say), or
     None where it does."""
     if hosts:
@@ -61,8 +61,7 @@ def reason(events: bool, hosts: bool, states: int, variables: int, method: str) 
 
 def static_reason(model, method: str) -> str | None:
     """reason() for a generated module run with `method`."""
-    return reason(bool(getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None)),
-                  any(name.startswith("host_") for name in vars(model)), len(model.STATES),
+    return reason(any(name.startswith("host_") for name in vars(model)), len(model.STATES),
                   len(getattr(model, "PLACES", {})), method)
 
 
@@ -403,7 +402,6 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
     n, members)), the assertions checked at every sample. The tears where the run starts, and
     where a source jumps at a corner, come from the Python model's own solve (damped Newton and
     homotopy), so that IDAS starts consistent; elsewhere from the segment before."""
-    ca = native.ca
     python = model.bind(p)  # its assertions on the parameters are checked here
     env = _bound_env(python)
     P = np.array([np.broadcast_to(np.asarray(env[k], dtype=float), (batch,))
@@ -453,7 +451,8 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
         segment = native.segment(a, grid, s, batch)
         cap = np.full((1, batch), np.nextafter(b, a))
         try:
-            out = segment(x0=x, z0=z, p=np.vstack([P, cap]))
+            with _quiet():
+                out = segment(x0=x, z0=z, p=np.vstack([P, cap]))
         except RuntimeError as exc:
             raise IntegratorFailed(f"the native integrator ({native.engine}) failed between "
                                    f"t = {a:g} and {b:g} s: {_sundials_reason(exc)}", None,
