@@ -484,20 +484,23 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
             held[:, c] = np.array(native.check_values(*args)).ravel()
     values = values.reshape(-1, batch, count).transpose(0, 2, 1)  # (values, samples, members)
     if native.checks:
-        ok = held.reshape(-1, batch, count).transpose(0, 2, 1).astype(bool)
-        if not ok.all():
-            c, k, j = _first_failure(ok)
-            _, message, place = native.checks[c]
-            raise ModelError(f"assertion failed: {message}" if message else "assertion failed",
-                             place, float(times[k]), j if batch > 1 else None)
+        _check(native, held.reshape(-1, batch, count).transpose(0, 2, 1), times)
     return values, X
 
 
-def _first_failure(ok):
-    """(check, sample, member) of the earliest failed assertion."""
+def _check(native, held, times):
+    """The assertions' values (checks, samples, members): the earliest that failed stops the
+    run with its message, place and time (the Python backend, run then, finds its exact
+    time)."""
+    ok = held.astype(bool)
+    if ok.all():
+        return
     checks, samples, members = np.nonzero(~ok)
     first = int(np.argmin(samples))
-    return int(checks[first]), int(samples[first]), int(members[first])
+    _, message, place = native.checks[int(checks[first])]
+    raise ModelError(f"assertion failed: {message}" if message else "assertion failed", place,
+                     float(times[int(samples[first])]),
+                     int(members[first]) if ok.shape[2] > 1 else None)
 
 
 def _sundials_reason(exc: RuntimeError) -> str:
@@ -621,12 +624,7 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
         if native.checks:
             held[:, k] = np.array(native.check_values(float(times[k]), X[k], zk, PP[k])).ravel()
     if native.checks:
-        ok = held.astype(bool)
-        if not ok.all():
-            c, k = (int(i[0]) for i in np.nonzero(~ok.T)[::-1])
-            _, message, place = native.checks[c]
-            raise ModelError(f"assertion failed: {message}" if message else "assertion failed",
-                             place, float(times[k]))
+        _check(native, held[:, :, None], times)
     log = list(loop.log) + ([(end, f"terminate: {loop.terminated}", None)]
                             if loop.terminated is not None else [])
     return values, X, log, loop.pairs, times

@@ -202,17 +202,7 @@ def _native_events(model, native, p, s, times, corners, progress, members, began
     for k in range(members.size):
         pk = _member(p, k)
         evaluate = model.bind(pk)
-        x0 = np.array([[v] for v in model.initial_state(pk)], dtype=float)
-        if getattr(model, "START_EQUATIONS", None):
-            x0 = start_state(model, lambda t, x, want: evaluate(t, list(np.ravel(x)), want), x0,
-                             s.start, s.rtol, s.atol)
-        if s.init == "steady":
-            n = len(model.STATES)
-            rhs = lambda t, x: np.array([[float(v)] for v in evaluate(  # noqa: E731
-                t, list(np.ravel(x)))]).reshape(n, 1)
-            jacobian = (lambda t, x: evaluate(t, list(np.ravel(x)), "jacobian")) \
-                if getattr(model, "HAS_JACOBIAN", False) else None
-            x0 = _steady_start(model, rhs, x0, s, jacobian)
+        x0 = _member_start(model, evaluate, pk, s)
         try:
             values, states, log, pairs, ended = simulate_events(
                 native, model, pk, s, times, corners, x0[:, 0], progress)
@@ -224,12 +214,8 @@ def _native_events(model, native, p, s, times, corners, progress, members, began
                             s.rtol, s.atol)
         runs.append(series)
         logs.append(log)
-        if s.events:  # the recorded values on both sides of each event
-            sides = []
-            for t, before, after in pairs:
-                sides.append((t, *(dict(zip(model.RECORD, map(float, evaluate(
-                    t, list(x), "record")[1]))) for x in (before, after))))
-            rows.append(sides)
+        if s.events:
+            rows.append(_event_rows(model, evaluate, pairs))
     series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
     return Results(model.COMPONENT, times, series, members, model.UNITS,
                    clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""), logs,
@@ -306,27 +292,13 @@ def _simulate_events(model, p, s: Settings, times, corners, progress):
     from .events import EventLoop, integrate as with_events
 
     evaluate = model.bind(p)
-    x0 = np.array([[v] for v in model.initial_state(p)], dtype=float).reshape(-1, 1)
-    if getattr(model, "START_EQUATIONS", None):
-        x0 = start_state(model, lambda t, x, want: evaluate(t, list(np.ravel(x)), want), x0,
-                         s.start, s.rtol, s.atol)
+    x0 = _member_start(model, evaluate, p, s)
     n = len(model.STATES)
-
-    def rhs(t, x):
-        d = evaluate(t, list(np.ravel(x)))
-        out = np.array([[float(v)] for v in d]).reshape(n, 1)
-        if not np.all(np.isfinite(out)):
-            _explain_nonfinite(model, evaluate, t, list(np.ravel(x)))
-        return out
-
+    rhs = _member_rhs(model, evaluate)
     loop = EventLoop(model, lambda t, x, want: evaluate(t, x, want), p, s)
     if getattr(model, "HAS_JACOBIAN", False):
         loop.jacobian = lambda t, y: integrate.jacobian_matrix(
             evaluate(t, list(y), "jacobian"), n, 1)[:, :, 0]
-    if s.init == "steady":
-        jacobian = None if loop.jacobian is None else (
-            lambda t, x: evaluate(t, list(np.ravel(x)), "jacobian"))
-        x0 = _steady_start(model, rhs, x0, s, jacobian)
     states, end = with_events(loop, rhs, x0[:, 0], times, corners, s.method, s.step, s.rtol,
                               s.atol, progress)
     if loop.terminated is not None:
@@ -338,14 +310,41 @@ def _simulate_events(model, p, s: Settings, times, corners, progress):
                      s.rtol, s.atol)
     log = [(t, text, place) for t, text, place in loop.log] + (
         [(end, f"terminate: {loop.terminated}", None)] if loop.terminated is not None else [])
-    rows = []
-    if s.events:  # the recorded values on both sides of each event
-        record = model.bind(p)
-        for t, before, after in loop.pairs:
-            sides = [dict(zip(model.RECORD, map(float, record(t, list(x), "record")[1])))
-                     for x in (before, after)]
-            rows.append((t, *sides))
+    rows = _event_rows(model, evaluate, loop.pairs) if s.events else []
     return series, (log, rows), times
+
+
+def _member_rhs(model, evaluate):
+    """der(x) of one member as a column (n, 1), with a NaN named where it arises."""
+    n = len(model.STATES)
+
+    def rhs(t, x):
+        out = np.array([[float(v)] for v in evaluate(t, list(np.ravel(x)))]).reshape(n, 1)
+        if not np.all(np.isfinite(out)):
+            _explain_nonfinite(model, evaluate, t, list(np.ravel(x)))
+        return out
+
+    return rhs
+
+
+def _member_start(model, evaluate, p, s: Settings):
+    """The states (n, 1) where one member's run starts: the `init` values, the start problem
+    solved, and with `init = steady` the steady state from there."""
+    x0 = np.array([[v] for v in model.initial_state(p)], dtype=float).reshape(-1, 1)
+    if getattr(model, "START_EQUATIONS", None):
+        x0 = start_state(model, lambda t, x, want: evaluate(t, list(np.ravel(x)), want), x0,
+                         s.start, s.rtol, s.atol)
+    if s.init == "steady":
+        jacobian = (lambda t, x: evaluate(t, list(np.ravel(x)), "jacobian")) \
+            if getattr(model, "HAS_JACOBIAN", False) else None
+        x0 = _steady_start(model, _member_rhs(model, evaluate), x0, s, jacobian)
+    return x0
+
+
+def _event_rows(model, evaluate, pairs) -> list:
+    """The recorded values on both sides of each event: (t, before, after), each a dict."""
+    return [(t, *(dict(zip(model.RECORD, map(float, evaluate(t, list(x), "record")[1])))
+                  for x in (before, after))) for t, before, after in pairs]
 
 
 def _record(model, evaluate, times, states, batch, as_input, rtol, atol):
