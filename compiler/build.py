@@ -41,19 +41,23 @@ def compiling():
             gc.enable()
 
 
-def plan_problem(system, problem: Problem):
+def plan_problem(system, problem: Problem, record: list[str] | None = None, wanted=()):
+    """The plan of a goal, or of the dynamics with `record` (default: the `simulate` block's)
+    and the variables `wanted` at every evaluation besides."""
     from .emit import record_list
     from .planner import plan_dynamics, plan_goal
     from .start import start_equations
 
     if problem.is_goal:
         return plan_goal(system, problem.inputs, problem.outputs, problem.text, problem.span)
-    wanted = {n for eq in start_equations(system) for n in eq.variables}
+    if record is None:
+        record = record_list(system, system.simulate)
+    wanted = set(wanted) | {n for eq in start_equations(system) for n in eq.variables}
     for w in system.whens:  # what the `when`s read must be computed at every event check
         for expr in [w.cond] + [v for kind, _, v, _ in w.actions if kind != "terminate"]:
             if expr is not None:
                 wanted |= {s.name for s in expr.free_symbols if s.name in system.index}
-    return plan_dynamics(system, record_list(system, system.simulate), sorted(wanted))
+    return plan_dynamics(system, record, sorted(wanted))
 
 
 def generate(program: Program, ctype: ComponentType, problem: Problem):
@@ -73,6 +77,26 @@ def generate(program: Program, ctype: ComponentType, problem: Problem):
     source = emit_module(system, plan, record, system.simulate,
                          problem.outputs if problem.is_goal else None, problem.inputs, start,
                          start_from_dynamics)
+    return source, plan, system
+
+
+def generate_bench(program: Program, ctype: ComponentType, inputs: list[str],
+                   outputs: list[str] | None):
+    """(source of the test bench's module, plan, system): the component driven through its
+    inputs (see opening), recording the outputs, the inputs and the states."""
+    from .emit import emit_module
+    from .flatten import flatten
+    from .opening import open_inputs, source_variable
+    from .start import start_equations, start_problem
+    from .structure import reduce_index
+
+    opened = open_inputs(flatten(program, ctype), inputs, outputs)
+    system = reduce_index(opened.system)
+    sources = [source_variable(n) for n in opened.sources]
+    record = list(dict.fromkeys(opened.outputs + opened.inputs + list(system.states) + sources))
+    plan = plan_problem(system, DYNAMICS, record)
+    start = start_problem(system, plan, start_equations(system))
+    source = emit_module(system, plan, record, system.simulate, None, [], start, False, opened)
     return source, plan, system
 
 
@@ -166,6 +190,12 @@ def compile_model(file: str, component: str | None, mode: str, goal: str | None 
     return Compiled(module, warnings, False)
 
 
+def compile_bench(file: str, component: str | None, inputs: list[str],
+                  outputs: list[str] | None) -> Compiled:
+    """The test bench's module of the analyses, from the cache as compile_model's."""
+    return compile_model(file, component, "bench", json.dumps([list(inputs), outputs]))
+
+
 def _source_of(file: str, component: str | None, mode: str, goal: str | None):
     """(generated source, warnings, the spec files it was built from). The compiler's own data
     is freed when this returns: CPython compiles a large module at half the speed while millions
@@ -178,8 +208,12 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None):
                         "to run; add one (`simulate { stop = ...; }`)"
                         + (" or solve a goal with `polesynth compute`" if ctype.goals else ""),
                         ctype.decl.span)
-        problem = choose_problem(program, ctype, goal) if mode == "compute" else DYNAMICS
-        source, plan, _ = generate(program, ctype, problem)
+        if mode == "bench":  # goal: [inputs, outputs or None], as JSON
+            inputs, outputs = json.loads(goal)
+            source, plan, _ = generate_bench(program, ctype, inputs, outputs)
+        else:
+            problem = choose_problem(program, ctype, goal) if mode == "compute" else DYNAMICS
+            source, plan, _ = generate(program, ctype, problem)
     return source, reporter.warnings() + plan.warnings, list(program.files.files)
 
 

@@ -51,7 +51,55 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--backend", choices=("native", "python"),
                      help="native (compiled, the default where it applies) or python; "
                           "overrides the simulate block's `backend`")
+
+    at = dict(action="append", default=[], metavar="NAME=VALUE",
+              help="the operating point: a parameter's or an input's value")
+    lin = command("linearize", "the linear model (A, B, C, D) around an operating point")
+    lin.add_argument("--input", action="append", metavar="VAR", help="an input: a variable "
+                     "the component leaves undetermined, or one a source equation gives "
+                     "(set aside); default: the undetermined ones")
+    lin.add_argument("--output", action="append", metavar="VAR", help="an output (default: the "
+                     "recorded variables, else the component's own)")
+    lin.add_argument("--at", **at)
+    lin.add_argument("--steady", action="store_true", help="at the steady state (the default)")
+    lin.add_argument("--time", metavar="T", help="at time T of a run of the model as written")
+    lin.add_argument("--format", choices=("text", "json"), default="text")
+    lin.add_argument("--out", metavar="FILE.npz", help="write A, B, C, D and the names as NumPy")
+
+    freq = command("freqresp", "the frequency response of an output to an input (Bode)")
+    freq.add_argument("--input", required=True, metavar="U")
+    freq.add_argument("--output", required=True, metavar="Y")
+    freq.add_argument("--from", dest="low", metavar="F", help="the lowest frequency [Hz]")
+    freq.add_argument("--to", dest="high", metavar="F", help="the highest frequency [Hz]")
+    freq.add_argument("--points", type=int, metavar="N", help="frequencies, log-spaced "
+                      "(default 200; 30 by simulation)")
+    freq.add_argument("--amplitude", metavar="A", help="by simulation with a sine of this "
+                      "amplitude (default: from the linear model)")
+    freq.add_argument("--at", **at)
+    freq.add_argument("--plot", metavar="FILE", help="write the Bode plot (.png or .svg)")
+    freq.add_argument("--out", metavar="FILE.csv", help="write frequency,magnitude_db,phase_deg")
+
+    st = command("steady", "the steady states over a range of a parameter or an input")
+    st.add_argument("--sweep", required=True, metavar="NAME=linspace(a, b, n)")
+    st.add_argument("--record", action="append", default=[], metavar="VAR",
+                    help="what to report (default: the recorded variables)")
+    st.add_argument("--at", **at)
+    st.add_argument("--plot", nargs="?", const="steady.png", metavar="FILE",
+                    help="write the characteristic (.png or .svg; default steady.png)")
+    st.add_argument("--out", metavar="FILE.csv", help="write the table as CSV")
+
+    fit = command("fit", "fit parameters to measured data by least squares")
+    fit.add_argument("--data", required=True, metavar="measured.csv",
+                     help="CSV with a `time` column and columns named as the recorded ones")
+    fit.add_argument("--param", action="append", required=True,
+                     metavar="NAME[=start[:lo:hi]]")
+    fit.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
+    fit.add_argument("--plot", metavar="FILE", help="write data and fit (.png or .svg)")
+    fit.add_argument("--backend", choices=("native", "python"))
     return parser
+
+
+ANALYSES = ("linearize", "freqresp", "steady", "fit")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -60,6 +108,10 @@ def main(argv: list[str] | None = None) -> int:
     from . import commands
 
     try:
+        if args.command in ANALYSES:
+            from . import analyze
+
+            return getattr(analyze, args.command)(args)
         return getattr(commands, args.command)(args)
     except SpecError as exc:
         for d in exc.diagnostics:

@@ -292,9 +292,28 @@ class Emitter:
         body.line(f"return {{{', '.join(entries)}}}")
         return body.text()
 
-    def _state_gradients(self, steps, states: list[str], budget: int):
+    def linear(self, steps, states: list[str], inputs: list[str], outputs: list[str],
+               budget: int) -> str | None:
+        """The body of `want == "linear"` in evaluate: the derivatives and the outputs, and
+        their derivatives by the states and the inputs ({(row, column): value}, rows der(x)
+        then the outputs, columns the states then the inputs), by the same forward mode as
+        the Jacobian; the inputs are held where the bench's equations compute them. None as
+        in jacobian."""
+        found = self._state_gradients(steps, states + inputs, budget, held=set(inputs))
+        if found is None:
+            return None
+        body, gradient = found
+        rows = [f"der({s})" for s in states] + outputs
+        entries = [f"({i}, {j}): {g}" for i, name in enumerate(rows)
+                   for j, g in sorted(gradient.get(name, {}).items())]
+        values = ", ".join(self.ident(name) for name in outputs)
+        body.line(f"return derivatives, [{values}], {{{', '.join(entries)}}}")
+        return body.text()
+
+    def _state_gradients(self, steps, states: list[str], budget: int, held=frozenset()):
         """(code, gradient): the code that computes the derivatives of every variable of the
-        steps by the states, forward mode, and the names it gives them; None as in jacobian."""
+        steps by the states (the seeds), forward mode, and the names it gives them; None as in
+        jacobian. The steps that compute a `held` seed leave it a seed."""
         n = len(states)
         if n > MAX_JACOBIAN_STATES:
             return None
@@ -304,6 +323,8 @@ class Emitter:
         for step in steps:
             if isinstance(step, Call):
                 return None
+            if isinstance(step, Assign) and step.target in held:
+                continue
             if isinstance(step, Assign):
                 self._forward(step, gradient, body, named, "j")
             elif isinstance(step, Block):
@@ -513,6 +534,15 @@ def _when_text(cond) -> str:
     return _expr(cond)
 
 
+def _source_text(name: str, eq: FlatEquation) -> str:
+    """A source set aside, as the input's assignment: `sv.U := Uamp*ramp(time, 0, tstep)`."""
+    from .plan_format import _expr
+
+    local = next(v for v in eq.template.variables if eq.qualified(v) == name)
+    solved = eq.solution(eq.template.variables.index(local))
+    return f"{name} := {_expr(solved)}" if solved is not None else f"0 = {_expr(eq.residual())}"
+
+
 def _leftover_text(eq: FlatEquation) -> str:
     from .plan_format import _expr
 
@@ -700,9 +730,10 @@ def _corners(plan: Plan, system: System, emitter: Emitter) -> list[str]:
 
 def emit_module(system: System, plan: Plan, record: list[str] | None = None,
                 simulate: ast.Simulate | None = None, goal_outputs: list[str] | None = None,
-                goal_inputs: list[str] = (), start=None, start_from_dynamics: bool = False) -> str:
+                goal_inputs: list[str] = (), start=None, start_from_dynamics: bool = False,
+                bench=None) -> str:
     """The source of a standalone module for `plan` (dynamics, or a goal if goal_outputs, with
-    the inputs the goal names)."""
+    the inputs the goal names; a test bench's with `bench`, an opening.Opened)."""
     e = Emitter(system, plan, keep=_subtask_names(plan))
     if goal_outputs is not None:  # computed once: one function, every step in it
         static, dynamic = _Writer(1), _Writer(1)
@@ -714,10 +745,13 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         e.steps(static_steps, static, in_time=False)
         dynamic = _Writer(1)
         e.steps(dynamic_steps, dynamic, in_time=True)
-    jacobian_code = start_code = None
+    jacobian_code = start_code = linear_code = None
     if goal_outputs is None and system.states:
         size = len(dynamic.lines) + sum(f.count("\n") for f in e.functions)
         jacobian_code = e.jacobian(dynamic_steps, list(system.states), 10 * size + 1000)
+        if bench is not None:
+            linear_code = e.linear(dynamic_steps, list(system.states), bench.inputs,
+                                   bench.outputs, 10 * size + 1000)
         if start is not None:
             start_code = e.start_code(dynamic_steps, list(system.states), start,
                                       10 * size + 1000)
@@ -732,7 +766,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     crossings, conditions, action_values, when_rows, sample_rows, owners = \
         when_code(e, system, plan) if goal_outputs is None else ([], [], [], [], [], [])
     dynamic_text = dynamic.text() + " " + " ".join(e.ident(f"der({s})") for s in system.states) \
-        + " " + " ".join(record_codes) + " " + (start_code or "") + " " + " ".join(
+        + " " + " ".join(record_codes) + " " + (start_code or "") + " " + (linear_code or "") \
+        + " " + " ".join(
             crossings + conditions + action_values)
     bound = {e.names[n] for n in system.params} | {f"START_{b.number}" for b in _all_blocks(
         plan.steps)} | {e.ident(n) for st in plan.steps if st.static
@@ -791,6 +826,10 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         evaluate_env=evaluate_env,
         jacobian_code=jacobian_code,
         start_code=start_code,
+        linear_code=linear_code,
+        bench=bench,
+        bench_sources=[(name, _source_text(name, eq), place_of(eq.span))
+                       for name, eq in bench.sources.items()] if bench is not None else [],
         start_from_dynamics=start_from_dynamics,
         crossings=crossings,
         conditions=conditions,

@@ -1,4 +1,5 @@
-"""Plots of a run: one panel per recorded variable against time, one curve per member."""
+"""Plots: of a run (one panel per recorded variable against time, one curve per member), of
+frequency responses (Bode), of steady characteristics and of fits."""
 
 from __future__ import annotations
 
@@ -10,12 +11,27 @@ from .results import Results
 MAX_CURVES = 200  # a Monte-Carlo study beyond this is drawn as a band
 
 
-def plot(results: Results, path: str) -> None:
+def _pyplot():
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _save(fig, path: str) -> None:
+    fig.tight_layout()
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    fig.savefig(path, format="svg" if path.endswith(".svg") else "png", dpi=110)
+    _pyplot().close(fig)
+
+
+def plot(results: Results, path: str) -> None:
     import numpy as np
+
+    plt = _pyplot()
 
     names = list(results.series)
     times, series = results.with_event_rows()
@@ -40,8 +56,60 @@ def plot(results: Results, path: str) -> None:
     axes[-1, 0].set_xlabel("time [s]")
     title = f"{results.component}: {results.title}" if results.title else results.component
     fig.suptitle(textwrap.fill(title, 90), fontsize="medium")
-    fig.tight_layout()
-    directory = os.path.dirname(os.path.abspath(path))
-    os.makedirs(directory, exist_ok=True)
-    fig.savefig(path, format="svg" if path.endswith(".svg") else "png", dpi=110)
-    plt.close(fig)
+    _save(fig, path)
+
+
+def bode(responses, path: str, title: str, labels=None) -> None:
+    """Magnitude (dB) and phase (degrees) against frequency, one curve per response."""
+    plt = _pyplot()
+    fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
+    for k, r in enumerate(responses):
+        label = labels[k] if labels else r.how
+        top.semilogx(r.frequencies, r.magnitude_db, label=label)
+        bottom.semilogx(r.frequencies, r.phase_deg, label=label)
+    top.set_ylabel("magnitude [dB]")
+    bottom.set_ylabel("phase [deg]")
+    bottom.set_xlabel("frequency [Hz]")
+    for ax in (top, bottom):
+        ax.grid(True, which="both", alpha=0.3)
+    if len(responses) > 1:
+        top.legend(fontsize="small")
+    fig.suptitle(title, fontsize="medium")
+    _save(fig, path)
+
+
+def characteristic(values, table: dict, name: str, units: dict, path: str, title: str) -> None:
+    """The steady states of each recorded variable against the swept value."""
+    plt = _pyplot()
+    fig, axes = plt.subplots(len(table), 1, sharex=True, figsize=(7, 2.4 * len(table) + 0.6),
+                             squeeze=False)
+    for ax, (record, column) in zip(axes[:, 0], table.items()):
+        ax.plot(values, column, marker=".", lw=1.2)
+        ax.set_ylabel(f"{record} [{units[record]}]" if record in units else record)
+        ax.grid(True, alpha=0.3)
+    axes[-1, 0].set_xlabel(f"{name} [{units[name]}]" if name in units else name)
+    fig.suptitle(f"{title}: steady states", fontsize="medium")
+    _save(fig, path)
+
+
+def fitted(result, path: str, title: str, units: dict) -> None:
+    """Each fitted column: the data as points, the run at the fitted values as a line."""
+    plt = _pyplot()
+    columns = result.columns
+    fig, axes = plt.subplots(len(columns), 1, sharex=True, figsize=(8, 2.4 * len(columns) + 0.6),
+                             squeeze=False)
+    runs = {}
+    for record in result.results.series:
+        for k, column in enumerate(result.results.column_names(record)):
+            runs[column] = result.results.series[record][:, k]
+    for ax, column in zip(axes[:, 0], columns):
+        times, values = result.data[column]
+        ax.plot(times, values, ".", ms=3, label="data")
+        ax.plot(result.results.times, runs[column], lw=1.4, label="fit")
+        record = column.partition("[")[0]
+        ax.set_ylabel(f"{column} [{units[record]}]" if record in units else column)
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize="small")
+    axes[-1, 0].set_xlabel("time [s]")
+    fig.suptitle(f"{title}: fitted", fontsize="medium")
+    _save(fig, path)

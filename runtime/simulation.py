@@ -34,8 +34,10 @@ class Settings:
     backend: str = "native"
 
 
-def read_settings(model, p) -> Settings:
-    raw = {**DEFAULTS, **model.settings(p)}
+def read_settings(model, p, overrides: dict | None = None) -> Settings:
+    """The `simulate` settings with parameter values p; `overrides` replace some (an
+    analysis's own times)."""
+    raw = {**DEFAULTS, **model.settings(p), **(overrides or {})}
     places = getattr(model, "SETTING_PLACES", {})
 
     def fail(message, name):
@@ -91,13 +93,15 @@ def members_of(model, given: dict) -> Members:
     return expand(sweeps, seed)
 
 
-def run(model, given: dict | None = None, progress=None, backend: str | None = None) -> Results:
+def run(model, given: dict | None = None, progress=None, backend: str | None = None,
+        settings: dict | None = None, times=None) -> Results:
     """Simulate as the model's `simulate` block says; `given` overrides parameter values,
-    `backend` the block's choice of backend."""
+    `backend` the block's choice of backend, `settings` some of its settings, `times` the
+    output times."""
     given = dict(given or {})
     began = clock.perf_counter()
     with np.errstate(all="ignore"):  # NaN and overflow are reported as errors, not as warnings
-        return _run(model, given, began, progress, backend)
+        return _run(model, given, began, progress, backend, settings, times)
 
 
 def _native(model, s: Settings, p: dict):
@@ -124,15 +128,15 @@ def _native(model, s: Settings, p: dict):
 SCALAR_BATCH = 8
 
 
-def _run(model, given, began, progress, backend):
+def _run(model, given, began, progress, backend, overrides=None, times=None):
     from dataclasses import replace
 
     members = members_of(model, given)
     p = model.parameters({**given, **members.values})
-    s = read_settings(model, p)
+    s = read_settings(model, p, overrides)
     if backend is not None:
         s = replace(s, backend=backend)
-    times = output_times(s)
+    times = output_times(s) if times is None else np.asarray(times, dtype=float)
     batch = members.size
     if progress is not None:
         progress.span(s.start, s.stop, batch)

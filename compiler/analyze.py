@@ -1,0 +1,428 @@
+"""What the analysis commands do: `linearize`, `freqresp`, `steady` and `fit`, from parsed
+arguments to printed output, files and exit status. The numbers are runtime/analysis's and
+runtime/fitting's; this module chooses the bench, checks the names and formats."""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import sys
+
+import numpy as np
+
+from ..runtime.errors import ModelError
+from .build import compile_bench
+from .commands import model_error, parse_sets, report_warnings
+from .diagnostics import did_you_mean, error
+
+_BENCH = re.compile(r"^(op|follow|amplitude|frequency)\(")
+
+
+def _bench(args, inputs, outputs=None):
+    compiled = compile_bench(args.file, args.component, inputs, outputs)
+    report_warnings(compiled.warnings, args.strict)
+    return compiled.module
+
+
+def _user_parameters(model) -> list[str]:
+    return [n for n in model.SETTABLE if not _BENCH.match(n)]
+
+
+def check_at(model, at: dict, flag: str = "--at") -> dict:
+    """`--at NAME=VALUE`: NAME a parameter or an input of the bench."""
+    names = _user_parameters(model) + list(model.INPUTS)
+    for name in at:
+        if name in model.CONSTANTS:
+            raise error(f"{flag} {name}: `{name}` is a constant, fixed when compiling; only "
+                        "parameters and inputs take values here")
+        if name not in names:
+            raise error(f"{flag} {name}: no parameter or input named `{name}` in "
+                        f"`{model.COMPONENT}`" + did_you_mean(name, names))
+    missing = [n for n in model.REQUIRED if n not in at]
+    if missing:
+        raise error(f"parameter `{missing[0]}` has no default and no value; give it one with "
+                    f"{flag} {missing[0]}=VALUE")
+    return at
+
+
+def _number(text: str, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise error(f"{what}: `{text}` is not a number") from None
+    if not math.isfinite(value):
+        raise error(f"{what}: the value must be a finite number, not `{text}`")
+    return value
+
+
+def _g(value: float, digits: int = 4) -> str:
+    return format(float(value), f".{digits}g")
+
+
+# ---- linearize ---------------------------------------------------------------------------------
+
+
+def linearize(args) -> int:
+    from ..runtime.analysis import linearize as linear_model
+
+    if args.out and not args.out.endswith(".npz"):
+        raise error(f"--out {args.out}: the linear model is written as NumPy (.npz)")
+    if args.time is not None and args.steady:
+        raise error("--steady and --time exclude each other: linearize at the steady state or "
+                    "at a time of a run")
+    model = _bench(args, args.input or [], args.output or None)
+    at = check_at(model, parse_sets(args.at))
+    time = None if args.time is None else _number(args.time, "--time")
+    if time is not None:
+        held = [n for n in at if n in model.INPUTS]
+        if held:
+            raise error(f"--at {held[0]}: with --time the inputs take the values of the run "
+                        "(a source as written; an undetermined input its operating value); "
+                        "set the parameters only")
+    try:
+        lin = linear_model(model, at, time)
+    except ModelError as exc:
+        raise model_error(exc) from None
+    if args.out:
+        _write_npz(lin, args.out)
+    if args.format == "json":
+        print(json.dumps({
+            "states": lin.states, "inputs": lin.inputs, "outputs": lin.outputs,
+            "A": lin.A.tolist(), "B": lin.B.tolist(), "C": lin.C.tolist(), "D": lin.D.tolist(),
+            "eigenvalues": [[float(v.real), float(v.imag)] for v in lin.eigenvalues],
+        }))
+    else:
+        sys.stdout.write(linear_text(lin, model))
+    if args.out:
+        print(f"wrote {args.out}", file=sys.stderr if args.format == "json" else sys.stdout)
+    return 0
+
+
+def _write_npz(lin, path: str) -> None:
+    with open(path, "wb") as f:
+        np.savez(f, A=lin.A, B=lin.B, C=lin.C, D=lin.D, states=np.array(lin.states, dtype=str),
+                 inputs=np.array(lin.inputs, dtype=str),
+                 outputs=np.array(lin.outputs, dtype=str), x=lin.x, u=lin.u, y=lin.y,
+                 time=lin.t, eigenvalues=lin.eigenvalues)
+
+
+def _with_unit(name: str, units: dict) -> str:
+    return f"{name} [{units[name]}]" if name in units else name
+
+
+def linear_text(lin, model) -> str:
+    where = "its steady state" if lin.steady else "a time of its run"
+    how = "exact, from the generated derivatives" if lin.exact else \
+        "by central differences: a host function has no derivatives"
+    lines = [f"linear model of `{lin.component}` at {where}, t = {_g(lin.t)} s ({how})",
+             "  dx/dt = A x + B u,  y = C x + D u  (deviations from the operating point)",
+             "operating point: " + ", ".join(
+                 f"{n} = {_g(v, 6)}" + (f" {lin.units[n]}" if n in lin.units else "")
+                 for n, v in zip(lin.inputs + lin.states, list(lin.u) + list(lin.x))),
+             f"states ({len(lin.states)}): " + ", ".join(_with_unit(n, lin.units)
+                                                         for n in lin.states),
+             f"inputs ({len(lin.inputs)}): " + ", ".join(_with_unit(n, lin.units)
+                                                         for n in lin.inputs),
+             f"outputs ({len(lin.outputs)}): " + ", ".join(_with_unit(n, lin.units)
+                                                           for n in lin.outputs)]
+    for title, matrix, rows, columns in (("A", lin.A, lin.states, lin.states),
+                                         ("B", lin.B, lin.states, lin.inputs),
+                                         ("C", lin.C, lin.outputs, lin.states),
+                                         ("D", lin.D, lin.outputs, lin.inputs)):
+        lines += ["", f"{title} ="] + _matrix(matrix, rows, columns)
+    lines += ["", "eigenvalues: natural frequency, damping"]
+    for v in lin.eigenvalues:
+        value = _g(v.real) if v.imag == 0 else f"{_g(v.real)} {'+-'[v.imag < 0]} " \
+                                                 f"{_g(abs(v.imag))}j"
+        wn = abs(v)
+        if wn == 0:
+            lines.append(f"  {value:<26} (at rest: an integrator)")
+            continue
+        lines.append(f"  {value:<26} {_g(wn / (2 * math.pi))} Hz ({_g(wn)} rad/s), damping "
+                     f"{_g(-v.real / wn, 3)}" + ("  (unstable)" if v.real > 0 else ""))
+    return "\n".join(lines) + "\n"
+
+
+def _matrix(matrix, rows, columns) -> list[str]:
+    if not rows or not columns:
+        return ["  (empty)"]
+    cells = [[_g(v) for v in row] for row in matrix]
+    width = max([len(c) for c in columns] + [len(c) for row in cells for c in row]) + 2
+    label = max(len(r) for r in rows) + 2
+    out = [" " * label + "".join(c.rjust(width) for c in columns)]
+    for name, row in zip(rows, cells):
+        out.append(f"  {name}".ljust(label) + "".join(c.rjust(width) for c in row))
+    return out
+
+
+# ---- freqresp ----------------------------------------------------------------------------------
+
+
+def freqresp(args) -> int:
+    from ..runtime import analysis
+
+    if args.out and not args.out.endswith(".csv"):
+        raise error(f"--out {args.out}: the response is written as CSV (.csv)")
+    if args.plot and not args.plot.endswith((".png", ".svg")):
+        raise error(f"--plot {args.plot}: the plot file ends in .png or .svg")
+    model = _bench(args, [args.input], [args.output])
+    at = check_at(model, parse_sets(args.at))
+    low = None if args.low is None else _number(args.low, "--from")
+    high = None if args.high is None else _number(args.high, "--to")
+    amplitude = None if args.amplitude is None else _number(args.amplitude, "--amplitude")
+    if amplitude is not None and not amplitude > 0:
+        raise error(f"--amplitude {args.amplitude}: the amplitude must be positive")
+    points = args.points if args.points is not None else (200 if amplitude is None else 30)
+    if points < 2:
+        raise error(f"--points {points}: at least 2 frequencies")
+    try:
+        lin = analysis.linearize(model, at)
+        default_low, default_high = analysis.default_range(lin)
+        low = default_low if low is None else low
+        high = default_high if high is None else high
+        if not 0 < low < high:
+            raise error(f"--from {_g(low)} --to {_g(high)}: the range runs from a positive "
+                        "frequency up to a higher one")
+        frequencies = np.logspace(math.log10(low), math.log10(high), points)
+        if amplitude is None:
+            response = analysis.linear_response(lin, args.input, args.output, frequencies)
+        else:
+            response = analysis.simulated_response(model, at, args.input, args.output,
+                                                   frequencies, amplitude, lin)
+    except ModelError as exc:
+        raise model_error(exc) from None
+    units = model.UNITS
+    ratio = f" [{units.get(args.output, '1')}/{units.get(args.input, '1')}]" \
+        if args.output in units or args.input in units else ""
+    print(f"frequency response of `{args.output}` to `{args.input}` by {response.how}, "
+          f"{_g(low)} .. {_g(high)} Hz, {points} frequencies")
+    if response.static:
+        gain = response.reference.real
+        what = "static gain" if amplitude is None else f"static gain over +-{_g(amplitude)}"
+        print(f"{what}: {_g(gain)}{ratio} ({_g(20 * math.log10(abs(gain)))} dB)")
+    for what, label in (("db", "-3 dB"), ("phase", "-90 deg")):
+        found = response.crossing(what)
+        print(f"{label} at {format(found, '.4g')} Hz" if found is not None else
+              f"{label}: none between {_g(low)} and {_g(high)} Hz")
+    if args.out:
+        _write_response(response, args.out)
+        print(f"wrote {args.out}")
+    if args.plot:
+        from ..runtime.plots import bode
+
+        bode([response], args.plot, f"{model.COMPONENT}: {args.output} / {args.input}")
+        print(f"wrote {args.plot}")
+    return 0
+
+
+def _write_response(response, path: str) -> None:
+    import csv
+
+    with open(path, "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(["frequency", "magnitude_db", "phase_deg"])
+        for row in zip(response.frequencies, response.magnitude_db, response.phase_deg):
+            out.writerow([format(v, ".12g") for v in row])
+
+
+# ---- steady ------------------------------------------------------------------------------------
+
+_LINSPACE = re.compile(r"^\s*linspace\s*\(([^,]+),([^,]+),([^,]+)\)\s*$")
+_LIST = re.compile(r"^\s*\[(.*)\]\s*$")
+
+
+def parse_sweep(text: str) -> tuple[str, np.ndarray]:
+    name, sep, values = text.partition("=")
+    name = name.strip()
+    if not sep or not name:
+        raise error(f"--sweep `{text}`: write it as NAME=linspace(a, b, n) or NAME=[a, b, ...]")
+    found = _LINSPACE.match(values)
+    if found:
+        a, b = (_number(v.strip(), f"--sweep {name}") for v in found.groups()[:2])
+        n = _number(found.group(3).strip(), f"--sweep {name}")
+        if not n.is_integer() or n < 1:
+            raise error(f"--sweep {name}: the number of points must be a whole number of at "
+                        f"least 1, not {found.group(3).strip()}")
+        return name, np.linspace(a, b, int(n))
+    found = _LIST.match(values)
+    if found and found.group(1).strip():
+        return name, np.array([_number(v.strip(), f"--sweep {name}")
+                               for v in found.group(1).split(",")])
+    raise error(f"--sweep {name}: `{values.strip()}` is neither linspace(a, b, n) nor a list "
+                "[a, b, ...]")
+
+
+def steady(args) -> int:
+    from ..runtime import analysis
+
+    if args.out and not args.out.endswith(".csv"):
+        raise error(f"--out {args.out}: the steady states are written as CSV (.csv)")
+    if args.plot and not args.plot.endswith((".png", ".svg")):
+        raise error(f"--plot {args.plot}: the plot file ends in .png or .svg")
+    name, points = parse_sweep(args.sweep)
+    record = [r.strip() for item in args.record for r in item.split(",") if r.strip()] or None
+    model = _bench(args, [], record)
+    if name not in _user_parameters(model) and name not in model.INPUTS:
+        model = _bench(args, [name], record)
+    at = check_at(model, parse_sets(args.at))
+    if name in at:
+        raise error(f"--at {name}: `{name}` is the swept one")
+    check_at(model, {name: 0.0}, "--sweep")
+    record = list(model.OUTPUTS) if record is None else record
+    try:
+        values, table = analysis.steady_sweep(model, at, name, points, record)
+    except ModelError as exc:
+        raise model_error(exc) from None
+    units = model.UNITS
+    columns = [name] + record
+    print(f"steady states of `{model.COMPONENT}` over {name} = {_g(values[0])} .. "
+          f"{_g(values[-1])} ({len(values)} points, each from the last)")
+    header = [_with_unit(c, units) for c in columns]
+    rows = [[_g(v, 6) for v in [values[k]] + [table[r][k] for r in record]]
+            for k in range(len(values))]
+    widths = [max(len(h), *(len(r[i]) for r in rows)) + 2 for i, h in enumerate(header)]
+    print("".join(h.rjust(w) for h, w in zip(header, widths)))
+    for row in rows:
+        print("".join(c.rjust(w) for c, w in zip(row, widths)))
+    if args.out:
+        import csv
+
+        with open(args.out, "w", newline="") as f:
+            out = csv.writer(f)
+            out.writerow(columns)
+            for k in range(len(values)):
+                out.writerow([format(v, ".12g") for v in [values[k]] +
+                              [table[r][k] for r in record]])
+        print(f"wrote {args.out}")
+    if args.plot:
+        from ..runtime.plots import characteristic
+
+        characteristic(values, table, name, units, args.plot, model.COMPONENT)
+        print(f"wrote {args.plot}")
+    return 0
+
+
+# ---- fit ---------------------------------------------------------------------------------------
+
+
+def parse_param(text: str):
+    """`NAME`, `NAME=start` or `NAME=start:lo:hi`."""
+    from ..runtime.fitting import Parameter
+
+    name, sep, rest = text.partition("=")
+    name = name.strip()
+    if not name:
+        raise error(f"--param `{text}`: write it as NAME, NAME=start or NAME=start:lo:hi")
+    if not sep:
+        return Parameter(name, math.nan)
+    parts = rest.split(":")
+    if len(parts) not in (1, 3):
+        raise error(f"--param {name}: `{rest}` is neither a start value nor start:lo:hi")
+    start = _number(parts[0], f"--param {name}")
+    if len(parts) == 1:
+        return Parameter(name, start)
+    low, high = (float(p) if p.strip() else math.inf * sign
+                 for p, sign in ((parts[1], -1), (parts[2], 1)))
+    if not low < high or not low <= start <= high:
+        raise error(f"--param {name}: the bounds must hold the start, lo <= start <= hi, with "
+                    f"lo < hi (not {rest})")
+    return Parameter(name, start, low, high)
+
+
+def read_data(path: str):
+    """(times, {column: values}) of a CSV with a `time` column; empty cells are missing."""
+    import csv
+
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+    except OSError as exc:
+        raise error(f"--data {path}: cannot read it: {exc.strerror}") from None
+    if not rows or "time" not in [h.strip() for h in rows[0]]:
+        raise error(f"--data {path}: the first line names the columns, and one of them is "
+                    "`time`")
+    header = [h.strip() for h in rows[0]]
+    table = []
+    for number, row in enumerate(rows[1:], start=2):
+        if not any(cell.strip() for cell in row):
+            continue
+        if len(row) != len(header):
+            raise error(f"--data {path}:{number}: {len(row)} cells where the header has "
+                        f"{len(header)}")
+        try:
+            table.append([float(c) if c.strip() else math.nan for c in row])
+        except ValueError:
+            bad = next(c for c in row if c.strip() and not _is_number(c))
+            raise error(f"--data {path}:{number}: `{bad}` is not a number") from None
+    if not table:
+        raise error(f"--data {path}: no rows of data")
+    values = np.array(table)
+    t = values[:, header.index("time")]
+    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        raise error(f"--data {path}: the times must be numbers that increase from row to row")
+    return t, {h: values[:, i] for i, h in enumerate(header) if h != "time"}
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def fit(args) -> int:
+    from ..runtime.fitting import fit as least_squares
+    from .build import compile_model
+    from .commands import _check_sets
+
+    if args.plot and not args.plot.endswith((".png", ".svg")):
+        raise error(f"--plot {args.plot}: the plot file ends in .png or .svg")
+    compiled = compile_model(args.file, args.component, "run")
+    report_warnings(compiled.warnings, args.strict)
+    model = compiled.module
+    fixed = parse_sets(args.set)
+    parameters = [parse_param(p) for p in args.param]
+    swept = {sw[0] for sw in model.sweeps(model.parameters(fixed))}
+    for p in parameters:
+        _check_sets(model, {p.name: 0.0})
+        if p.name in fixed:
+            raise error(f"--param {p.name}: it is fitted, so --set cannot fix it")
+        if p.name in swept:
+            raise error(f"--param {p.name}: it is swept by the simulate block, one value per "
+                        "member; a fitted parameter is one value for every member")
+    _check_sets(model, {**fixed, **{p.name: 0.0 for p in parameters}})
+    defaults = model.parameters(fixed)
+    for p in parameters:
+        if math.isnan(p.start):
+            p.start = float(np.ravel(defaults[p.name])[0])
+    times, data = read_data(args.data)
+    try:
+        result = least_squares(model, times, data, parameters, fixed, args.backend)
+    except ModelError as exc:
+        raise model_error(exc) from None
+    units = model.UNITS
+    count = sum(int(np.isfinite(data[c]).sum()) for c in result.columns)
+    print(f"fitted `{model.COMPONENT}` to {len(result.columns)} column"
+          f"{'s' if len(result.columns) != 1 else ''} of {args.data} ({count} values), "
+          f"{result.runs} runs")
+    width = max(len(p.name) for p in parameters)
+    for p, value, se in zip(parameters, result.values, result.errors):
+        unit = f" {units[p.name]}" if p.name in units else ""
+        print(f"  {p.name.ljust(width)} = {_g(value, 6)} +- {_g(se, 2)}{unit}  "
+              f"(standard error; started at {_g(p.start, 6)})")
+    print(f"residual: rms {_g(result.spread, 3)} of the data's spread")
+    for c in result.columns:
+        record = c.partition("[")[0]
+        unit = f" {units[record]}" if record in units else ""
+        print(f"  {c}: rms {_g(result.rms[c], 3)}{unit}")
+    ignored = [c for c in data if c not in result.columns]
+    if ignored:
+        print("not recorded, so not fitted: " + ", ".join(ignored), file=sys.stderr)
+    if args.plot:
+        from ..runtime.plots import fitted
+
+        fitted(result, args.plot, model.COMPONENT, units)
+        print(f"wrote {args.plot}")
+    return 0

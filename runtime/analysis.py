@@ -1,0 +1,361 @@
+"""The analyses of a test bench's model (a module that compiler/opening and build's
+`compile_bench` generate): operating points, the linear model from the generated derivatives,
+frequency responses from it and by simulation, and steady characteristics by continuation.
+
+A bench drives each input u as `u = op(u) + follow(u)*source(u) + amplitude(u)*sin(2*pi*
+frequency(u)*time)`: the analyses set those parameters, a user names the inputs themselves."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ModelError
+from .simulation import _member_start, read_settings, run, steady_state
+
+
+def bench(kind: str, name: str) -> str:
+    return f"{kind}({name})"
+
+
+def bench_values(model, at: dict) -> dict:
+    """The parameter values of the bench for `at` (parameters and inputs by their names),
+    the swept parameters at their defaults: an analysis runs one member."""
+    out = {}
+    for name, value in at.items():
+        out[bench("op", name) if name in model.INPUTS else name] = value
+    defaults = model.parameters(out)
+    for name, *_ in model.sweeps(defaults):
+        out.setdefault(name, float(np.ravel(defaults[name])[0]))
+    return out
+
+
+def _settings(model, p, **overrides):
+    raw = model.settings(p)
+    stop = raw.get("stop", float(raw.get("start", 0.0)) + 1.0)
+    return read_settings(model, p, {"stop": stop, **overrides})
+
+
+def _variable(model, evaluate, t, x, name: str) -> float:
+    """A recorded variable's value (a bench records its outputs, inputs, states, sources)."""
+    return float(np.asarray(evaluate(t, list(x), "record")[1][model.RECORD.index(name)]))
+
+
+@dataclass
+class Operating:
+    """Where an analysis linearizes: the bench's parameter values, the time and the states."""
+
+    values: dict  # the bench's parameter values, the inputs' operating values among them
+    t: float
+    x: np.ndarray  # (n,)
+    steady: bool
+
+    def inputs(self, model) -> list[float]:
+        p = model.parameters(self.values)
+        evaluate = model.bind(p)
+        return [_variable(model, evaluate, self.t, self.x, name) for name in model.INPUTS]
+
+
+def operating_point(model, at: dict, time: float | None = None, x=None) -> Operating:
+    """The steady state with the inputs at their operating values (given in `at`; a source
+    set aside gives its value at the start, an undetermined input its `init` or 0), from `x`
+    (default: the start values); or, with `time`, the state of a run of the model as written
+    at that time."""
+    values = bench_values(model, at)
+    p = model.parameters(values)
+    if time is not None:
+        values.update({bench("follow", n): 1.0 for n in model.SOURCES})
+        values.update({bench("op", n): 0.0 for n in model.SOURCES})
+        s = _settings(model, model.parameters(values))
+        if not time > s.start:
+            raise ModelError(f"--time {time:g}: the run starts at {s.start:g} s; linearize at a "
+                             "later time, or at the steady state")
+        results = run(model, values, settings={"stop": time}, times=[s.start, time])
+        x = np.array([results.series[name][-1, 0] for name in model.STATES])
+        return Operating(values, time, x, False)
+    s = _settings(model, p, init="steady")
+    evaluate = model.bind(p)
+    missing = [n for n in model.SOURCES if bench("op", n) not in values]
+    if missing:  # the sources' values at the start
+        x0 = np.array(model.initial_state(p), dtype=float)
+        values.update({bench("op", n): _variable(model, evaluate, s.start, x0, f"source({n})")
+                       for n in missing})
+        p = model.parameters(values)
+        evaluate = model.bind(p)
+    if x is None:
+        x0 = _member_start(model, evaluate, p, s)[:, 0]
+    else:
+        x0 = _steady(model, evaluate, np.asarray(x, dtype=float), s)
+    return Operating(values, s.start, x0, True)
+
+
+def _steady(model, evaluate, x, s):
+    n = len(model.STATES)
+
+    def rhs(t, xs):
+        return np.array([[float(v)] for v in evaluate(t, list(np.ravel(xs)))]).reshape(n, 1)
+
+    jacobian = (lambda t, xs: evaluate(t, list(np.ravel(xs)), "jacobian")) \
+        if model.HAS_JACOBIAN else None
+    return steady_state(rhs, x.reshape(n, 1), s.start, model.STATES, s.atol, jacobian)[:, 0]
+
+
+@dataclass
+class Linear:
+    """dx/dt = A dx + B du, dy = C dx + D du around an operating point."""
+
+    component: str
+    states: list[str]
+    inputs: list[str]
+    outputs: list[str]
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    x: np.ndarray  # the operating point: states, inputs, outputs
+    u: np.ndarray
+    y: np.ndarray
+    t: float
+    steady: bool
+    exact: bool  # from the generated derivatives; else central differences
+    units: dict
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        values = np.linalg.eigvals(self.A) if len(self.states) else np.zeros(0, complex)
+        return values[np.lexsort((values.imag, values.real))]
+
+    def response(self, input: str, output: str, frequencies) -> np.ndarray:
+        """The complex frequency response of `output` to `input` at `frequencies` (Hz)."""
+        i, o = self.inputs.index(input), self.outputs.index(output)
+        n = len(self.states)
+        out = np.empty(len(frequencies), complex)
+        for k, f in enumerate(frequencies):
+            s = 2j * math.pi * f
+            through = self.C[o] @ np.linalg.solve(s * np.eye(n) - self.A, self.B[:, i]) \
+                if n else 0.0
+            out[k] = through + self.D[o, i]
+        return out
+
+    def static_gain(self, input: str, output: str) -> float | None:
+        """dy/du at rest (D - C A^-1 B), None where A is singular (an integrator)."""
+        i, o = self.inputs.index(input), self.outputs.index(output)
+        if not len(self.states):
+            return float(self.D[o, i])
+        if np.linalg.cond(self.A) > 1e14:
+            return None
+        return float(self.D[o, i] - self.C[o] @ np.linalg.solve(self.A, self.B[:, i]))
+
+
+def linearize(model, at: dict, time: float | None = None) -> Linear:
+    point = operating_point(model, at, time)
+    p = model.parameters(point.values)
+    evaluate = model.bind(p)
+    n, m, q = len(model.STATES), len(model.INPUTS), len(model.OUTPUTS)
+    x = point.x
+    if model.HAS_LINEAR:
+        _, y, entries = evaluate(point.t, list(x), "linear")
+        full = np.zeros((n + q, n + m))
+        for (i, j), value in entries.items():
+            full[i, j] = float(np.asarray(value))
+        exact = True
+    else:
+        full = _differences(model, point, p)
+        y = evaluate(point.t, list(x), "record")[1][:q]
+        exact = False
+    u = np.array(point.inputs(model))
+    if not np.all(np.isfinite(full)):
+        rows = [f"der({s})" for s in model.STATES] + list(model.OUTPUTS)
+        bad = int(np.argwhere(~np.isfinite(full))[0][0])
+        raise ModelError(f"the linear model is not finite: the derivatives of `{rows[bad]}` at "
+                         "the operating point are NaN or infinite", None, point.t)
+    units = dict(model.UNITS)
+    return Linear(model.COMPONENT, list(model.STATES), list(model.INPUTS), list(model.OUTPUTS),
+                  full[:n, :n], full[:n, n:], full[n:, :n], full[n:, n:], x, u,
+                  np.array([float(np.asarray(v)) for v in y]), point.t, point.steady, exact,
+                  units)
+
+
+def _differences(model, point: Operating, p) -> np.ndarray:
+    """The linear model by central differences (a host function has no derivatives)."""
+    n, m, q = len(model.STATES), len(model.INPUTS), len(model.OUTPUTS)
+
+    def values(x, params):
+        d, rec = model.bind(params)(point.t, list(x), "record")
+        return np.array([float(np.asarray(v)) for v in list(d) + list(rec[:q])])
+
+    full = np.zeros((n + q, n + m))
+    for j in range(n):
+        h = 1e-6 * max(abs(point.x[j]), 1e-6)
+        up, down = point.x.copy(), point.x.copy()
+        up[j] += h
+        down[j] -= h
+        full[:, j] = (values(up, p) - values(down, p)) / (2 * h)
+    u = point.inputs(model)
+    for j, name in enumerate(model.INPUTS):
+        h = 1e-6 * max(abs(u[j]), 1e-6)
+        key = bench("op", name)
+        base = float(point.values.get(key, p[key]))
+        shifted = [model.parameters({**point.values, key: base + sign * h}) for sign in (1, -1)]
+        full[:, n + j] = (values(point.x, shifted[0]) - values(point.x, shifted[1])) / (2 * h)
+    return full
+
+
+# ---- frequency responses ------------------------------------------------------------------------
+
+
+@dataclass
+class Response:
+    input: str
+    output: str
+    frequencies: np.ndarray  # Hz
+    values: np.ndarray  # complex
+    reference: complex  # the static gain (or the lowest frequency's value) the crossings use
+    how: str  # "the linear model" or "simulation at amplitude A"
+    static: bool  # the reference is a static gain, not a value of the response
+
+    @property
+    def magnitude_db(self) -> np.ndarray:
+        with np.errstate(divide="ignore"):
+            return 20 * np.log10(np.abs(self.values))
+
+    @property
+    def phase_deg(self) -> np.ndarray:
+        """Unwrapped from the branch of the reference's phase."""
+        phase = np.unwrap(np.angle(self.values))
+        start = np.angle(self.reference)
+        phase += 2 * math.pi * round((start - phase[0]) / (2 * math.pi))
+        return np.degrees(phase)
+
+    def crossing(self, what: str) -> float | None:
+        """The first frequency where the magnitude falls 3 dB below the reference's ("db"), or
+        the phase lags the reference's by 90 degrees ("phase"); log-interpolated."""
+        if what == "db":
+            with np.errstate(divide="ignore"):
+                level = self.magnitude_db - 20 * np.log10(abs(self.reference))
+            goal = -3.0
+        else:
+            level = self.phase_deg - round(math.degrees(np.angle(self.reference)) / 180) * 180
+            goal = -90.0
+        f = self.frequencies
+        for k in range(1, len(f)):
+            if level[k - 1] > goal >= level[k]:
+                w = (goal - level[k - 1]) / (level[k] - level[k - 1])
+                return float(10 ** (math.log10(f[k - 1]) + w * (math.log10(f[k]) -
+                                                                  math.log10(f[k - 1]))))
+        return None
+
+
+def linear_response(lin: Linear, input: str, output: str, frequencies) -> Response:
+    values = lin.response(input, output, frequencies)
+    gain = lin.static_gain(input, output)
+    reference = gain if gain is not None and gain != 0 else values[0]
+    return Response(input, output, np.asarray(frequencies, float), values, reference,
+                    "the linear model", reference is gain)
+
+
+def default_range(lin: Linear) -> tuple[float, float]:
+    """A decade below the slowest mode to a decade above the fastest, in whole decades."""
+    rates = np.abs(lin.eigenvalues)
+    rates = rates[rates > 0] / (2 * math.pi)
+    if not len(rates):
+        return 0.1, 100.0
+    low = 10 ** math.floor(math.log10(rates.min() / 10))
+    high = 10 ** math.ceil(math.log10(rates.max() * 10))
+    return low, min(high, low * 1e6)
+
+
+SAMPLES_PER_PERIOD = 64
+PERIODS_ANALYSED = 4
+
+
+def simulated_response(model, at: dict, input: str, output: str, frequencies,
+                       amplitude: float, lin: Linear, progress=None) -> Response:
+    """The response as a test bench measures it: at each frequency a sine of `amplitude` on
+    the input around the operating point, from its steady state; the transients of the
+    slowest mode left to decay (eight time constants, at least two periods), then the
+    fundamental of the output over whole periods against that of the input."""
+    point = operating_point(model, at)
+    decaying = [-v.real for v in lin.eigenvalues if v.real < 0]
+    settle = 8 / min(decaying) if decaying else 0.0
+    values = []
+    for k, f in enumerate(frequencies):
+        period = 1 / f
+        settled = max(2, math.ceil(settle / period))
+        count = (settled + PERIODS_ANALYSED) * SAMPLES_PER_PERIOD
+        times = point.t + np.arange(count + 1) * (period / SAMPLES_PER_PERIOD)
+        given = {**point.values, bench("amplitude", input): amplitude,
+                 bench("frequency", input): float(f)}
+        try:
+            results = run(model, given, settings={"start": point.t, "stop": float(times[-1]),
+                                                  "init": "steady"}, times=times)
+        except ModelError as exc:
+            raise ModelError(f"{exc.message} (the sine at {f:.4g} Hz)", exc.place, exc.time,
+                             exc.member) from None
+        window = slice(count - PERIODS_ANALYSED * SAMPLES_PER_PERIOD, count)
+        t = times[window]
+        phasor = np.exp(-2j * math.pi * f * t)
+        y = results.series[output][window, 0]
+        u = results.series[input][window, 0]
+        values.append(np.sum((y - y.mean()) * phasor) / np.sum((u - u.mean()) * phasor))
+        if progress is not None:
+            progress(k + 1, len(frequencies))
+    values = np.array(values)
+    gain = _large_signal_gain(model, at, point, input, output, amplitude)
+    return Response(input, output, np.asarray(frequencies, float), values,
+                    values[0] if gain is None else gain,
+                    f"simulation at amplitude {amplitude:g}", gain is not None)
+
+
+def _large_signal_gain(model, at, point: Operating, input, output, amplitude) -> float | None:
+    """The static gain over the sine's swing: the steady states at the operating value plus
+    and minus the amplitude (None where one of them does not exist)."""
+    op = model.parameters(point.values)[bench("op", input)]
+    ends = []
+    for sign in (1, -1):
+        try:
+            end = operating_point(model, {**at, input: op + sign * amplitude}, x=point.x)
+        except ModelError:
+            return None
+        evaluate = model.bind(model.parameters(end.values))
+        ends.append(_variable(model, evaluate, end.t, end.x, output))
+    gain = (ends[0] - ends[1]) / (2 * amplitude)
+    return gain if gain != 0 else None
+
+
+# ---- steady characteristics ---------------------------------------------------------------------
+
+
+def steady_sweep(model, at: dict, name: str, points, record: list[str]):
+    """The steady states at each value of `name` (a parameter or an input), each Newton
+    solve starting from the last one's solution; where it fails, the step to the value is
+    halved (continuation), down to a 256th. (values, {record name: array})."""
+    first = operating_point(model, {**at, name: float(points[0])})
+    x, last = first.x, float(points[0])
+    out = {r: [] for r in record}
+    values = first.values
+    for target in points:
+        target = float(target)
+        step = target - last
+        value = last
+        while value != target:
+            trial = target if abs(step) >= abs(target - value) else value + step
+            try:
+                point = operating_point(model, {**at, name: trial}, x=x)
+            except ModelError as exc:
+                if abs(step) < abs(target - last) / 256 or abs(step) == 0:
+                    raise ModelError(f"no steady state at {name} = {target:g}: "
+                                     + exc.message.replace("init = steady: no steady state "
+                                                           "found: ", ""), None, exc.time) \
+                        from None
+                step /= 2
+                continue
+            x, value, values = point.x, trial, point.values
+        last = target
+        evaluate = model.bind(model.parameters(values))
+        for r in record:
+            out[r].append(_variable(model, evaluate, first.t, x, r) if r not in model.STATES
+                          else float(x[model.STATES.index(r)]))
+    return np.array([float(v) for v in points]), {r: np.array(v) for r, v in out.items()}
