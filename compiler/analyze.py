@@ -60,6 +60,14 @@ def _g(value: float, digits: int = 4) -> str:
     return format(float(value), f".{digits}g")
 
 
+def _time_note(model) -> None:
+    """A steady state of a model that changes in time is one at its start: say so."""
+    if model.TIME_PLACES:
+        file, line, _ = model.TIME_PLACES[0]
+        print(f"polesynth: note: the model depends on time ({file}:{line}); its steady states "
+              "are those at the start of the run, its sources held there", file=sys.stderr)
+
+
 # ---- linearize ---------------------------------------------------------------------------------
 
 
@@ -80,6 +88,8 @@ def linearize(args) -> int:
             raise error(f"--at {held[0]}: with --time the inputs take the values of the run "
                         "(a source as written; an undetermined input its operating value); "
                         "set the parameters only")
+    if time is None:
+        _time_note(model)
     try:
         lin = linear_model(model, at, time)
     except ModelError as exc:
@@ -123,7 +133,10 @@ def linear_text(lin, model) -> str:
              f"states ({len(lin.states)}): " + ", ".join(_with_unit(n, lin.units)
                                                          for n in lin.states),
              f"inputs ({len(lin.inputs)}): " + ", ".join(_with_unit(n, lin.units)
-                                                         for n in lin.inputs),
+                                                         for n in lin.inputs)]
+    for name, (text, place) in model.SOURCES.items():
+        lines.append(f"  {name}: its source `{text}` ({place[0]}:{place[1]}) set aside")
+    lines += [
              f"outputs ({len(lin.outputs)}): " + ", ".join(_with_unit(n, lin.units)
                                                            for n in lin.outputs)]
     for title, matrix, rows, columns in (("A", lin.A, lin.states, lin.states),
@@ -133,8 +146,8 @@ def linear_text(lin, model) -> str:
         lines += ["", f"{title} ="] + _matrix(matrix, rows, columns)
     lines += ["", "eigenvalues: natural frequency, damping"]
     for v in lin.eigenvalues:
-        value = _g(v.real) if v.imag == 0 else f"{_g(v.real)} {'+-'[v.imag < 0]} " \
-                                                 f"{_g(abs(v.imag))}j"
+        value = _g(v.real) if v.imag == 0 else \
+            f"{_g(v.real)} {'-' if v.imag < 0 else '+'} {_g(abs(v.imag))}j"
         wn = abs(v)
         if wn == 0:
             lines.append(f"  {value:<26} (at rest: an integrator)")
@@ -270,6 +283,7 @@ def steady(args) -> int:
         raise error(f"--at {name}: `{name}` is the swept one")
     check_at(model, {name: 0.0}, "--sweep")
     record = list(model.OUTPUTS) if record is None else record
+    _time_note(model)
     try:
         values, table = analysis.steady_sweep(model, at, name, points, record)
     except ModelError as exc:

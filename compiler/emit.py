@@ -830,6 +830,10 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         bench=bench,
         bench_sources=[(name, _source_text(name, eq), place_of(eq.span))
                        for name, eq in bench.sources.items()] if bench is not None else [],
+        time_places=sorted({place_of(st.span) for st in plan.steps if isinstance(st, Assign)
+                            and not st.static and st.equation.template.uses_time
+                            and not st.equation.origin.startswith("the bench's")
+                            and not st.target.startswith("source(")}),
         start_from_dynamics=start_from_dynamics,
         crossings=crossings,
         conditions=conditions,

@@ -76,17 +76,19 @@ def open_inputs(flat: System, requested: list[str], outputs: list[str] | None) -
     reduced = reduce_index(flat)
     for name in requested:
         _check_input(reduced, name)
+    if outputs is None and reduced.simulate is not None:
+        outputs = [n for n in record_list(reduced, reduced.simulate)
+                   if n not in requested and n in reduced.index]
     for name in outputs or []:
         _check_output(reduced, name)
-    targets = [f"der({s})" for s in reduced.states] + [n for n in outputs or []]
-    free = undetermined(reduced, [n for n in requested if _is_free(reduced, n)], targets)
-    if outputs is None:
-        outputs = record_list(reduced, reduced.simulate) if reduced.simulate else \
-            [v.name for v in reduced.variables if v.name not in reduced.states
-             and "." not in v.name and not v.name.startswith("der(")]
-        outputs = [n for n in outputs if n not in requested + free and n in reduced.index]
-        free = undetermined(reduced, [n for n in requested if n in free] + free,
-                            targets + outputs)
+    targets = [f"der({s})" for s in reduced.states] + (outputs or [])
+    chosen = [n for n in requested if _is_free(reduced, n)]
+    # what is measured is no input: the outputs are not given
+    free = undetermined(reduced, chosen, targets, avoid=set(outputs or ()))
+    if outputs is None:  # the component's own variables
+        outputs = [v.name for v in reduced.variables if "." not in v.name and not
+                   v.name.startswith("der(") and v.name not in requested + free]
+        free = undetermined(reduced, free, targets + outputs, avoid=set(outputs))
     inputs = list(dict.fromkeys(requested + free))
     sources = {}
     determined = [n for n in requested if n not in free]
@@ -159,7 +161,8 @@ def _reads(step, system: System) -> set[str]:
     return {system.variables[v].name for v in step_inputs(step, system)}
 
 
-def undetermined(system: System, chosen: list[str], targets: list[str], only=None) -> list[str]:
+def undetermined(system: System, chosen: list[str], targets: list[str], only=None,
+                 avoid=frozenset()) -> list[str]:
     """The variables to give so that the equations determine every other one that the
     `targets` depend on (the states are given): `chosen` first, then the component's own
     variables before those of its parts, in declaration order. Structural: a variable can be
@@ -198,10 +201,13 @@ def undetermined(system: System, chosen: list[str], targets: list[str], only=Non
     deficit = len(unknown) - len(match)
     if deficit <= 0:
         return []
-    depth = {v: system.variables[v].name.count(".") for v in unknown}
+    # an open end first: a variable of the component itself, in fewest equations (a force
+    # that only drives a mass, not the reaction that also enters the gear's balance)
+    rank = {v: (system.variables[v].name.count("."), len(by_var.get(v, ())), v) for v in unknown}
     candidates = [index[n] for n in chosen if n in index] + sorted(
         (v for v in unknown if system.variables[v].name not in chosen
-         and not system.variables[v].name.startswith("der(")), key=lambda v: (depth[v], v))
+         and system.variables[v].name not in avoid
+         and not system.variables[v].name.startswith("der(")), key=rank.__getitem__)
     if only is not None:
         candidates = [index[n] for n in only]
     out = []

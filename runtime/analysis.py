@@ -230,12 +230,13 @@ class Response:
         return np.degrees(phase)
 
     def crossing(self, what: str) -> float | None:
-        """The first frequency where the magnitude falls 3 dB below the reference's ("db"), or
-        the phase lags the reference's by 90 degrees ("phase"); log-interpolated."""
+        """The first frequency where the magnitude falls to half the reference's power
+        ("db": 1/sqrt(2), the -3 dB of a bandwidth, exactly 1/(2 pi tau) for a lag), or the
+        phase lags the reference's by 90 degrees ("phase"); log-interpolated."""
         if what == "db":
             with np.errstate(divide="ignore"):
                 level = self.magnitude_db - 20 * np.log10(abs(self.reference))
-            goal = -3.0
+            goal = 20 * math.log10(math.sqrt(0.5))
         else:
             level = self.phase_deg - round(math.degrees(np.angle(self.reference)) / 180) * 180
             goal = -90.0
