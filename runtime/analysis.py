@@ -277,37 +277,60 @@ def simulated_response(model, at: dict, input: str, output: str, frequencies,
     """The response as a test bench measures it: at each frequency a sine of `amplitude` on
     the input around the operating point, from its steady state; the transients of the
     slowest mode left to decay (eight time constants, at least two periods), then the
-    fundamental of the output over whole periods against that of the input."""
+    fundamentals of output and input over the last four periods, by least squares. The
+    frequencies run as families, those within an octave whose runs last within a factor of two
+    of each other together: one run, each member on its own steps (in threads, natively)."""
+    from .sweeps import Members
+
     point = operating_point(model, at)
     decaying = [-v.real for v in lin.eigenvalues if v.real < 0]
     settle = 8 / min(decaying) if decaying else 0.0
-    values = []
-    for k, f in enumerate(frequencies):
-        period = 1 / f
-        settled = max(2, math.ceil(settle / period))
-        count = (settled + PERIODS_ANALYSED) * SAMPLES_PER_PERIOD
-        times = point.t + np.arange(count + 1) * (period / SAMPLES_PER_PERIOD)
-        given = {**point.values, bench("amplitude", input): amplitude,
-                 bench("frequency", input): float(f)}
+    frequencies = np.asarray(frequencies, dtype=float)
+    lasting = np.array([(max(2, math.ceil(settle * f)) + PERIODS_ANALYSED) / f
+                        for f in frequencies])
+    key = bench("frequency", input)
+    values = np.empty(len(frequencies), complex)
+    order = list(np.argsort(-lasting))  # the longest runs first
+    while order:
+        first = order[0]  # a family shares its output times: within an octave, too
+        group = [k for k in order if lasting[k] >= lasting[first] / 2
+                 and frequencies[first] / 2 <= frequencies[k] <= 2 * frequencies[first]]
+        order = [k for k in order if k not in group]
+        stop = point.t + float(lasting[group[0]])
+        step = 1 / (SAMPLES_PER_PERIOD * frequencies[group].max())
+        times = np.append(np.arange(point.t, stop, step), stop)
+        family = Members({key: frequencies[group]},
+                         [f"{key}={f:.6g}" for f in frequencies[group]], False)
+        given = {**point.values, bench("amplitude", input): amplitude}
+        given.pop(key, None)
         try:
-            results = run(model, given, settings={"start": point.t, "stop": float(times[-1]),
-                                                  "init": "steady"}, times=times)
+            results = run(model, given, settings={"start": point.t, "stop": stop,
+                                                  "init": "steady"}, times=times,
+                          members=family)
         except ModelError as exc:
-            raise ModelError(f"{exc.message} (the sine at {f:.4g} Hz)", exc.place, exc.time,
-                             exc.member) from None
-        window = slice(count - PERIODS_ANALYSED * SAMPLES_PER_PERIOD, count)
-        t = times[window]
-        phasor = np.exp(-2j * math.pi * f * t)
-        y = results.series[output][window, 0]
-        u = results.series[input][window, 0]
-        values.append(np.sum((y - y.mean()) * phasor) / np.sum((u - u.mean()) * phasor))
+            raise ModelError(f"{exc.message} (the bench's sine on `{input}`)", exc.place,
+                             exc.time, exc.member) from None
+        for j, k in enumerate(group):
+            window = times >= stop - PERIODS_ANALYSED / frequencies[k] - 1e-12 * stop
+            t = times[window]
+            y = _fundamental(t, results.series[output][window, j], frequencies[k])
+            u = _fundamental(t, results.series[input][window, j], frequencies[k])
+            values[k] = y / u
         if progress is not None:
-            progress(k + 1, len(frequencies))
-    values = np.array(values)
+            progress(len(frequencies) - len(order), len(frequencies))
     gain = _large_signal_gain(model, at, point, input, output, amplitude)
-    return Response(input, output, np.asarray(frequencies, float), values,
+    return Response(input, output, frequencies, values,
                     values[0] if gain is None else gain,
                     f"simulation at amplitude {amplitude:g}", gain is not None)
+
+
+def _fundamental(t, y, f) -> complex:
+    """The complex amplitude of y's component at frequency f (y ~ c + Re(a e^(j w t))), by
+    least squares over whole periods."""
+    w = 2 * math.pi * f
+    basis = np.column_stack([np.ones_like(t), np.cos(w * t), np.sin(w * t)])
+    (_, a, b), *_ = np.linalg.lstsq(basis, y, rcond=None)
+    return complex(a, -b)
 
 
 def _large_signal_gain(model, at, point: Operating, input, output, amplitude) -> float | None:

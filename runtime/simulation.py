@@ -94,14 +94,14 @@ def members_of(model, given: dict) -> Members:
 
 
 def run(model, given: dict | None = None, progress=None, backend: str | None = None,
-        settings: dict | None = None, times=None) -> Results:
+        settings: dict | None = None, times=None, members: Members | None = None) -> Results:
     """Simulate as the model's `simulate` block says; `given` overrides parameter values,
     `backend` the block's choice of backend, `settings` some of its settings, `times` the
-    output times."""
+    output times, `members` its sweeps (an analysis's own family)."""
     given = dict(given or {})
     began = clock.perf_counter()
     with np.errstate(all="ignore"):  # NaN and overflow are reported as errors, not as warnings
-        return _run(model, given, began, progress, backend, settings, times)
+        return _run(model, given, began, progress, backend, settings, times, members)
 
 
 def _native(model, s: Settings, p: dict):
@@ -128,10 +128,10 @@ def _native(model, s: Settings, p: dict):
 SCALAR_BATCH = 8
 
 
-def _run(model, given, began, progress, backend, overrides=None, times=None):
+def _run(model, given, began, progress, backend, overrides=None, times=None, members=None):
     from dataclasses import replace
 
-    members = members_of(model, given)
+    members = members_of(model, given) if members is None else members
     p = model.parameters({**given, **members.values})
     s = read_settings(model, p, overrides)
     if backend is not None:
