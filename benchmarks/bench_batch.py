@@ -30,7 +30,7 @@ component Oscillator {
 
 
 def main():
-    from polesynth.compiler.api import load
+    from polesynth import load
 
     rows = []
     for method, extra in (("rk4", "step = 1e-2;"), ("lsoda", "")):

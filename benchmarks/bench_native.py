@@ -25,7 +25,7 @@ STROKE = 6.8e-4
 
 
 def in_process():
-    from polesynth.compiler.api import load
+    from polesynth import load
     from polesynth.runtime.simulation import run
 
     model = load(str(FIG4)).module

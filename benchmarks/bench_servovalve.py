@@ -46,7 +46,7 @@ def end_to_end():
 
 
 def methods(quick: bool):
-    from polesynth.compiler.api import load
+    from polesynth import load
     from polesynth.runtime import integrate, newton
 
     rows, results = [], {}

@@ -783,6 +783,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     settings, sweeps = _simulate_code(system, simulate, e)
     units = {v.name: v.unit for v in system.variables if v.unit}
     units.update({p.name: p.unit for p in system.params.values() if p.unit})
+    docs = {v.name: v.doc for v in system.variables if v.doc}
+    docs.update({p.name: p.doc for p in system.params.values() if p.doc})
     if goal_outputs is not None:  # a state the goal names is an input too, not only its init
         goal_inputs = [n for n in plan.inputs if n not in states or n in goal_inputs]
     else:
@@ -820,6 +822,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         corners=_corners(plan, system, e) + _time_events(plan, system, e)
         if goal_outputs is None else [],
         units=units,
+        docs=docs,
         names=[(v.name, e.names[v.name]) for v in system.variables],
         places=list(e.places.items()),
         functions=e.functions,

@@ -29,6 +29,11 @@ def _save(fig, path: str) -> None:
 
 
 def plot(results: Results, path: str) -> None:
+    _save(figure(results), path)
+
+
+def figure(results: Results):
+    """The figure of a run: one panel per recorded variable, one curve per member."""
     import numpy as np
 
     plt = _pyplot()
@@ -56,7 +61,8 @@ def plot(results: Results, path: str) -> None:
     axes[-1, 0].set_xlabel("time [s]")
     title = f"{results.component}: {results.title}" if results.title else results.component
     fig.suptitle(textwrap.fill(title, 90), fontsize="medium")
-    _save(fig, path)
+    fig.tight_layout()
+    return fig
 
 
 def bode(responses, path: str, title: str, labels=None) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 import os
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -28,6 +28,7 @@ class Results:
     event_rows: list | None = None
     backend: str = "python"  # or the native engine that ran it: "IDAS", "CVODES"
     fallback: str | None = None  # why the native backend did not apply, where it was asked for
+    docs: dict = field(default_factory=dict)  # name -> its documentation in the spec
 
     def column_names(self, name: str) -> list[str]:
         if self.members.size == 1 and not self.members.labels[0]:
@@ -123,6 +124,69 @@ class Results:
         with open(path, "wb") as f:
             np.savez(f, **arrays)
 
+    # ---- as data: pandas, xarray --------------------------------------------------------
+
+    def to_pandas(self):
+        """A DataFrame with the time as index and a column per record entry; a family's or a
+        study's columns are a MultiIndex (variable, member, the swept parameters)."""
+        pd = _need("pandas")
+        index = pd.Index(self.times, name="time")
+        names = list(self.series)
+        if self.members.size == 1 and not self.members.labels[0]:
+            return pd.DataFrame({n: self.series[n][:, 0] for n in names}, index=index)
+        swept = list(self.members.values)
+        tuples = [(n, k, *(float(self.members.values[p][k]) for p in swept))
+                  for n in names for k in range(self.members.size)]
+        columns = pd.MultiIndex.from_tuples(tuples, names=["variable", "member", *swept])
+        table = np.column_stack([self.series[n] for n in names])
+        return pd.DataFrame(table, index=index, columns=columns)
+
+    def to_xarray(self):
+        """A Dataset: a variable per record entry over (time, member), the swept parameters
+        as coordinates along `member`, units and documentation as attributes."""
+        xr = _need("xarray")
+        coords = {"time": ("time", self.times, {"units": "s"}),
+                  "member": ("member", np.arange(self.members.size)),
+                  "label": ("member", np.array(self.members.labels, dtype=str))}
+        for name, values in self.members.values.items():
+            coords[name] = ("member", np.asarray(values, dtype=float),
+                            _attributes(name, self.units, self.docs))
+        data = {name: (("time", "member"), values, _attributes(name, self.units, self.docs))
+                for name, values in self.series.items()}
+        return xr.Dataset(data, coords=coords,
+                          attrs={"component": self.component, "title": self.title,
+                                 "method": self.method, "backend": self.backend})
+
+    def plot(self, path: str | None = None):
+        """The plot of `polesynth run --plot`: written to `path`, or returned as a matplotlib
+        figure (in a notebook, shown)."""
+        from .plots import figure, plot
+
+        if path is not None:
+            plot(self, path)
+            return None
+        return figure(self)
+
+    def _repr_html_(self) -> str:
+        """In Jupyter: the summary as a table, and the plot."""
+        import base64
+        import html
+        import io
+
+        from .plots import figure
+
+        rows = "".join(f"<tr><td>{html.escape(line.strip())}</td></tr>"
+                       for line in self.report().splitlines()[1:])
+        fig = figure(self)
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=80)
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
+        image = base64.b64encode(buffer.getvalue()).decode()
+        return (f"<div><b>{html.escape(self.report().splitlines()[0])}</b><table>{rows}</table>"
+                f'<img src="data:image/png;base64,{image}"/></div>')
+
     def summary(self) -> dict[str, dict[str, float]]:
         """Statistics over the members of each recorded variable at the end of the run."""
         out = {}
@@ -158,3 +222,21 @@ class Results:
             for column, v in zip(self.column_names(name), values[-1]):
                 lines.append(f"  {column} = {v:.6g}{unit}")
         return "\n".join(lines)
+
+
+def _need(module: str):
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise ImportError(f"{module} is not installed: pip install 'polesynth[data]'") from None
+
+
+def _attributes(name: str, units: dict, docs: dict) -> dict:
+    out = {}
+    if name in units:
+        out["units"] = units[name]
+    if docs.get(name):
+        out["long_name"] = docs[name]
+    return out

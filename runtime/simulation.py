@@ -101,7 +101,9 @@ def run(model, given: dict | None = None, progress=None, backend: str | None = N
     given = dict(given or {})
     began = clock.perf_counter()
     with np.errstate(all="ignore"):  # NaN and overflow are reported as errors, not as warnings
-        return _run(model, given, began, progress, backend, settings, times, members)
+        results = _run(model, given, began, progress, backend, settings, times, members)
+    results.docs = getattr(model, "DOCS", {})
+    return results
 
 
 def _native(model, s: Settings, p: dict):

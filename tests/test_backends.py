@@ -19,7 +19,7 @@ EVENTS = ["msl/ControlledTemperature.spec"]
 
 
 def run(path, backend):
-    from polesynth.compiler.api import load
+    from polesynth import load
     from polesynth.runtime.simulation import run as simulate
 
     return simulate(load(str(ROOT / "specs" / path)).module, {}, None, backend)

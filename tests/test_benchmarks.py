@@ -29,7 +29,7 @@ def test_chain_benchmark_spec_computes_both_directions(cli, tmp_path):
 
 
 def test_hand_written_yardstick_agrees_with_the_synthesized_model(cli, tmp_path):
-    from polesynth.compiler.api import load
+    from polesynth import load
 
     results = load(str(ROOT / "tests" / "specs" / "servovalve_cases.spec"), "ShortRK4")
     ours = results.run()

@@ -80,7 +80,7 @@ def test_dot_shows_what_each_step_computes(cli):
 
 
 def test_a_plot_is_titled_by_the_component_and_its_documentation(write):
-    from polesynth.compiler.api import load
+    from polesynth import load
     from polesynth.compiler.emit import plot_title
 
     path = write("decay.spec", """\

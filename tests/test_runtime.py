@@ -410,7 +410,7 @@ def test_an_exception_in_a_host_function(cli, write, tmp_path):
 def test_the_progress_bar_moves_with_the_time(write, method):
     import io
 
-    from polesynth.compiler.api import load
+    from polesynth import load
     from polesynth.runtime.progress import Progress
     from polesynth.runtime.simulation import run
 
@@ -430,7 +430,7 @@ def test_the_progress_bar_moves_with_the_time(write, method):
 
 
 def test_python_api(tmp_path):
-    from polesynth.compiler.api import load
+    from polesynth import load
 
     model = load(str(ROOT / "specs" / "examples" / "decay.spec"))
     results = model.run(tau=0.25)

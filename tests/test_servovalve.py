@@ -30,7 +30,7 @@ def run(cli, tmp_path, spec, *args, component=None):
 @pytest.fixture(scope="module")
 def settled(tmp_path_factory):
     """Fig. 4 at 2 V, run for 0.3 s, and the steady-state solve of the same spec."""
-    from polesynth.compiler.api import load
+    from polesynth import load
 
     dynamic = load(str(CASES), "Settle").run({"Uamp": 2})
     steady = load(str(CASES), "Steady").run()
@@ -105,7 +105,7 @@ def central_differences(f, t, x):
 def test_the_jacobian_of_the_derivatives_through_the_loop_agrees_with_differences():
     # the implicit methods take d der(x)/dx from the generated code: forward mode through the
     # loop block, whose tears move with the states; for a batch, member by member
-    from polesynth.compiler.api import load
+    from polesynth import load
 
     module = load(str(FIGS / "fig4_step.spec")).module
     assert module.HAS_JACOBIAN
@@ -137,7 +137,7 @@ def test_the_jacobian_of_the_derivatives_through_the_loop_agrees_with_difference
 
 @pytest.fixture(scope="module")
 def figures(tmp_path_factory):
-    from polesynth.compiler.api import load
+    from polesynth import load
 
     return {name: load(str(FIGS / f"{name}.spec")).run()
             for name in ("fig4_step", "fig5_pressure", "fig6_jump", "fig7_jump_pressure")}

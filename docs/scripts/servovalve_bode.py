@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from polesynth.compiler.api import load
+from polesynth import load
 from polesynth.runtime.plots import bode
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -1,0 +1,201 @@
+"""A model for notebooks and scripts: one component of a spec, compiled when first needed, with
+its runs, goals, plan and analyses as methods. Errors are raised as `SpecError` (about the
+spec) or `ModelError` (about a run)."""
+
+from __future__ import annotations
+
+import html
+import json
+from dataclasses import dataclass
+
+from polesynth.compiler.build import compile_model
+from polesynth.compiler.commands import _check_sets
+from polesynth.runtime.results import Results
+from polesynth.runtime.simulation import compute as evaluate_goal
+from polesynth.runtime.simulation import run as simulate
+
+
+@dataclass(frozen=True)
+class Parameter:
+    default: float | None  # None: it has none, and a run needs a value
+    unit: str | None
+    doc: str
+
+
+class Model:
+    def __init__(self, path: str, component: str | None = None):
+        self.path = str(path)
+        self.component = component
+        self._compiled = None
+        self._plan = None
+
+    @property
+    def module(self):
+        """The generated module of the dynamics, compiled when first needed (a component with
+        only goals has none, and is used through `compute`)."""
+        if self._compiled is None:
+            self._compiled = compile_model(self.path, self.component, "run")
+        return self._compiled.module
+
+    @property
+    def warnings(self):
+        return self.module and self._compiled.warnings
+
+    @property
+    def parameters(self) -> dict[str, Parameter]:
+        """Every settable parameter: its default (following the others' defaults), unit and
+        documentation."""
+        module = self.module
+        defaults = module.parameters({n: 0.0 for n in module.REQUIRED})
+        docs = getattr(module, "DOCS", {})
+        return {name: Parameter(None if name in module.REQUIRED else _number(defaults[name]),
+                                module.UNITS.get(name), docs.get(name, ""))
+                for name in module.SETTABLE}
+
+    def run(self, values: dict[str, float] | None = None, backend: str | None = None,
+            **more: float) -> Results:
+        """Simulate as the `simulate` block says; `values` (or keywords) override parameters."""
+        given = {**(values or {}), **more}
+        _check_sets(self.module, given)
+        return simulate(self.module, given, backend=backend)
+
+    def compute(self, goal: str | None = None, values: dict[str, float] | None = None,
+                **more: float) -> dict[str, float]:
+        """Solve a goal ("a, b -> c", or the component's only goal) for the given values."""
+        compiled = compile_model(self.path, self.component, "compute", goal)
+        model = compiled.module
+        given = {**(values or {}), **more}
+        _check_sets(model, given, model.GOAL_INPUTS)
+        return evaluate_goal(model, given)
+
+    @property
+    def plan(self) -> dict:
+        """The plan of the dynamics as data, as `polesynth plan --format json` prints it."""
+        if self._plan is None:
+            self._plan = json.loads(_plan_output(self.path, self.component, "json"))
+        return self._plan
+
+    def plan_text(self) -> str:
+        return _plan_output(self.path, self.component, "text")
+
+    # ---- analyses (see runtime/analysis and docs/analysis.md) ---------------------------
+
+    def bench(self, inputs=(), outputs=None):
+        """The test bench's module of the analyses: the component driven through `inputs`
+        (and whatever it leaves undetermined), recording `outputs`."""
+        from polesynth.compiler.build import compile_bench
+
+        return compile_bench(self.path, self.component, list(inputs),
+                             list(outputs) if outputs is not None else None).module
+
+    def linearize(self, inputs=(), outputs=None, at: dict | None = None,
+                  time: float | None = None):
+        """A, B, C, D at the steady state with `at` (parameters and inputs), or at `time` of
+        a run of the model as written."""
+        from polesynth.compiler.analyze import check_at
+        from polesynth.runtime.analysis import linearize
+
+        bench = self.bench(inputs, outputs)
+        return linearize(bench, check_at(bench, dict(at or {})), time)
+
+    def freqresp(self, input: str, output: str, frequencies=None, amplitude: float | None = None,
+                 at: dict | None = None):
+        """The frequency response of `output` to `input` at `frequencies` (Hz; default: a
+        decade beyond the modes on either side), from the linear model, or by simulation with
+        a sine of `amplitude`."""
+        import numpy as np
+
+        from polesynth.compiler.analyze import check_at
+        from polesynth.runtime import analysis
+
+        bench = self.bench([input], [output])
+        at = check_at(bench, dict(at or {}))
+        lin = analysis.linearize(bench, at)
+        if frequencies is None:
+            low, high = analysis.default_range(lin)
+            frequencies = np.logspace(np.log10(low), np.log10(high), 200)
+        if amplitude is None:
+            return analysis.linear_response(lin, input, output, frequencies)
+        return analysis.simulated_response(bench, at, input, output, frequencies, amplitude,
+                                           lin)
+
+    def steady(self, name: str, values, record=None, at: dict | None = None):
+        """The steady states over `values` of `name` (a parameter or an input), by
+        continuation: (values, {recorded name: array})."""
+        from polesynth.compiler.analyze import check_at
+        from polesynth.runtime.analysis import steady_sweep
+
+        bench = self.bench([], record)
+        if name not in bench.SETTABLE and name not in bench.INPUTS:
+            bench = self.bench([name], record)
+        at = check_at(bench, dict(at or {}))
+        check_at(bench, {name: 0.0})
+        return steady_sweep(bench, at, name, values, list(record or bench.OUTPUTS))
+
+    def fit(self, data, parameters: dict, fixed: dict | None = None):
+        """Least squares of the recorded variables against `data` (a CSV's path, or a dict
+        with "time" and columns named as a run writes them). `parameters`: name -> start, or
+        (start, low, high)."""
+        import numpy as np
+
+        from polesynth.compiler.analyze import read_data
+        from polesynth.runtime.fitting import Parameter as Fitted
+        from polesynth.runtime.fitting import fit
+
+        if isinstance(data, dict):
+            times = np.asarray(data["time"], dtype=float)
+            columns = {k: np.asarray(v, dtype=float) for k, v in data.items() if k != "time"}
+        else:
+            times, columns = read_data(str(data))
+        chosen = [Fitted(n, *(v if isinstance(v, (tuple, list)) else (v,)))
+                  for n, v in parameters.items()]
+        fixed = dict(fixed or {})
+        _check_sets(self.module, {**fixed, **{p.name: p.start for p in chosen}})
+        return fit(self.module, times, columns, chosen, fixed)
+
+    # ---- display ----------------------------------------------------------------------------
+
+    def __repr__(self) -> str:
+        return f"<polesynth model {self.module.COMPONENT} of {self.path}>"
+
+    def _repr_html_(self) -> str:
+        """In Jupyter: the plan's summary and the parameters."""
+        summary = "\n".join(self.plan_text().splitlines()[:4])
+        esc = html.escape
+        rows = "".join(
+            f"<tr><td><code>{esc(n)}</code></td>"
+            f"<td>{'(none)' if p.default is None else format(p.default, '.6g')}</td>"
+            f"<td>{esc(p.unit or '')}</td><td>{esc(p.doc)}</td></tr>"
+            for n, p in self.parameters.items())
+        return (f"<div><b>{html.escape(self.module.COMPONENT)}</b> "
+                f"<small>{html.escape(self.path)}</small><pre>{html.escape(summary)}</pre>"
+                "<details><summary>parameters</summary><table><tr><th>name</th><th>default</th>"
+                f"<th>unit</th><th>doc</th></tr>{rows}</table></details></div>")
+
+
+def _number(value):
+    import numpy as np
+
+    return float(np.ravel(value)[0]) if np.ndim(value) else float(value)
+
+
+def _plan_output(path: str, component: str | None, form: str) -> str:
+    from polesynth.compiler import plan_format
+    from polesynth.compiler.build import DYNAMICS, compiling, plan_problem
+    from polesynth.compiler.flatten import flatten
+    from polesynth.compiler.resolve import load_program
+    from polesynth.compiler.structure import reduce_index
+
+    with compiling():
+        program, _ = load_program(path)
+        system = reduce_index(flatten(program, program.component(component),
+                                      import_hosts=False))
+        plan = plan_problem(system, DYNAMICS)
+    if form == "json":
+        return plan_format.to_json(plan, system)
+    return plan_format.text(plan, system)
+
+
+def load(path, component: str | None = None) -> Model:
+    """The model of `component` (default: the last one) of the spec at `path`."""
+    return Model(path, component)
