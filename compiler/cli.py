@@ -46,11 +46,22 @@ def _parser() -> argparse.ArgumentParser:
 
     run = command("run", "simulate a component as its simulate block says")
     run.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
-    run.add_argument("--out", metavar="FILE", help="write results as CSV (.csv) or NumPy (.npz)")
+    run.add_argument("--out", metavar="FILE", help="write results as CSV (.csv) or NumPy (.npz); "
+                     "any other name is a study's results folder, written chunk by chunk")
     run.add_argument("--plot", metavar="FILE", help="write a plot as PNG (.png) or SVG (.svg)")
     run.add_argument("--backend", choices=("native", "python"),
                      help="native (compiled, the default where it applies) or python; "
                           "overrides the simulate block's `backend`")
+    study = run.add_argument_group("studies (sweeps and Monte Carlo in chunks, docs/studies.md)")
+    study.add_argument("--workers", type=int, metavar="N", help="run the chunks on a local "
+                       "Dask cluster of N processes")
+    study.add_argument("--scheduler", metavar="ADDRESS", help="run the chunks on the Dask "
+                       "cluster of this scheduler (tcp://host:8786)")
+    study.add_argument("--chunk", type=int, metavar="N", help="members a chunk (default 250)")
+    study.add_argument("--resume", action="store_true", help="continue the interrupted study "
+                       "of the --out folder, without running its finished chunks again")
+    study.add_argument("--trajectories", action="store_true", help="keep every member's "
+                       "trajectories in the --out folder, not only the summary")
 
     at = dict(action="append", default=[], metavar="NAME=VALUE",
               help="the operating point: a parameter's or an input's value")

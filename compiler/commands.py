@@ -253,15 +253,17 @@ def run(args) -> int:
     from ..runtime.progress import Progress
     from ..runtime.simulation import run as simulate
 
-    if args.out and not args.out.endswith((".csv", ".npz")):
-        raise error(f"--out {args.out}: the results file ends in .csv or .npz")
     if args.plot and not args.plot.endswith((".png", ".svg")):
         raise error(f"--plot {args.plot}: the plot file ends in .png or .svg")
+    folder = args.out if args.out and not args.out.endswith((".csv", ".npz")) else None
+    _check_study_flags(args, folder)
     compiled = compile_model(args.file, args.component, "run")
     report_warnings(compiled.warnings, args.strict)
     model = compiled.module
     values = parse_sets(args.set)
     _check_sets(model, values)
+    if folder or args.workers or args.scheduler:
+        return _study(args, model, values, folder)
     try:
         with Progress(model.COMPONENT) as progress:
             results = simulate(model, values, progress, args.backend)
@@ -279,4 +281,52 @@ def run(args) -> int:
     for path in (args.out, args.plot):
         if path:
             print(f"wrote {path}")
+    return 0
+
+
+def _check_study_flags(args, folder) -> None:
+    if args.workers is not None and args.workers < 1:
+        raise error(f"--workers {args.workers}: at least 1")
+    if args.workers and args.scheduler:
+        raise error("--workers and --scheduler exclude each other: a local cluster, or the "
+                    "cluster of a scheduler")
+    if args.chunk is not None and args.chunk < 1:
+        raise error(f"--chunk {args.chunk}: at least 1 member a chunk")
+    if (args.resume or args.trajectories) and folder is None:
+        flag = "--resume" if args.resume else "--trajectories"
+        raise error(f"{flag} needs a results folder: --out DIR (a name without .csv or .npz)")
+    if folder and args.plot:
+        raise error("--plot draws every trajectory, and a results folder keeps a summary: "
+                    "write the study to a .npz or .csv file to plot it")
+
+
+def _study(args, model, values, folder) -> int:
+    """A sweep or Monte-Carlo study in chunks: on Dask workers, or here; into a results
+    folder, or gathered as one run's results."""
+    from ..runtime import studies
+
+    try:
+        with studies.StudyProgress(model.COMPONENT) as progress:
+            study = studies.run_study(model, values, args.chunk or studies.CHUNK, args.workers,
+                                      args.scheduler, folder, args.resume, args.trajectories,
+                                      args.backend, progress, args.file)
+        if study.results is not None:
+            if args.out:
+                study.results.write(args.out)
+            if args.plot:
+                from ..runtime.plots import plot
+
+                plot(study.results, args.plot)
+    except ModelError as exc:
+        raise model_error(exc) from None
+    if study.fallback is not None:
+        print(f"polesynth: note: on the Python backend: {study.fallback}", file=sys.stderr)
+    if study.results is not None:
+        print(study.results.report())
+    else:
+        print(studies.report(study, model.COMPONENT, studies.read_method(model, values),
+                            model.UNITS))
+    for path in (args.out, args.plot):
+        if path:
+            print(f"wrote {path}" + ("/summary.npz" if path == folder else ""))
     return 0
