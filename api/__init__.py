@@ -8,13 +8,31 @@
     valve.linearize(inputs=["sv.U"]).A
 
 See docs/api.md. Errors: `SpecError` about a spec, `ModelError` about a run.
+
+The names are loaded when first used: a generated model imports `polesynth.runtime` alone, and
+runs where the compiler is not installed.
 """
 
-from polesynth.compiler import __version__
-from polesynth.compiler.diagnostics import SpecError
-from polesynth.runtime.errors import ModelError
-from polesynth.runtime.results import Results
+from __future__ import annotations
 
-from .model import Model, Parameter, load
+import importlib
 
-__all__ = ["Model", "ModelError", "Parameter", "Results", "SpecError", "__version__", "load"]
+_WHERE = {
+    "load": ".model", "Model": ".model", "Parameter": ".model",
+    "SpecError": "polesynth.compiler.diagnostics", "ModelError": "polesynth.runtime.errors",
+    "Results": "polesynth.runtime.results", "__version__": "polesynth.compiler",
+}
+
+__all__ = sorted(_WHERE)
+
+
+def __getattr__(name: str):
+    if name not in _WHERE:
+        raise AttributeError(f"module 'polesynth' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_WHERE[name], __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return __all__

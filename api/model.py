@@ -59,6 +59,20 @@ class Model:
         _check_sets(self.module, given)
         return simulate(self.module, given, backend=backend)
 
+    def study(self, values: dict[str, float] | None = None, out: str | None = None,
+              workers: int | None = None, scheduler: str | None = None, resume: bool = False,
+              chunk: int | None = None, trajectories: bool = False, backend: str | None = None):
+        """The members of the sweeps in chunks (docs/studies.md): on a local Dask cluster of
+        `workers` processes or that of `scheduler`, else here; into the results folder `out`
+        (streaming summary, resumable), else gathered. A runtime.studies.Study: `.results` when
+        gathered, else `.summary`."""
+        from polesynth.runtime import studies
+
+        given = dict(values or {})
+        _check_sets(self.module, given)
+        return studies.run_study(self.module, given, chunk or studies.CHUNK, workers, scheduler,
+                                 out, resume, trajectories, backend, spec=self.path)
+
     def compute(self, goal: str | None = None, values: dict[str, float] | None = None,
                 **more: float) -> dict[str, float]:
         """Solve a goal ("a, b -> c", or the component's only goal) for the given values."""

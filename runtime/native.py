@@ -390,6 +390,11 @@ def _bound_env(bound) -> tuple:
 
 
 def threads() -> int:
+    """The threads a family's members run in: every core, or POLESYNTH_THREADS (a Dask
+    worker of a local cluster takes one core's share)."""
+    given = os.environ.get("POLESYNTH_THREADS", "")
+    if given.isdigit() and int(given) > 0:
+        return int(given)
     return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
                else os.cpu_count() or 1)
 

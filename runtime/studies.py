@@ -315,8 +315,11 @@ def _on_dask(model, source, given, tasks, monte_carlo, backend, workers, schedul
         if scheduler:
             client = Client(scheduler, timeout="20s")
         else:
+            # each worker process its share of the cores, not every core for its threads
+            share = max(1, _cores() // workers)
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None, silence_logs=40)
+                                   dashboard_address=None, silence_logs=40,
+                                   env={"POLESYNTH_THREADS": str(share)})
             client = Client(cluster)
     except OSError as exc:
         raise ModelError(f"cannot reach the Dask scheduler {scheduler or ''}: {exc}") from None
@@ -342,6 +345,12 @@ def _on_dask(model, source, given, tasks, monte_carlo, backend, workers, schedul
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _cores() -> int:
+    from .native import threads
+
+    return threads()
 
 
 def _summary_arrays(summary: Summary, times, members: Members) -> dict:

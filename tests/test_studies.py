@@ -190,3 +190,29 @@ def test_a_worker_lost_mid_study_has_its_chunks_rerun(spec, single, cluster, tmp
     assert process.returncode == 0, err
     assert len(list(folder.glob("chunk-*.npz"))) == 80
     assert_summary_is(summary_of(folder), single)
+
+
+def test_trajectories_on_request_go_to_the_chunk_files(spec, single, tmp_path):
+    folder = tmp_path / "study"
+    r = polesynth("run", spec, "--out", folder, "--chunk", "1000", "--trajectories")
+    assert r.returncode == 0, r.stderr
+    with np.load(folder / "chunk-000001.npz") as data:
+        assert np.array_equal(data["series:x"], single["x"][:, 1000:])
+
+
+def test_the_progress_of_a_study():
+    import io
+
+    from polesynth.runtime.studies import StudyProgress
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    screen = Terminal()
+    progress = StudyProgress("Slow", screen)
+    progress.begin(1000, 200)
+    time.sleep(0.05)
+    progress.advance(300)
+    shown = screen.getvalue()
+    assert "500/1000 members" in shown and "/s, " in shown and " s left" in shown
