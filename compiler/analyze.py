@@ -1,5 +1,5 @@
-"""What the analysis commands do: `linearize`, `freqresp`, `steady` and `fit`, from parsed
-arguments to printed output, files and exit status. The numbers are runtime/analysis's and
+"""What the analysis and export commands do: `linearize`, `freqresp`, `steady`, `fit` and
+`export`, from parsed arguments to printed output, files and exit status. The numbers are runtime/analysis's and
 runtime/fitting's; this module chooses the bench, checks the names and formats."""
 
 from __future__ import annotations
@@ -439,4 +439,32 @@ def fit(args) -> int:
 
         fitted(result, args.plot, model.COMPONENT, units)
         print(f"wrote {args.plot}")
+    return 0
+
+
+# ---- export ------------------------------------------------------------------------------------
+
+
+def export(args) -> int:
+    from .fmi import export as write_fmu
+
+    if not args.output.endswith(".fmu"):
+        raise error(f"-o {args.output}: an FMU's file ends in .fmu")
+    kinds = ("me", "cs") if args.kind == "both" else (args.kind,)
+    try:
+        done = write_fmu(args.file, args.component, args.output, kinds)
+    except ModelError as exc:
+        raise model_error(exc) from None
+    what = {"me": "Model Exchange", "cs": "Co-Simulation"}
+    counts = done.counts
+    print(f"wrote {args.output}: FMI 2.0, {' and '.join(what[k] for k in kinds)}; "
+          f"{counts['parameters']} parameters ({counts['calculated']} calculated besides), "
+          f"{counts['inputs']} inputs, {counts['states']} states, {counts['tears']} tears, "
+          f"{counts['indicators']} event indicators")
+    if done.binary:
+        print(f"  the binary for this platform: {done.binary}; the C sources in sources/")
+    else:
+        print(f"polesynth: note: {done.why_not}: the FMU holds the C sources only (sources/); "
+              "build them with an FMU importer's tools or export again where a compiler is",
+              file=sys.stderr)
     return 0

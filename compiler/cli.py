@@ -107,10 +107,16 @@ def _parser() -> argparse.ArgumentParser:
     fit.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
     fit.add_argument("--plot", metavar="FILE", help="write data and fit (.png or .svg)")
     fit.add_argument("--backend", choices=("native", "python"))
+
+    fmu = command("export", "export the component as an FMU (FMI 2.0) for other tools")
+    fmu.add_argument("--fmi", required=True, choices=("2.0",), help="the FMI version")
+    fmu.add_argument("--kind", choices=("me", "cs", "both"), default="both",
+                     help="Model Exchange, Co-Simulation or both (the default)")
+    fmu.add_argument("-o", dest="output", required=True, metavar="model.fmu")
     return parser
 
 
-ANALYSES = ("linearize", "freqresp", "steady", "fit")
+ANALYSES = ("linearize", "freqresp", "steady", "fit", "export")
 
 
 def main(argv: list[str] | None = None) -> int:

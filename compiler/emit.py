@@ -802,6 +802,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         parameters=e.parameters(),
         settable=[n for n in system.params if system.params[n].kind == "param"],
         constants=[n for n in system.params if system.params[n].kind == "const"],
+        derived=[n for n, p in system.params.items()
+                 if p.value is not None and p.value.free_symbols],
         required={n: (place_of(p.span), place_of(p.instance))
                   for n, p in system.params.items() if p.value is None},
         param_idents=[(n, e.ident(n)) for n in used_params],

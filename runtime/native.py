@@ -85,7 +85,9 @@ class _Trace:
         self.scales: list = []         # the sum of the magnitudes of each residual's terms
         self.checks: list = []         # (condition, message, place)
         self.blocks: dict = {}         # block number -> its tears
+        self.infos: dict = {}          # block number -> its BlockInfo
         self.modes: dict = {}          # watched relation as written -> its parameter
+        self.mode_values: list = []    # each watched relation's expression, in that order
         self.again = False             # tracing the code a second time
 
     # the runtime's functions, as the generated code calls them
@@ -94,6 +96,7 @@ class _Trace:
         if not again:
             self.blocks[info.number] = [self.ca.SX.sym(f"tear{len(self.tears) + k}")
                                         for k in range(len(info.tears))]
+            self.infos[info.number] = info
         tears = self.blocks[info.number]
         residuals, _, scales, values = fn(tears, env)
         if not again:
@@ -114,6 +117,7 @@ class _Trace:
         Python backend (its value at the last event)."""
         if key not in self.modes:
             self.modes[key] = self.ca.SX.sym(f"mode{len(self.modes)}")
+            self.mode_values.append(value)
         return self.modes[key]
 
     def missing(self, name, place):
@@ -168,7 +172,14 @@ def _runtime(trace: _Trace, ca) -> types.SimpleNamespace:
             out = where(x >= x0, where(x1 > x0, y0 + slope * (x - x0), y1), out)
         return where(x >= xs[-1], ys[-1], out)
 
+    def tear_sensitivity(by_tears, by_states):
+        """As the runtime's: -(dr/dtears)^-1 dr/dx, [tear][state]."""
+        matrix = lambda rows: ca.vertcat(*[ca.horzcat(*row) for row in rows])  # noqa: E731
+        moves = -ca.solve(matrix(by_tears), matrix(by_states))
+        return [[moves[k, j] for j in range(moves.shape[1])] for k in range(moves.shape[0])]
+
     return types.SimpleNamespace(
+        tear_sensitivity=tear_sensitivity,
         BlockInfo=BlockInfo, ModelError=ModelError, step=step, ramp=ramp, trapezoid=trapezoid,
         pulse=pulse, sawtooth=sawtooth, sine=sine, interp=interp, fsign=ca.sign,
         solve_block=trace.solve_block, check=trace.check, mode=trace.mode,
@@ -187,6 +198,26 @@ def _numpy(ca) -> types.SimpleNamespace:
         inf=math.inf, array=lambda values, dtype=None: list(values))  # the blocks' start lists
 
 
+def traced_namespace(model, trace: _Trace) -> dict:
+    """The generated module's code executed once more, with `numpy` and the runtime replaced
+    by the shims: its functions, called with CasADi symbols, record the expression graph."""
+    ca = trace.ca
+    rt, np_ = _runtime(trace, ca), _numpy(ca)
+
+    def importer(name, globals=None, locals=None, fromlist=(), level=0):
+        if name == "numpy":
+            return np_
+        if name == "polesynth":
+            return types.SimpleNamespace(runtime=rt)
+        return builtins.__import__(name, globals, locals, fromlist, level)
+
+    namespace = {"__builtins__": {**vars(builtins), "__import__": importer},
+                 "__name__": model.__name__ + "_traced"}
+    for part in model.__polesynth_code__:
+        exec(part, namespace)
+    return namespace
+
+
 class Native:
     """The model as CasADi functions: the DAE (states x, tears z, parameters p, time t), the
     recorded values and the assertions."""
@@ -197,19 +228,7 @@ class Native:
         if code is None:
             raise NotNative("the model's code is not at hand")
         trace = _Trace(ca)
-        rt, np_ = _runtime(trace, ca), _numpy(ca)
-
-        def importer(name, globals=None, locals=None, fromlist=(), level=0):
-            if name == "numpy":
-                return np_
-            if name == "polesynth":
-                return types.SimpleNamespace(runtime=rt)
-            return builtins.__import__(name, globals, locals, fromlist, level)
-
-        namespace = {"__builtins__": {**vars(builtins), "__import__": importer},
-                     "__name__": model.__name__ + "_traced"}
-        for part in code:
-            exec(part, namespace)
+        namespace = traced_namespace(model, trace)
 
         self.states = list(model.STATES)
         self.record = list(model.RECORD)

@@ -1,0 +1,419 @@
+"""FMI 2.0 export: a component as an FMU for Model Exchange and Co-Simulation.
+
+The FMU computes what `polesynth run` computes, from the same source: the test bench's
+generated module (the plan emitted; see opening: the variables the component leaves
+undetermined are the FMU's inputs) is traced into CasADi expressions as the native backend
+traces it, the parameters too, and CasADi writes the model's functions as C (model.c). A C
+wrapper (templates/fmi2.c.j2) implements the FMI 2.0 API on them: the loop blocks' tears solved
+by Newton's method at every evaluation, the `if` modes held between events, the start problem,
+and a Rosenbrock method for Co-Simulation. Where a C compiler is present, the binary for this
+platform is built; without one the FMU holds the sources only.
+"""
+
+from __future__ import annotations
+
+import datetime
+import os
+import shutil
+import subprocess
+import tempfile
+import uuid
+import zipfile
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from . import __version__
+from .diagnostics import error
+
+_TEMPLATES = os.path.join(os.path.dirname(__file__), "templates")
+
+
+class Exported:
+    def __init__(self, path: str, binary: str | None, why_not: str | None, counts: dict):
+        self.path, self.binary, self.why_not, self.counts = path, binary, why_not, counts
+
+
+def export(file: str, component: str | None, path: str, kinds=("me", "cs")) -> Exported:
+    from .build import compile_bench
+
+    _refuse_hosts(file, component)
+    model = compile_bench(file, component, [], None).module
+    _refuse_whens(model)
+    graph = _Graph(model)
+    identifier = "".join(ch if ch.isalnum() or ch == "_" else "_" for ch in model.COMPONENT)
+    work = tempfile.mkdtemp(prefix="polesynth-fmu-")
+    try:
+        sources = os.path.join(work, "sources")
+        os.makedirs(sources)
+        graph.generate_c(sources, identifier, file, model)
+        binary, why_not = _build(sources, work, identifier)
+        description = model_description(model, graph, identifier, kinds)
+        with open(os.path.join(work, "modelDescription.xml"), "w") as f:
+            f.write(description)
+        _zip(work, path)
+    finally:
+        shutil.rmtree(work, ignore_errors=True)
+    counts = {"parameters": len(graph.independent), "calculated": len(graph.derived),
+              "inputs": len(model.INPUTS), "states": len(model.STATES),
+              "tears": graph.nz, "indicators": graph.ni}
+    return Exported(path, binary, why_not, counts)
+
+
+def _refuse_hosts(file: str, component: str | None) -> None:
+    from .build import compiling
+    from .flatten import flatten
+    from .resolve import load_program
+
+    with compiling():
+        program, _ = load_program(file)
+        system = flatten(program, program.component(component), import_hosts=False)
+    for relation in system.relations:
+        raise error(f"this relation calls the host function `{relation.template.module}."
+                    f"{relation.template.func}`, which an FMU cannot carry (it is Python): an "
+                    "FMU holds the model's equations as C", relation.span)
+
+
+def _refuse_whens(model) -> None:
+    from .diagnostics import Span
+
+    for text, place, *_ in getattr(model, "WHENS", []):
+        raise error(f"`{text}`: the export of `when`s (discrete changes at events) to an FMU "
+                    "is not built yet; the `if`s of a model are exported, with their events",
+                    Span(place[0], place[1], place[2]) if place else None)
+
+
+# ---- the graph -----------------------------------------------------------------------------------
+
+
+class _Graph:
+    """The model traced with symbols for the time, the states, the tears, the parameters, the
+    inputs and the modes; the functions of the FMU, all of (t, x, z, theta, u, modes)."""
+
+    def __init__(self, model):
+        from ..runtime import native
+        from ..runtime.simulation import read_settings
+
+        ca = self.ca = native._casadi()
+        if not getattr(model, "__polesynth_code__", None):
+            raise error("the model's generated code is not at hand; compile it again")
+        trace = native._Trace(ca)
+        namespace = native.traced_namespace(model, trace)
+        bench = {n for n in model.SETTABLE if n.startswith(("op(", "follow(", "amplitude(",
+                                                             "frequency("))}
+        self.inputs = list(model.INPUTS)
+        missing = [n for n in model.REQUIRED]
+        if missing:
+            raise error(f"parameter `{missing[0]}` has no default; an FMU's parameters need "
+                        "start values: give it one in the spec")
+        self.independent = [n for n in model.SETTABLE if n not in bench
+                            and n not in model.DERIVED]
+        self.derived = [n for n in model.SETTABLE if n not in bench and n in model.DERIVED]
+        defaults = model.parameters({})
+        self.theta_start = [float(np.ravel(defaults[n])[0]) for n in self.independent]
+        self.u_start = [float(np.ravel(defaults[f"op({n})"])[0]) for n in self.inputs]
+        settings = read_settings(model, defaults, {"stop": defaults_stop(model, defaults)})
+        self.settings = settings
+        self.steady = settings.init == "steady"
+
+        t = ca.SX.sym("t")
+        x = ca.SX.sym("x", len(model.STATES))
+        theta = ca.SX.sym("theta", len(self.independent))
+        u = ca.SX.sym("u", len(self.inputs))
+        given = {n: theta[k] for k, n in enumerate(self.independent)}
+        for k, n in enumerate(self.inputs):
+            given[f"op({n})"] = u[k]
+            for kind in ("follow", "amplitude", "frequency"):
+                if f"{kind}({n})" in model.SETTABLE:
+                    given[f"{kind}({n})"] = 0.0
+        try:
+            p = namespace["parameters"](given)
+            x0 = namespace["initial_state"](p)
+            bound = namespace["bind"](p)
+            env = native._bound_env(bound)
+            derivatives, records = namespace["evaluate"](env, t, ca.vertsplit(x), "record")
+            crossings = []
+            if getattr(model, "CROSSINGS", None):
+                trace.again = True
+                crossings, _ = namespace["evaluate"](env, t, ca.vertsplit(x), "events")
+            start = None
+            if model.START_EQUATIONS and model.START_FREE:
+                trace.again = True
+                residuals, _, _ = namespace["evaluate"](env, t, ca.vertsplit(x), "start")
+                start = [residuals[k] for k in model.START_ROWS]
+        except native.NotNative as exc:
+            raise error(f"the model cannot be exported: {exc}") from None
+        except Exception as exc:
+            raise error(f"the model's code does not trace into C ({type(exc).__name__}: "
+                        f"{exc})") from None
+
+        sx = lambda v: v if isinstance(v, ca.SX) else ca.SX(float(v))  # noqa: E731
+        z = ca.vertcat(*trace.tears) if trace.tears else ca.SX(0, 1)
+        m = ca.vertcat(*trace.modes.values()) if trace.modes else ca.SX(0, 1)
+        self.nx, self.nz, self.nm = len(model.STATES), len(trace.tears), len(trace.modes)
+        self.ni = len(crossings)
+        args = [t, x, z, theta, u, m]
+        names = ["t", "x", "z", "theta", "u", "modes"]
+        ode = ca.vertcat(*[sx(v) for v in derivatives]) if derivatives else ca.SX(0, 1)
+        g = ca.vertcat(*trace.residuals) if trace.tears else ca.SX(0, 1)
+        Jz = ca.densify(ca.jacobian(g, z)) if trace.tears else ca.SX(0, 0)
+
+        def fn(name, outputs):
+            return ca.Function(name, args, [ca.densify(o) for o in outputs], names,
+                               [f"out{k}" for k in range(len(outputs))], {"cse": True})
+
+        record = ca.vertcat(*[sx(v) for v in records]) if records else ca.SX(0, 1)
+        fx = ca.jacobian(ode, x)
+        if trace.tears:  # d der(x)/dx through the blocks: the tears move with the states
+            fx = fx - ca.mtimes(ca.jacobian(ode, z), ca.solve(Jz, ca.jacobian(g, x)))
+        derived_values = [sx(p[n]) for n in self.derived]
+        self.functions = [
+            fn("f_alg", [g, Jz]),
+            fn("f_ode", [ode]),
+            fn("f_out", [record]),
+            fn("f_ind", [ca.vertcat(*[sx(c) for c in crossings]) if crossings else ca.SX(0, 1)]),
+            fn("f_modes", [ca.vertcat(*[sx(v) for v in trace.mode_values])
+                           if trace.modes else ca.SX(0, 1)]),
+            fn("f_jac", [fx]),
+            fn("f_derived", [ca.vertcat(*derived_values) if derived_values else ca.SX(0, 1)]),
+            fn("f_x0", [ca.vertcat(*[sx(v) for v in x0]) if len(x0) else ca.SX(0, 1)]),
+        ]
+        self.start_free = list(model.START_FREE) if start is not None else []
+        if start is not None:
+            free = ca.vertcat(*[x[k] for k in self.start_free])
+            F = ca.vertcat(*[sx(r) for r in start], g)
+            w = ca.vertcat(free, z)
+            self.functions.append(fn("f_init", [F, ca.jacobian(F, w)]))
+        else:
+            self.functions.append(fn("f_init", [ca.SX(0, 1), ca.SX(0, 0)]))
+        F = ca.vertcat(ode, g)
+        self.functions.append(fn("f_steady", [F, ca.jacobian(F, ca.vertcat(x, z))]))
+        self.z_start, self.z_scale, self.x_scale = _typical(model, trace.tear_names)
+        self.linear = all(info.linear for info in trace.infos.values())
+        self.record = list(model.RECORD)
+
+    def generate_c(self, folder: str, identifier: str, spec: str, model) -> None:
+        from jinja2 import Environment, FileSystemLoader
+
+        ca = self.ca
+        generator = ca.CodeGenerator("model.c", {"with_header": True})
+        for f in self.functions:
+            generator.add(f)
+        here = os.getcwd()
+        try:
+            os.chdir(folder)
+            generator.generate()
+        finally:
+            os.chdir(here)
+        shutil.copy(os.path.join(_TEMPLATES, "fmi2.h"), os.path.join(folder, "fmi2.h"))
+        sizes = [(f.sz_arg(), f.sz_res(), f.sz_iw(), f.sz_w()) for f in self.functions]
+        ns = len(self.start_free)
+        outputs = self.output_columns(model)
+        text = Environment(loader=FileSystemLoader(_TEMPLATES), keep_trailing_newline=True) \
+            .get_template("fmi2.c.j2").render(
+                identifier=identifier, component=model.COMPONENT, spec=spec, version=__version__,
+                nx=self.nx, nz=self.nz, np=len(self.independent), nd=len(self.derived),
+                nu=len(self.inputs), nr=len(self.record), nm=self.nm, ni=self.ni, ns=ns,
+                nf=ns + self.nz, na=self.nx + self.nz,
+                sz_arg=max(s[0] for s in sizes), sz_res=max(s[1] for s in sizes),
+                sz_iw=max(s[2] for s in sizes), sz_w=max(s[3] for s in sizes),
+                big=max(1, self.nx + self.nz, ns + self.nz),
+                guid=self.guid, theta_start=_c_list(self.theta_start),
+                u_start=_c_list(self.u_start), z_start=_c_list(self.z_start),
+                w_scale=_c_list(list(self.x_scale) + list(self.z_scale)), linear=int(self.linear),
+                start_free=", ".join(str(k) for k in self.start_free) or "0",
+                steady=int(self.steady), rtol=repr(self.settings.rtol),
+                atol=repr(self.settings.atol),
+                out_index=", ".join(str(k) for _, k in outputs) or "0", nout=len(outputs))
+        with open(os.path.join(folder, "fmi2.c"), "w") as f:
+            f.write(text)
+
+    guid = "{" + str(uuid.uuid4()) + "}"
+
+    def output_columns(self, model) -> list[tuple[str, int]]:
+        """The recorded outputs that are none of the states, derivatives and inputs: (name, its
+        place among the recorded values)."""
+        states = set(model.STATES)
+        return [(n, self.record.index(n)) for n in model.OUTPUTS
+                if n not in states and not (n.startswith("der(") and n[4:-1] in states)
+                and n not in self.inputs]
+
+
+def defaults_stop(model, p) -> float:
+    raw = model.settings(p)
+    return float(raw.get("stop", float(raw.get("start", 0.0)) + 1.0))
+
+
+def _c_list(values) -> str:
+    return ", ".join(repr(float(v)) for v in values) or "0"
+
+
+def _typical(model, names: list[str]):
+    """(the tears where a run with the default parameters starts, the largest magnitude of
+    each tear and of each state over that run): the FMU's first guess of the tears, and the
+    scales below which Newton's steps are noise (Modelica's `nominal`)."""
+    from ..runtime.simulation import _member_start, read_settings, run
+
+    p = model.parameters({})
+    s = read_settings(model, p, {"stop": defaults_stop(model, p)})
+    evaluate = model.bind(p)
+    x0 = _member_start(model, evaluate, p, s)[:, 0]
+    by_name = {name: ident for ident, name in model.NAMES.items()}
+
+    def tears_at(t, x):
+        every = evaluate(t, list(x), "all")
+        return [float(np.ravel(every[by_name[n]])[0]) if by_name.get(n) in every else 0.0
+                for n in names]
+
+    start = tears_at(s.start, x0)
+    z_scale, x_scale = np.abs(start), np.abs(x0)
+    if "stop" in model.settings(p):
+        results = run(model, {}, backend="python")
+        states = np.array([results.series[n][:, 0] for n in model.STATES]).T
+        x_scale = np.maximum(x_scale, np.abs(states).max(axis=0))
+        for k in np.linspace(0, len(results.times) - 1, min(len(results.times), 200)):
+            k = int(k)
+            z_scale = np.maximum(z_scale, np.abs(tears_at(results.times[k], states[k])))
+    return start, list(z_scale), list(x_scale)
+
+
+# ---- modelDescription.xml --------------------------------------------------------------------
+
+
+def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
+    docs = getattr(model, "DOCS", {})
+    units = model.UNITS
+    rows, index = [], {}
+
+    def variable(name, vr, causality, variability, real, initial=None, description=None):
+        index[name] = len(rows) + 1
+        attributes = f'name={quoteattr(name)} valueReference="{vr}" causality="{causality}" ' \
+                     f'variability="{variability}"'
+        if initial:
+            attributes += f' initial="{initial}"'
+        text = description if description is not None else docs.get(name, "")
+        if text:
+            attributes += f" description={quoteattr(text)}"
+        rows.append(f"    <ScalarVariable {attributes}>\n      <Real{real}/>\n"
+                    "    </ScalarVariable>")
+
+    def unit(name):
+        return f" unit={quoteattr(units[name])}" if name in units else ""
+
+    np_, nd, nu, nx = len(graph.independent), len(graph.derived), len(graph.inputs), graph.nx
+    for k, name in enumerate(graph.independent):
+        variable(name, k, "parameter", "tunable", f' start="{graph.theta_start[k]!r}"'
+                 + unit(name), "exact")
+    for k, name in enumerate(graph.derived):
+        variable(name, np_ + k, "calculatedParameter", "tunable", unit(name), "calculated")
+    for k, name in enumerate(graph.inputs):
+        variable(name, np_ + nd + k, "input", "continuous",
+                 f' start="{graph.u_start[k]!r}"' + unit(name))
+    outputs = set(model.OUTPUTS)
+    for k, name in enumerate(model.STATES):
+        variable(name, np_ + nd + nu + k, "output" if name in outputs else "local",
+                 "continuous", unit(name), "calculated")
+    for k, name in enumerate(model.STATES):
+        der = f"der({name})"
+        variable(der, np_ + nd + nu + nx + k, "output" if der in outputs else "local",
+                 "continuous", f' derivative="{index[name]}"' + unit(der), "calculated",
+                 f"time derivative of {name}")
+    for k, (name, _) in enumerate(graph.output_columns(model)):
+        variable(name, np_ + nd + nu + 2 * nx + k, "output", "continuous", unit(name),
+                 "calculated")
+    output_rows = [index[n] for n in model.OUTPUTS if n in index]
+    derivative_rows = [index[f"der({s})"] for s in model.STATES]
+    initial_rows = sorted(set(output_rows + derivative_rows + [index[s] for s in model.STATES]
+                              + [index[n] for n in graph.derived]))
+    used_units = sorted({units[n] for n in index if n in units})
+    p = model.parameters({})
+    s = graph.settings
+    title = getattr(model, "TITLE", "")
+    parts = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<fmiModelDescription fmiVersion="2.0" modelName={quoteattr(model.COMPONENT)} '
+             f'guid="{graph.guid}" description={quoteattr(title)} '
+             f'generationTool="polesynth {__version__}" generationDateAndTime='
+             f'"{datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")}" '
+             f'variableNamingConvention="structured" numberOfEventIndicators="{graph.ni}">']
+    if "me" in kinds:
+        parts.append(f'  <ModelExchange modelIdentifier="{identifier}" '
+                     'completedIntegratorStepNotNeeded="true"/>')
+    if "cs" in kinds:
+        parts.append(f'  <CoSimulation modelIdentifier="{identifier}" '
+                     'canHandleVariableCommunicationStepSize="true"/>')
+    if used_units:
+        parts.append("  <UnitDefinitions>")
+        parts += [f"    <Unit name={quoteattr(u)}/>" for u in used_units]
+        parts.append("  </UnitDefinitions>")
+    stop = defaults_stop(model, p)
+    step = float(np.ravel(model.settings(p).get("output", (stop - s.start) / 500))[0])
+    parts.append(f'  <DefaultExperiment startTime="{s.start!r}" stopTime="{stop!r}" '
+                 f'tolerance="{s.rtol!r}" stepSize="{step!r}"/>')
+    parts.append("  <ModelVariables>")
+    parts += rows
+    parts.append("  </ModelVariables>")
+    parts.append("  <ModelStructure>")
+    for tag, items in (("Outputs", output_rows), ("Derivatives", derivative_rows),
+                       ("InitialUnknowns", initial_rows)):
+        if items:
+            parts.append(f"    <{tag}>")
+            parts += [f'      <Unknown index="{i}"/>' for i in items]
+            parts.append(f"    </{tag}>")
+    parts.append("  </ModelStructure>")
+    parts.append("</fmiModelDescription>")
+    return "\n".join(parts) + "\n"
+
+
+# ---- building and packing ----------------------------------------------------------------------
+
+
+def _platform() -> str:
+    import platform
+
+    system = {"Linux": "linux", "Darwin": "darwin", "Windows": "win"}.get(platform.system(),
+                                                                         "linux")
+    bits = "64" if platform.architecture()[0] == "64bit" else "32"
+    return system + bits
+
+
+def compiler() -> str | None:
+    for name in (os.environ.get("CC"), "cc", "gcc", "clang"):
+        if name and shutil.which(name):
+            return shutil.which(name)
+    return None
+
+
+def _build(sources: str, work: str, identifier: str) -> tuple[str | None, str | None]:
+    """The shared library for this platform, or (None, why not)."""
+    cc = compiler()
+    if cc is None:
+        return None, "no C compiler found (cc, gcc or clang; or set CC)"
+    platform = _platform()
+    suffix = {"linux": ".so", "darwin": ".dylib", "win": ".dll"}[platform.rstrip("0123456789")]
+    folder = os.path.join(work, "binaries", platform)
+    os.makedirs(folder)
+    target = os.path.join(folder, identifier + suffix)
+    command = [cc, "-shared", "-fPIC", "-O2", "-fvisibility=hidden", "-o", target,
+               os.path.join(sources, "fmi2.c"), os.path.join(sources, "model.c"), "-lm"]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        shutil.rmtree(os.path.join(work, "binaries"))
+        return None, f"the C compiler failed: {done.stderr.strip()[:2000]}"
+    return os.path.join("binaries", platform, identifier + suffix), None
+
+
+def _zip(folder: str, path: str) -> None:
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".polesynth-", suffix=".fmu")
+    os.close(fd)
+    try:
+        with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
+            for root, _, files in os.walk(folder):
+                for name in sorted(files):
+                    full = os.path.join(root, name)
+                    z.write(full, os.path.relpath(full, folder))
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
