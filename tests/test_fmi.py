@@ -1,0 +1,160 @@
+"""FMI 2.0 export through the command line, checked with FMPy as the importer: the FMU
+validates, simulates (Model Exchange with FMPy's CVode, and Co-Simulation with its own solver)
+as `polesynth run` does, takes parameters and inputs, and the errors say where and why."""
+
+from __future__ import annotations
+
+import shutil
+import zipfile
+
+import numpy as np
+import pytest
+
+from conftest import SPECS
+
+fmpy = pytest.importorskip("fmpy")
+from fmpy.validation import validate_fmu  # noqa: E402
+
+pytestmark = pytest.mark.skipif(shutil.which("cc") is None and shutil.which("gcc") is None,
+                                reason="no C compiler to build the FMU's binary")
+
+FIG4 = SPECS / "servovalve" / "fig4_step.spec"
+
+
+@pytest.fixture(scope="module")
+def fig4_fmu(tmp_path_factory):
+    from polesynth.compiler.cli import main
+
+    path = tmp_path_factory.mktemp("fmu") / "fig4.fmu"
+    assert main(["export", str(FIG4), "--fmi", "2.0", "-o", str(path)]) == 0
+    return path
+
+
+def polesynth_run(spec, **values):
+    import polesynth as ps
+
+    return ps.load(spec).run(values)
+
+
+def test_the_fmu_validates_and_holds_sources_and_binary(fig4_fmu):
+    assert validate_fmu(str(fig4_fmu)) == []
+    names = zipfile.ZipFile(fig4_fmu).namelist()
+    assert {"modelDescription.xml", "sources/fmi2.c", "sources/model.c",
+            "binaries/linux64/Fig4.so"} <= set(names)
+    description = fmpy.read_model_description(str(fig4_fmu))
+    variables = {v.name: v for v in description.modelVariables}
+    uamp = variables["Uamp"]
+    assert (uamp.causality, uamp.variability, uamp.start, uamp.unit) == (
+        "parameter", "tunable", "2.0", "V")
+    assert uamp.description == "amplitude of the input voltage"
+    assert variables["sv.p1"].causality == "parameter"
+    assert variables["sv.z"].causality == "output"
+    assert variables["der(sv.sp.z)"].derivative is variables["sv.sp.z"]
+    assert description.modelExchange and description.coSimulation
+
+
+@pytest.mark.parametrize("kind", ["ModelExchange", "CoSimulation"])
+def test_fig4_at_8_volts_as_polesynth_runs_it(fig4_fmu, kind):
+    ours = polesynth_run(FIG4, Uamp=8)
+    z = ours["sv.z"][:, 0]
+    result = fmpy.simulate_fmu(str(fig4_fmu), fmi_type=kind, output=["sv.z"],
+                               start_values={"Uamp": 8}, output_interval=1e-4,
+                               relative_tolerance=1e-6)
+    theirs = np.interp(ours.times, result["time"], result["sv.z"])
+    assert np.max(np.abs(theirs - z)) < 1e-4 * np.max(np.abs(z))
+
+
+def test_a_parameter_set_through_fmpy_acts_as_in_polesynth(fig4_fmu):
+    """The supply pressure of Fig. 5."""
+    ours = polesynth_run(FIG4, Uamp=8, **{"sv.p1": 7e6})
+    result = fmpy.simulate_fmu(str(fig4_fmu), fmi_type="CoSimulation", output=["sv.z"],
+                               start_values={"Uamp": 8, "sv.p1": 7e6}, output_interval=1e-4,
+                               relative_tolerance=1e-6)
+    z = ours["sv.z"][:, 0]
+    theirs = np.interp(ours.times, result["time"], result["sv.z"])
+    assert np.max(np.abs(theirs - z)) < 1e-4 * np.max(np.abs(z))
+    assert abs(z[-1] - polesynth_run(FIG4, Uamp=8)["sv.z"][-1, 0]) > 0.1 * abs(z[-1])
+
+
+@pytest.mark.parametrize("name", ["First", "Oscillator", "CauerLowPassAnalog", "Filter",
+                                  "DCPM_Start"])
+def test_an_msl_example_in_fmpy_matches_its_polesynth_run(cli, tmp_path, name):
+    spec = SPECS / "msl" / f"{name}.spec"
+    path = tmp_path / f"{name}.fmu"
+    r = cli("export", spec, "--fmi", "2.0", "--kind", "me", "-o", path)
+    assert r.code == 0, r.err
+    assert validate_fmu(str(path)) == []
+    ours = polesynth_run(spec)
+    result = fmpy.simulate_fmu(str(path), output=list(ours.series),
+                               output_interval=float(ours.times[1] - ours.times[0]),
+                               relative_tolerance=1e-7)
+    for column, values in ours.series.items():  # the tube test of shared/msl/README.md
+        reference = values[:, 0]
+        theirs = np.interp(ours.times, result["time"], result[column])
+        tube = np.maximum(1e-3 * np.max(np.abs(reference)), 2e-3 * np.abs(reference))
+        assert np.all(np.abs(theirs - reference) <= tube), column
+
+
+def test_an_input_the_component_leaves_open(cli, write, tmp_path):
+    path = write("lag.spec", """
+    /// A first-order lag, its input u left open.
+    component Lag {
+        param tau = 0.05 [s] "time constant";
+        param K = 2;
+        var u [V] "input", y [V] "output";
+        tau*der(y) = K*u - y;
+    }
+    """)
+    fmu = tmp_path / "lag.fmu"
+    r = cli("export", path, "--fmi", "2.0", "-o", fmu)
+    assert r.code == 0, r.err
+    assert "1 inputs" in r.out
+    description = fmpy.read_model_description(str(fmu))
+    u = next(v for v in description.modelVariables if v.name == "u")
+    assert u.causality == "input"
+    signal = np.array([(0.0, 1.5), (1.0, 1.5)], dtype=[("time", float), ("u", float)])
+    for kind in ("ModelExchange", "CoSimulation"):
+        result = fmpy.simulate_fmu(str(fmu), fmi_type=kind, input=signal, output=["y"],
+                                   stop_time=0.2, output_interval=0.01,
+                                   relative_tolerance=1e-8)
+        exact = 2 * 1.5 * (1 - np.exp(-result["time"] / 0.05))
+        assert np.allclose(result["y"], exact, rtol=1e-4, atol=1e-6), kind
+
+
+def test_without_a_compiler_the_fmu_holds_the_sources(cli, tmp_path, monkeypatch):
+    monkeypatch.setenv("PATH", str(tmp_path))
+    monkeypatch.delenv("CC", raising=False)
+    path = tmp_path / "decay.fmu"
+    r = cli("export", SPECS / "examples" / "decay.spec", "--fmi", "2.0", "-o", path)
+    assert r.code == 0, r.err
+    assert "no C compiler found" in r.err and "holds the C sources only" in r.err
+    names = zipfile.ZipFile(path).namelist()
+    assert "sources/fmi2.c" in names and not any(n.startswith("binaries/") for n in names)
+
+
+def test_a_host_function_cannot_be_exported(cli, write, tmp_path):
+    write("hosts.py", "def double(v):\n    return 2*v\n")
+    path = write("h.spec", """
+    component H {
+        var x, y;
+        x -> y {hosts.double};
+        der(x) = -y;
+        init x = 1;
+        simulate { stop = 1; }
+    }
+    """)
+    r = cli("export", path, "--fmi", "2.0", "-o", tmp_path / "h.fmu")
+    assert r.code == 1
+    assert ":3:5: error: this relation calls the host function `hosts.double`" in r.err
+    assert not (tmp_path / "h.fmu").exists()
+
+
+def test_bad_export_arguments(cli, tmp_path):
+    r = cli("export", SPECS / "examples" / "decay.spec", "--fmi", "2.0", "-o", tmp_path / "x.zip")
+    assert r.code == 1 and "an FMU's file ends in .fmu" in r.err
+    r = cli("export", SPECS / "examples" / "decay.spec", "--fmi", "3.0", "-o", tmp_path / "x.fmu")
+    assert r.code == 2
+    r = cli("export", SPECS / "msl" / "ControlledTemperature.spec", "--fmi", "2.0", "-o",
+            tmp_path / "c.fmu")
+    assert r.code == 1 and "the export of `when`s" in r.err and "ControlledTemperature.spec:10" \
+        in r.err
