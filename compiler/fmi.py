@@ -56,7 +56,7 @@ def export(file: str, component: str | None, path: str, kinds=("me", "cs")) -> E
         shutil.rmtree(work, ignore_errors=True)
     counts = {"parameters": len(graph.independent), "calculated": len(graph.derived),
               "inputs": len(model.INPUTS), "states": len(model.STATES),
-              "tears": graph.nz, "indicators": graph.ni}
+              "tears": graph.nz, "indicators": graph.ni, "whens": graph.nw}
     return Exported(path, binary, why_not, counts)
 
 
@@ -77,10 +77,12 @@ def _refuse_hosts(file: str, component: str | None) -> None:
 def _refuse_whens(model) -> None:
     from .diagnostics import Span
 
-    for text, place, *_ in getattr(model, "WHENS", []):
-        raise error(f"`{text}`: the export of `when`s (discrete changes at events) to an FMU "
-                    "is not built yet; the `if`s of a model are exported, with their events",
-                    Span(place[0], place[1], place[2]) if place else None)
+    for text, place, sample, _ in getattr(model, "WHENS", []):
+        if sample is not None:
+            raise error(f"`{text}`: the export of `sample` instants (time events) to an FMU is "
+                        "not built yet; `when`s on conditions and the `if`s of a model are "
+                        "exported, with their state events",
+                        Span(place[0], place[1], place[2]) if place else None)
 
 
 # ---- the graph -----------------------------------------------------------------------------------
@@ -132,10 +134,12 @@ class _Graph:
             bound = namespace["bind"](p)
             env = native._bound_env(bound)
             derivatives, records = namespace["evaluate"](env, t, ca.vertsplit(x), "record")
-            crossings = []
-            if getattr(model, "CROSSINGS", None):
+            crossings, conditions, actions = [], [], []
+            if getattr(model, "CROSSINGS", None) or getattr(model, "WHENS", None):
                 trace.again = True
-                crossings, _ = namespace["evaluate"](env, t, ca.vertsplit(x), "events")
+                crossings, conditions = namespace["evaluate"](env, t, ca.vertsplit(x), "events")
+            if getattr(model, "WHENS", None):
+                actions = namespace["evaluate"](env, t, ca.vertsplit(x), "actions")
             start = None
             if model.START_EQUATIONS and model.START_FREE:
                 trace.again = True
@@ -163,9 +167,11 @@ class _Graph:
                                [f"out{k}" for k in range(len(outputs))], {"cse": True})
 
         record = ca.vertcat(*[sx(v) for v in records]) if records else ca.SX(0, 1)
-        fx = ca.jacobian(ode, x)
-        if trace.tears:  # d der(x)/dx through the blocks: the tears move with the states
-            fx = fx - ca.mtimes(ca.jacobian(ode, z), ca.solve(Jz, ca.jacobian(g, x)))
+        fx, ft = ca.jacobian(ode, x), ca.jacobian(ode, t)
+        if trace.tears:  # d der(x)/d(x, t) through the blocks: the tears move along
+            fz = ca.jacobian(ode, z)
+            fx = fx - ca.mtimes(fz, ca.solve(Jz, ca.jacobian(g, x)))
+            ft = ft - ca.mtimes(fz, ca.solve(Jz, ca.jacobian(g, t)))
         derived_values = [sx(p[n]) for n in self.derived]
         self.functions = [
             fn("f_alg", [g, Jz]),
@@ -174,10 +180,19 @@ class _Graph:
             fn("f_ind", [ca.vertcat(*[sx(c) for c in crossings]) if crossings else ca.SX(0, 1)]),
             fn("f_modes", [ca.vertcat(*[sx(v) for v in trace.mode_values])
                            if trace.modes else ca.SX(0, 1)]),
-            fn("f_jac", [fx]),
+            fn("f_jac", [fx, ft]),
             fn("f_derived", [ca.vertcat(*derived_values) if derived_values else ca.SX(0, 1)]),
             fn("f_x0", [ca.vertcat(*[sx(v) for v in x0]) if len(x0) else ca.SX(0, 1)]),
+            fn("f_cond", [ca.vertcat(*[sx(c) for c in conditions]) if conditions
+                          else ca.SX(0, 1)]),
+            fn("f_act", [ca.vertcat(*[sx(v) for values in actions for v in values])
+                         if any(len(v) for v in actions) else ca.SX(0, 1)]),
         ]
+        # what each value of f_act does: (its `when`, the state it sets, or -1: terminate)
+        self.actions = [(k, target if kind != "terminate" else -1)
+                        for k, (_, _, _, acts) in enumerate(getattr(model, "WHENS", []))
+                        for kind, target, _ in acts]
+        self.nw = len(conditions)
         self.start_free = list(model.START_FREE) if start is not None else []
         if start is not None:
             free = ca.vertcat(*[x[k] for k in self.start_free])
@@ -189,7 +204,8 @@ class _Graph:
         F = ca.vertcat(ode, g)
         self.functions.append(fn("f_steady", [F, ca.jacobian(F, ca.vertcat(x, z))]))
         self.z_start, self.z_scale, self.x_scale = _typical(model, trace.tear_names)
-        self.linear = all(info.linear for info in trace.infos.values())
+        # affine in the tears, with the `if`s' branches held (as between events): one step
+        self.linear = not trace.tears or not ca.depends_on(Jz, z)
         self.record = list(model.RECORD)
 
     def generate_c(self, folder: str, identifier: str, spec: str, model) -> None:
@@ -221,6 +237,9 @@ class _Graph:
                 guid=self.guid, theta_start=_c_list(self.theta_start),
                 u_start=_c_list(self.u_start), z_start=_c_list(self.z_start),
                 w_scale=_c_list(list(self.x_scale) + list(self.z_scale)), linear=int(self.linear),
+                nw=self.nw, na_=len(self.actions),
+                act_when=", ".join(str(k) for k, _ in self.actions) or "0",
+                act_target=", ".join(str(t) for _, t in self.actions) or "0",
                 start_free=", ".join(str(k) for k in self.start_free) or "0",
                 steady=int(self.steady), rtol=repr(self.settings.rtol),
                 atol=repr(self.settings.atol),

@@ -76,23 +76,31 @@ def test_a_parameter_set_through_fmpy_acts_as_in_polesynth(fig4_fmu):
     assert abs(z[-1] - polesynth_run(FIG4, Uamp=8)["sv.z"][-1, 0]) > 0.1 * abs(z[-1])
 
 
-@pytest.mark.parametrize("name", ["First", "Oscillator", "CauerLowPassAnalog", "Filter",
-                                  "DCPM_Start"])
-def test_an_msl_example_in_fmpy_matches_its_polesynth_run(cli, tmp_path, name):
+MSL = ["First", "Oscillator", "CauerLowPassAnalog", "Rectifier", "Filter",
+       "ControlledTemperature", "DCPM_Start"]
+
+
+@pytest.mark.parametrize("kind", ["ModelExchange", "CoSimulation"])
+@pytest.mark.parametrize("name", MSL)
+def test_an_msl_example_in_fmpy_matches_its_polesynth_run(cli, tmp_path, name, kind):
     spec = SPECS / "msl" / f"{name}.spec"
     path = tmp_path / f"{name}.fmu"
-    r = cli("export", spec, "--fmi", "2.0", "--kind", "me", "-o", path)
+    r = cli("export", spec, "--fmi", "2.0", "-o", path)
     assert r.code == 0, r.err
     assert validate_fmu(str(path)) == []
     ours = polesynth_run(spec)
-    result = fmpy.simulate_fmu(str(path), output=list(ours.series),
-                               output_interval=float(ours.times[1] - ours.times[0]),
-                               relative_tolerance=1e-7)
+    interval = float(ours.times[1] - ours.times[0])
+    result = fmpy.simulate_fmu(str(path), fmi_type=kind, output=list(ours.series),
+                               output_interval=interval, relative_tolerance=1e-7)
     for column, values in ours.series.items():  # the tube test of shared/msl/README.md
         reference = values[:, 0]
-        theirs = np.interp(ours.times, result["time"], result[column])
         tube = np.maximum(1e-3 * np.max(np.abs(reference)), 2e-3 * np.abs(reference))
-        assert np.all(np.abs(theirs - reference) <= tube), column
+        off = np.abs(np.interp(ours.times, result["time"], result[column]) - reference)
+        if len(np.unique(reference)) <= 2:  # a discrete signal: its jumps within a sample
+            for shift in (-interval, interval):
+                off = np.minimum(off, np.abs(np.interp(ours.times + shift, result["time"],
+                                                       result[column]) - reference))
+        assert np.all(off <= tube), (column, float(np.max(off / tube)))
 
 
 def test_an_input_the_component_leaves_open(cli, write, tmp_path):
@@ -154,7 +162,19 @@ def test_bad_export_arguments(cli, tmp_path):
     assert r.code == 1 and "an FMU's file ends in .fmu" in r.err
     r = cli("export", SPECS / "examples" / "decay.spec", "--fmi", "3.0", "-o", tmp_path / "x.fmu")
     assert r.code == 2
-    r = cli("export", SPECS / "msl" / "ControlledTemperature.spec", "--fmi", "2.0", "-o",
-            tmp_path / "c.fmu")
-    assert r.code == 1 and "the export of `when`s" in r.err and "ControlledTemperature.spec:10" \
-        in r.err
+
+
+def test_sample_instants_are_not_exported_yet(cli, write, tmp_path):
+    path = write("s.spec", """
+    component S {
+        var x;
+        discrete n = 0;
+        der(x) = -x;
+        init x = 1;
+        when sample(0, 0.1) { n := n + 1; }
+        simulate { stop = 1; }
+    }
+    """)
+    r = cli("export", path, "--fmi", "2.0", "-o", tmp_path / "s.fmu")
+    assert r.code == 1 and ":6:5: error:" in r.err
+    assert "the export of `sample` instants (time events) to an FMU is not built yet" in r.err
