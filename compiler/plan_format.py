@@ -153,6 +153,12 @@ def _steps(steps, lines, prefix, system: System) -> None:
             _block(step, number, lines, static)
 
 
+def _watches_ifs(plan, system) -> bool:
+    from .emit import equation_crossings
+
+    return bool(equation_crossings(plan, system))
+
+
 def _backend_line(plan: Plan, system: System) -> str:
     """Where a run of the plan goes: the native backend, or the Python backend and why."""
     from ..runtime.native import reason
@@ -165,9 +171,13 @@ def _backend_line(plan: Plan, system: System) -> str:
     tears = sum(len(s.tears) for s in plan.steps if isinstance(s, Block) and not s.static)
     why = reason(any(isinstance(s, Call) for s in plan.steps),
                  len([n for n in plan.inputs if n not in system.discrete]),
-                 len(plan.computed()), method)
+                 len(plan.computed()), method, bool(system.whens) or _watches_ifs(plan, system))
     if why is not None:
         return f"backend: python: {why}"
+    if method in ("euler", "rk4"):
+        return (f"backend: native (CasADi: each `{method}` step compiled"
+                + (f", the {_count(tears, 'tear')} of the loop blocks by Newton at every stage"
+                   if tears else "") + "; the members of a sweep in parallel threads)")
     if tears:
         return (f"backend: native (CasADi, SUNDIALS IDAS: the {_count(tears, 'tear')} of the "
                 "loop blocks as algebraic variables; the members of a sweep in parallel threads)")

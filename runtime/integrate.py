@@ -48,12 +48,18 @@ def corner_clusters(corners, start: float, stop: float) -> list[tuple[float, flo
     return [(lo, hi) for lo, hi in out]
 
 
-def _fixed(rhs, x, times, corners, method, h, progress):
+def fixed_points(times, corners, h) -> np.ndarray:
+    """Where the fixed-step methods step: every `step` from the start, the output times and
+    the corners."""
     start, stop = times[0], times[-1]
     n_steps = int(np.ceil((stop - start) / h - 1e-9))
     grid = start + h * np.arange(n_steps + 1)
-    points = np.unique(np.concatenate([grid[grid < stop], times,
-                                       [c for c in corners if start < c < stop]]))
+    return np.unique(np.concatenate([grid[grid < stop], times,
+                                     [c for c in corners if start < c < stop]]))
+
+
+def _fixed(rhs, x, times, corners, method, h, progress):
+    points = fixed_points(times, corners, h)
     out = np.empty((len(times),) + x.shape)
     out[0] = x
     want = {float(t): i for i, t in enumerate(times)}

@@ -35,6 +35,8 @@ SOLVED = np.array([1e-8, 1e-15])
 
 
 ACCURACY = 2
+# Newton steps on the tears at each stage of a fixed step, from the stage before
+NEWTON_STEPS = 3
 
 
 class NotNative(Exception):
@@ -45,7 +47,8 @@ class IntegratorFailed(ModelError):
     """SUNDIALS gave up on a segment; the Python backend, run instead, locates the trouble."""
 
 
-def reason(hosts: bool, states: int, variables: int, method: str) -> str | None:
+def reason(hosts: bool, states: int, variables: int, method: str,
+           events: bool = False) -> str | None:
     """Why the native backend does not apply to a model (what the plan and the run say), or
     None where it does."""
     if hosts:
@@ -54,15 +57,16 @@ def reason(hosts: bool, states: int, variables: int, method: str) -> str | None:
         return "a model without states has nothing to integrate"
     if variables > MAX_VARIABLES:
         return f"the model is large ({variables} variables, more than {MAX_VARIABLES:,})"
-    if method in ("euler", "rk4"):
-        return f"the fixed-step method `{method}` runs on the Python backend for now"
+    if events and method in ("euler", "rk4"):
+        return f"the fixed-step method `{method}` with events runs on the Python backend"
     return None
 
 
 def static_reason(model, method: str) -> str | None:
     """reason() for a generated module run with `method`."""
+    events = bool(getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None))
     return reason(any(name.startswith("host_") for name in vars(model)), len(model.STATES),
-                  len(getattr(model, "PLACES", {})), method)
+                  len(getattr(model, "PLACES", {})), method, events)
 
 
 # ---- tracing ------------------------------------------------------------------------------------
@@ -391,6 +395,64 @@ class Native:
                              opts)
 
 
+    def stepper(self, method: str, batch: int):
+        """One step of `euler` or `rk4` as the Python backend takes it, (a, dt, x, z, p) ->
+        (x at a + dt, the tears of its last stage, how far the tears are from solved): at
+        every stage the tears take NEWTON_STEPS steps of Newton's method with the block's
+        Jacobian (equilibrated) from the stage before, a fixed number that a step this short
+        needs (the last one's size, against SOLVED, says where it was not enough); the last
+        stage at the left limit of a + dt (p's last entry). Mapped over `batch` members in
+        threads; made once a process."""
+        key = ("step", method, batch)
+        if key in self._mapped:
+            return self._mapped[key]
+        ca = self.ca
+        d = self.dae
+        n, m = d["x"].shape[0], d["z"].shape[0]
+        a, dt = ca.SX.sym("a"), ca.SX.sym("dt")
+        x, z, pp = ca.SX.sym("x", n), ca.SX.sym("z", m), ca.SX.sym("p", d["p"].shape[0])
+        ode = ca.Function("ode", [d["t"], d["x"], d["z"], d["p"]], [d["ode"]])
+        if m:
+            g = d["alg"]
+            newton = ca.Function("newton", [d["t"], d["x"], d["z"], d["p"]],
+                                 [d["z"] - _equilibrated_solve(ca, ca.jacobian(g, d["z"]), g)])
+        off = []
+
+        def derivative(t, xs, guess):
+            tears = guess
+            for _ in range(NEWTON_STEPS if m else 0):
+                before, tears = tears, newton(t, xs, tears, pp)
+            if m:
+                off.append(ca.mmax(ca.fabs(tears - before) - SOLVED[0] * ca.fabs(tears)
+                                   - SOLVED[1]))
+            return ode(t, xs, tears, pp), tears
+
+        if method == "euler":
+            k1, last = derivative(a, x, z)
+            x_new = x + dt * k1
+        else:
+            k1, z1 = derivative(a, x, z)
+            k2, z2 = derivative(a + dt / 2, x + dt / 2 * k1, z1)
+            k3, z3 = derivative(a + dt / 2, x + dt / 2 * k2, z2)
+            k4, last = derivative(a + dt, x + dt * k3, z3)
+            x_new = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        worst = ca.mmax(ca.vertcat(*off)) if off else ca.SX(-1)
+        f = ca.Function("step", [a, dt, x, z, pp], [x_new, last, worst], {"cse": True})
+        if batch > 1:
+            f = f.map(batch, "thread", min(threads(), batch))
+        self._mapped[key] = f
+        return f
+
+    def steps(self, method: str, batch: int, count: int):
+        """`count` steps in one call: (a and dt as rows of `count`, x, z, p) -> (every step's
+        x and z side by side, how far each step's tears are from solved)."""
+        key = ("steps", method, batch, count)
+        if key not in self._mapped:
+            self._mapped[key] = self.stepper(method, batch).mapaccum("steps", count, [2, 3],
+                                                                    [0, 1])
+        return self._mapped[key]
+
+
 def _equilibrated_solve(ca, A, b):
     """A^-1 b with A's rows, then its columns, scaled to 1 first: the symbolic solve does not
     pivot, and a block's Jacobian spans many decades (a pressure's against a flow's)."""
@@ -461,6 +523,10 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
     x = np.array(x0, dtype=float).reshape(n, batch)
     z = None
     tol = np.array([s.rtol, s.atol])
+    if s.method in ("euler", "rk4"):
+        X, Z = _fixed_steps(native, s, times, corners, x, consistent_tears(start, x), P, batch,
+                            progress)
+        edges = []
     for a, b in zip(edges, edges[1:]):
         if z is None or np.any(np.array(native.consistency(a, x, z, np.vstack(
                 [P, np.full((1, batch), b)]), tol)) > CONSISTENT):
@@ -510,6 +576,41 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
     if native.checks:
         _check(native, held.reshape(-1, batch, count).transpose(0, 2, 1), times)
     return values, X
+
+
+def _fixed_steps(native, s, times, corners, x, z, P, batch, progress):
+    """`euler` or `rk4` natively: the steps of the Python backend (its grid of `step`, the
+    output times and the corners), each one call of the compiled step. (X, Z) at the output
+    times."""
+    from .integrate import fixed_points
+
+    n, m = x.shape[0], z.shape[0]
+    points = fixed_points(times, corners, s.step)
+    X = np.empty((len(times), n, batch))
+    Z = np.empty((len(times), m, batch))
+    X[0], Z[0] = x, z
+    # the steps from one output time to the next in one call (the left limit of each step's
+    # end, where a source has a corner, is the last parameter: one per step, as a row)
+    ends = np.searchsorted(points, times)
+    for i in range(1, len(times)):
+        a, b = points[ends[i - 1]:ends[i]], points[ends[i - 1] + 1:ends[i] + 1]
+        # each step's inputs side by side, each of them once per member
+        count = len(a)
+        caps = np.repeat(np.nextafter(b, a), batch)[None, :]
+        PP = np.vstack([np.tile(P, (1, count)), caps])
+        run = native.steps(s.method, batch, count)
+        xs, zs, off = run(np.repeat(a, batch)[None, :], np.repeat(b - a, batch)[None, :], x, z,
+                          PP)
+        if not np.all(np.array(off) <= 0):
+            raise IntegratorFailed(f"the native `{s.method}` steps from t = {a[0]:g} s left "
+                                   "the loop blocks unsolved", None, float(a[0]))
+        x = np.array(xs)[:, -batch:].reshape(n, batch)
+        z = np.array(zs)[:, -batch:].reshape(m, batch) if m else z
+        X[i], Z[i] = x, z
+        if progress is not None:
+            progress(float(times[i]))
+    return X, Z
+
 
 
 def _check(native, held, times):

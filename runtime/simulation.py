@@ -15,6 +15,7 @@ from .sweeps import Members, expand
 DEFAULTS = {"start": 0.0, "method": "lsoda", "rtol": 1e-6, "atol": 1e-9, "init": "rest",
             "seed": 0, "backend": "native"}
 BACKENDS = ("native", "python")
+FIXED = ("euler", "rk4")  # the fixed-step methods
 
 
 @dataclass(frozen=True)
@@ -156,7 +157,7 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
                                native=native)
             return Results(model.COMPONENT, times, series, members, model.UNITS,
                            clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
-                           backend=native.engine)
+                           backend=native.engine if s.method not in FIXED else "CasADi")
         except ModelError as exc:
             # the Python backend runs it instead: it checks at every evaluation, not at the
             # samples only, and so says exactly where and when a run fails (or, where SUNDIALS

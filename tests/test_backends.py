@@ -122,8 +122,7 @@ def test_the_plan_says_which_backend_and_why(cli, write):
     events = cli("plan", path, "--component", "M").out
     assert "backend: native (CasADi, SUNDIALS CVODES" in events
     fixed = cli("plan", path, "--component", "F").out
-    assert "backend: python: the fixed-step method `rk4` runs on the Python backend for now" \
-        in fixed
+    assert "backend: native (CasADi: each `rk4` step compiled; the members of a sweep" in fixed
     native = cli("plan", path, "--component", "N").out
     assert "backend: native (CasADi, SUNDIALS IDAS: the 1 tear of the loop blocks as " \
            "algebraic variables" in native
@@ -159,3 +158,44 @@ def test_where_sundials_gives_up_the_python_backend_says_why(cli, write):
     r = cli("run", path)
     assert r.code == 1
     assert "error:" in r.err and "Traceback" not in r.err
+
+
+@pytest.mark.parametrize("method", ["euler", "rk4"])
+def test_the_fixed_step_methods_natively_as_in_python(cli, write, tmp_path, method):
+    """The same steps (the grid of `step`, the output times, the corners), the loop block's
+    tears by Newton at every stage: the same trajectories."""
+    path = write("f.spec", f"""
+        component F {{
+            param k = 3;
+            var x, v, a, b;
+            der(x) = v;
+            der(v) = -k*a - 0.2*v + ramp(time, 0.1, 0.35);
+            a + b = x;
+            a - b^3 = 0;
+            init x = 1;
+            simulate {{ stop = 2; output = 0.05; method = {method}; step = 0.003;
+                       record = (x, a); sweep k = [2, 3]; }}
+        }}
+    """)
+    runs = {}
+    for backend in ("native", "python"):
+        r = cli("run", path, "--backend", backend, "--out", tmp_path / f"{backend}.csv")
+        assert r.code == 0, r.err
+        assert "on the Python backend" not in r.err
+        runs[backend] = np.loadtxt(tmp_path / f"{backend}.csv", delimiter=",", skiprows=1)
+    assert np.allclose(runs["native"], runs["python"], rtol=1e-10, atol=1e-12)
+
+
+def test_a_fixed_step_method_with_events_runs_on_the_python_backend(cli, write):
+    path = write("e.spec", """
+        component E {
+            var x;
+            der(x) = -x;
+            when x < 0.5 { reinit(x, 1); }
+            init x = 1;
+            simulate { stop = 1; method = rk4; step = 0.01; }
+        }
+    """)
+    r = cli("plan", path)
+    assert "backend: python: the fixed-step method `rk4` with events runs on the Python " \
+           "backend" in r.out
