@@ -39,7 +39,6 @@ def export(file: str, component: str | None, path: str, kinds=("me", "cs")) -> E
 
     _refuse_hosts(file, component)
     model = compile_bench(file, component, [], None).module
-    _refuse_whens(model)
     graph = _Graph(model)
     identifier = "".join(ch if ch.isalnum() or ch == "_" else "_" for ch in model.COMPONENT)
     work = tempfile.mkdtemp(prefix="polesynth-fmu-")
@@ -72,17 +71,6 @@ def _refuse_hosts(file: str, component: str | None) -> None:
         raise error(f"this relation calls the host function `{relation.template.module}."
                     f"{relation.template.func}`, which an FMU cannot carry (it is Python): an "
                     "FMU holds the model's equations as C", relation.span)
-
-
-def _refuse_whens(model) -> None:
-    from .diagnostics import Span
-
-    for text, place, sample, _ in getattr(model, "WHENS", []):
-        if sample is not None:
-            raise error(f"`{text}`: the export of `sample` instants (time events) to an FMU is "
-                        "not built yet; `when`s on conditions and the `if`s of a model are "
-                        "exported, with their state events",
-                        Span(place[0], place[1], place[2]) if place else None)
 
 
 # ---- the graph -----------------------------------------------------------------------------------
@@ -140,6 +128,7 @@ class _Graph:
                 crossings, conditions = namespace["evaluate"](env, t, ca.vertsplit(x), "events")
             if getattr(model, "WHENS", None):
                 actions = namespace["evaluate"](env, t, ca.vertsplit(x), "actions")
+            samples = namespace["samples"](p)
             start = None
             if model.START_EQUATIONS and model.START_FREE:
                 trace.again = True
@@ -193,6 +182,13 @@ class _Graph:
                         for k, (_, _, _, acts) in enumerate(getattr(model, "WHENS", []))
                         for kind, target, _ in acts]
         self.nw = len(conditions)
+        # the `sample(t0, dt)` instants: t0 and dt of each, and which `when` each drives
+        self.functions.append(fn("f_samples", [ca.vertcat(*[sx(v) for pair in samples
+                                                            for v in pair])
+                                               if samples else ca.SX(0, 1)]))
+        self.nsamples = len(samples)
+        self.when_sample = [-1 if sample is None else sample
+                            for _, _, sample, _ in getattr(model, "WHENS", [])]
         self.start_free = list(model.START_FREE) if start is not None else []
         if start is not None:
             free = ca.vertcat(*[x[k] for k in self.start_free])
@@ -240,6 +236,8 @@ class _Graph:
                 nw=self.nw, na_=len(self.actions),
                 act_when=", ".join(str(k) for k, _ in self.actions) or "0",
                 act_target=", ".join(str(t) for _, t in self.actions) or "0",
+                nsamples=self.nsamples,
+                when_sample=", ".join(str(k) for k in self.when_sample) or "0",
                 start_free=", ".join(str(k) for k in self.start_free) or "0",
                 steady=int(self.steady), rtol=repr(self.settings.rtol),
                 atol=repr(self.settings.atol),

@@ -164,17 +164,23 @@ def test_bad_export_arguments(cli, tmp_path):
     assert r.code == 2
 
 
-def test_sample_instants_are_not_exported_yet(cli, write, tmp_path):
+@pytest.mark.parametrize("kind", ["ModelExchange", "CoSimulation"])
+def test_a_sampled_controller_as_polesynth_runs_it(cli, write, tmp_path, kind):
+    """`sample(t0, dt)` instants are time events of the FMU."""
     path = write("s.spec", """
-    component S {
-        var x;
-        discrete n = 0;
-        der(x) = -x;
-        init x = 1;
-        when sample(0, 0.1) { n := n + 1; }
-        simulate { stop = 1; }
+    component Sampled {
+        param Kp = 2;
+        discrete u = 0;
+        var y;
+        der(y) = u;
+        when sample(0, 0.1) { u := Kp*(1 - y); }
+        simulate { stop = 0.5; output = 0.05; rtol = 1e-10; atol = 1e-12; record = (y, u); }
     }
     """)
     r = cli("export", path, "--fmi", "2.0", "-o", tmp_path / "s.fmu")
-    assert r.code == 1 and ":6:5: error:" in r.err
-    assert "the export of `sample` instants (time events) to an FMU is not built yet" in r.err
+    assert r.code == 0, r.err
+    ours = polesynth_run(path)
+    result = fmpy.simulate_fmu(str(tmp_path / "s.fmu"), fmi_type=kind, output=["y"],
+                               output_interval=0.05, relative_tolerance=1e-10)
+    assert np.allclose(np.interp(ours.times, result["time"], result["y"]), ours["y"][:, 0],
+                       atol=1e-8)
