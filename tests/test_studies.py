@@ -15,7 +15,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import ROOT
 
 STUDY = """
 /// A Monte-Carlo study of a damped oscillator: its time constant scattered.
