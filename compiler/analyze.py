@@ -293,7 +293,7 @@ def steady(args) -> int:
     print(f"steady states of `{model.COMPONENT}` over {name} = {_g(values[0])} .. "
           f"{_g(values[-1])} ({len(values)} points, each from the last)")
     header = [_with_unit(c, units) for c in columns]
-    rows = [[_g(v, 6) for v in [values[k]] + [table[r][k] for r in record]]
+    rows = [[_g(v + 0.0, 6) for v in [values[k]] + [table[r][k] for r in record]]
             for k in range(len(values))]
     widths = [max(len(h), *(len(r[i]) for r in rows)) + 2 for i, h in enumerate(header)]
     print("".join(h.rjust(w) for h, w in zip(header, widths)))

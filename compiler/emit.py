@@ -749,13 +749,14 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     if goal_outputs is None and system.states:
         size = len(dynamic.lines) + sum(f.count("\n") for f in e.functions)
         jacobian_code = e.jacobian(dynamic_steps, list(system.states), 10 * size + 1000)
-        if bench is not None:
-            linear_code = e.linear(dynamic_steps, list(system.states), bench.inputs,
-                                   bench.outputs, 10 * size + 1000)
         if start is not None:
             start_code = e.start_code(dynamic_steps, list(system.states), start,
                                       10 * size + 1000)
 
+    if bench is not None:  # a static model's too: its outputs by its inputs
+        size = len(dynamic.lines) + sum(f.count("\n") for f in e.functions)
+        linear_code = e.linear(dynamic_steps, list(system.states), bench.inputs,
+                               bench.outputs, 10 * size + 1000)
     used_params = sorted(system.params)
     record = list(record or [])
     record_codes = [e.ident(r) for r in record]

@@ -83,12 +83,13 @@ def open_inputs(flat: System, requested: list[str], outputs: list[str] | None) -
         _check_output(reduced, name)
     targets = [f"der({s})" for s in reduced.states] + (outputs or [])
     chosen = [n for n in requested if _is_free(reduced, n)]
-    # what is measured is no input: the outputs are not given
-    free = undetermined(reduced, chosen, targets, avoid=set(outputs or ()))
-    if outputs is None:  # the component's own variables
-        outputs = [v.name for v in reduced.variables if "." not in v.name and not
-                   v.name.startswith("der(") and v.name not in requested + free]
-        free = undetermined(reduced, free, targets + outputs, avoid=set(outputs))
+    if outputs is not None:  # what is measured is no input: the outputs are not given
+        free = undetermined(reduced, chosen, targets, avoid=set(outputs))
+    else:  # the component's own variables are the outputs, but for those it leaves open
+        own = [v.name for v in reduced.variables
+               if "." not in v.name and not v.name.startswith("der(")]
+        free = undetermined(reduced, chosen, targets + own)
+        outputs = [n for n in own if n not in requested + free]
     inputs = list(dict.fromkeys(requested + free))
     sources = {}
     determined = [n for n in requested if n not in free]

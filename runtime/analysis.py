@@ -84,7 +84,9 @@ def operating_point(model, at: dict, time: float | None = None, x=None) -> Opera
                        for n in missing})
         p = model.parameters(values)
         evaluate = model.bind(p)
-    if x is None:
+    if not model.STATES:  # a static model: its operating point is its inputs'
+        x0 = np.zeros(0)
+    elif x is None:
         x0 = _member_start(model, evaluate, p, s)[:, 0]
     else:
         x0 = _steady(model, evaluate, np.asarray(x, dtype=float), s)

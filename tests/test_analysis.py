@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import SPECS, read_csv
+from conftest import ROOT, SPECS, read_csv
 from test_diagnostics import first
 
 LAG = """
@@ -369,3 +369,10 @@ def test_data_without_the_recorded_columns_is_an_error(cli, write, tmp_path):
     assert r.code == 1 and "one of them is `time`" in r.err
     r = cli("fit", path, "--data", tmp_path / "bad.csv", "--param", "kk")
     assert r.code == 1 and "no parameter named `kk`" in r.err
+
+
+def test_a_model_without_states_linearizes_to_its_gains(cli):
+    got = linear(cli, ROOT / "specs" / "examples" / "resistors.spec")
+    assert got["states"] == [] and got["inputs"] == ["u_in", "u_out"]
+    assert got["outputs"] == ["i"] and got["A"] == []
+    assert np.allclose(got["D"], [[1 / 400, -1 / 400]], rtol=1e-12)
