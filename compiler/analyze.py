@@ -458,7 +458,8 @@ def export(args) -> int:
     what = {"me": "Model Exchange", "cs": "Co-Simulation"}
     counts = done.counts
     print(f"wrote {args.output}: FMI 2.0, {' and '.join(what[k] for k in kinds)}; "
-          f"{counts['parameters']} parameters ({counts['calculated']} calculated besides), "
+          f"{counts['parameters']} parameters ({counts['following']} following others "
+          "until set), "
           f"{counts['inputs']} inputs, {counts['states']} states, {counts['tears']} tears, "
           f"{counts['indicators']} event indicators")
     if done.binary:

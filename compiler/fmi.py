@@ -53,7 +53,8 @@ def export(file: str, component: str | None, path: str, kinds=("me", "cs")) -> E
         _zip(work, path)
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    counts = {"parameters": len(graph.independent), "calculated": len(graph.derived),
+    counts = {"parameters": len(graph.independent) + len(graph.derived),
+              "following": len(graph.derived),
               "inputs": len(model.INPUTS), "states": len(model.STATES),
               "tears": graph.nz, "indicators": graph.ni, "whens": graph.nw}
     return Exported(path, binary, why_not, counts)
@@ -100,7 +101,10 @@ class _Graph:
                             and n not in model.DERIVED]
         self.derived = [n for n in model.SETTABLE if n not in bench and n in model.DERIVED]
         defaults = model.parameters({})
-        self.theta_start = [float(np.ravel(defaults[n])[0]) for n in self.independent]
+        # every parameter is the FMU's: those that follow others (`Spool sp(E = E)`) follow
+        # them as on `--set`, until the importer sets them
+        self.theta_start = [float(np.ravel(defaults[n])[0])
+                            for n in self.independent + self.derived]
         self.u_start = [float(np.ravel(defaults[f"op({n})"])[0]) for n in self.inputs]
         settings = read_settings(model, defaults, {"stop": defaults_stop(model, defaults)})
         self.settings = settings
@@ -108,15 +112,19 @@ class _Graph:
 
         t = ca.SX.sym("t")
         x = ca.SX.sym("x", len(model.STATES))
-        theta = ca.SX.sym("theta", len(self.independent))
+        theta = ca.SX.sym("theta", len(self.independent) + len(self.derived))
         u = ca.SX.sym("u", len(self.inputs))
-        given = {n: theta[k] for k, n in enumerate(self.independent)}
+        bench_values = {}
         for k, n in enumerate(self.inputs):
-            given[f"op({n})"] = u[k]
+            bench_values[f"op({n})"] = u[k]
             for kind in ("follow", "amplitude", "frequency"):
                 if f"{kind}({n})" in model.SETTABLE:
-                    given[f"{kind}({n})"] = 0.0
+                    bench_values[f"{kind}({n})"] = 0.0
+        independent = {n: theta[k] for k, n in enumerate(self.independent)}
+        given = {**independent, **{n: theta[len(self.independent) + k]
+                                   for k, n in enumerate(self.derived)}, **bench_values}
         try:
+            following = namespace["parameters"]({**independent, **bench_values})
             p = namespace["parameters"](given)
             x0 = namespace["initial_state"](p)
             bound = namespace["bind"](p)
@@ -161,7 +169,7 @@ class _Graph:
             fz = ca.jacobian(ode, z)
             fx = fx - ca.mtimes(fz, ca.solve(Jz, ca.jacobian(g, x)))
             ft = ft - ca.mtimes(fz, ca.solve(Jz, ca.jacobian(g, t)))
-        derived_values = [sx(p[n]) for n in self.derived]
+        derived_values = [sx(following[n]) for n in self.derived]
         self.functions = [
             fn("f_alg", [g, Jz]),
             fn("f_ode", [ode]),
@@ -225,6 +233,7 @@ class _Graph:
             .get_template("fmi2.c.j2").render(
                 identifier=identifier, component=model.COMPONENT, spec=spec, version=__version__,
                 nx=self.nx, nz=self.nz, np=len(self.independent), nd=len(self.derived),
+                theta_size=len(self.independent) + len(self.derived),
                 nu=len(self.inputs), nr=len(self.record), nm=self.nm, ni=self.ni, ns=ns,
                 nf=ns + self.nz, na=self.nx + self.nz,
                 sz_arg=max(s[0] for s in sizes), sz_res=max(s[1] for s in sizes),
@@ -322,7 +331,8 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
         variable(name, k, "parameter", "tunable", f' start="{graph.theta_start[k]!r}"'
                  + unit(name), "exact")
     for k, name in enumerate(graph.derived):
-        variable(name, np_ + k, "calculatedParameter", "tunable", unit(name), "calculated")
+        variable(name, np_ + k, "parameter", "tunable",
+                 f' start="{graph.theta_start[np_ + k]!r}"' + unit(name), "exact")
     for k, name in enumerate(graph.inputs):
         variable(name, np_ + nd + k, "input", "continuous",
                  f' start="{graph.u_start[k]!r}"' + unit(name))
@@ -340,8 +350,7 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
                  "calculated")
     output_rows = [index[n] for n in model.OUTPUTS if n in index]
     derivative_rows = [index[f"der({s})"] for s in model.STATES]
-    initial_rows = sorted(set(output_rows + derivative_rows + [index[s] for s in model.STATES]
-                              + [index[n] for n in graph.derived]))
+    initial_rows = sorted(set(output_rows + derivative_rows + [index[s] for s in model.STATES]))
     used_units = sorted({units[n] for n in index if n in units})
     p = model.parameters({})
     s = graph.settings

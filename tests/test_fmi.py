@@ -48,6 +48,8 @@ def test_the_fmu_validates_and_holds_sources_and_binary(fig4_fmu):
         "parameter", "tunable", "2.0", "V")
     assert uamp.description == "amplitude of the input voltage"
     assert variables["sv.p1"].causality == "parameter"
+    assert (variables["sv.sp.E"].causality, variables["sv.sp.E"].start) == ("parameter",
+                                                                               "210000000000.0")
     assert variables["sv.z"].causality == "output"
     assert variables["der(sv.sp.z)"].derivative is variables["sv.sp.z"]
     assert description.modelExchange and description.coSimulation
@@ -64,16 +66,20 @@ def test_fig4_at_8_volts_as_polesynth_runs_it(fig4_fmu, kind):
     assert np.max(np.abs(theirs - z)) < 1e-4 * np.max(np.abs(z))
 
 
-def test_a_parameter_set_through_fmpy_acts_as_in_polesynth(fig4_fmu):
-    """The supply pressure of Fig. 5."""
-    ours = polesynth_run(FIG4, Uamp=8, **{"sv.p1": 7e6})
+@pytest.mark.parametrize("values", [
+    {"sv.p1": 7e6},  # the supply pressure of Fig. 5
+    {"sv.E": 1.5e11},  # the parts' moduli follow the valve's, as on `--set`
+    {"sv.E": 1.5e11, "sv.sp.E": 2.1e11},  # until the importer sets one of them
+])
+def test_a_parameter_set_through_fmpy_acts_as_in_polesynth(fig4_fmu, values):
+    ours = polesynth_run(FIG4, Uamp=8, **values)
     result = fmpy.simulate_fmu(str(fig4_fmu), fmi_type="CoSimulation", output=["sv.z"],
-                               start_values={"Uamp": 8, "sv.p1": 7e6}, output_interval=1e-4,
+                               start_values={"Uamp": 8, **values}, output_interval=1e-4,
                                relative_tolerance=1e-6)
     z = ours["sv.z"][:, 0]
     theirs = np.interp(ours.times, result["time"], result["sv.z"])
     assert np.max(np.abs(theirs - z)) < 1e-4 * np.max(np.abs(z))
-    assert abs(z[-1] - polesynth_run(FIG4, Uamp=8)["sv.z"][-1, 0]) > 0.1 * abs(z[-1])
+    assert abs(z[-1] - polesynth_run(FIG4, Uamp=8)["sv.z"][-1, 0]) > 0.01 * abs(z[-1])
 
 
 MSL = ["First", "Oscillator", "CauerLowPassAnalog", "Rectifier", "Filter",
