@@ -84,12 +84,21 @@ def operating_point(model, at: dict, time: float | None = None, x=None) -> Opera
                        for n in missing})
         p = model.parameters(values)
         evaluate = model.bind(p)
-    if not model.STATES:  # a static model: its operating point is its inputs'
-        x0 = np.zeros(0)
-    elif x is None:
-        x0 = _member_start(model, evaluate, p, s)[:, 0]
-    else:
-        x0 = _steady(model, evaluate, np.asarray(x, dtype=float), s)
+    try:
+        if not model.STATES:  # a static model: its operating point is its inputs'
+            x0 = np.zeros(0)
+        elif x is None:
+            x0 = _member_start(model, evaluate, p, s)[:, 0]
+        else:
+            x0 = _steady(model, evaluate, np.asarray(x, dtype=float), s)
+    except ModelError as exc:
+        prefix = "init = steady: no steady state found: "
+        if not exc.message.startswith(prefix):
+            raise
+        raise ModelError("no steady state at this operating point: "
+                         + exc.message[len(prefix):] + "; give other values with --at, or "
+                         "linearize at a time of a run with --time T", None, exc.time,
+                         exc.member) from None
     return Operating(values, s.start, x0, True)
 
 
@@ -373,9 +382,9 @@ def steady_sweep(model, at: dict, name: str, points, record: list[str]):
             except ModelError as exc:
                 if abs(step) < abs(target - last) / 256 or abs(step) == 0:
                     raise ModelError(f"no steady state at {name} = {target:g}: "
-                                     + exc.message.replace("init = steady: no steady state "
-                                                           "found: ", ""), None, exc.time) \
-                        from None
+                                     + exc.message.replace("no steady state at this operating "
+                                                           "point: ", "").split("; give ")[0],
+                                     None, exc.time) from None
                 step /= 2
                 continue
             x, value, values = point.x, trial, point.values

@@ -442,8 +442,9 @@ def steady_state(rhs, x0, t, names, atol, jacobian=None):
     except ModelError as exc:
         if not exc.message.startswith("loop block steady state"):
             raise  # the model's own complaint, at its place
+        why = exc.message.replace("loop block steady state ", "")
         raise ModelError("init = steady: no steady state found: Newton's method "
-                         + exc.message.replace("loop block steady state ", ""),
+                         + ("failed: " if why.startswith("the ") else "") + why,
                          None, t, exc.member) from None
 
 
