@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
 
 from . import __version__
 from .diagnostics import SpecError, render
@@ -119,10 +121,31 @@ def _parser() -> argparse.ArgumentParser:
 ANALYSES = ("linearize", "freqresp", "steady", "fit", "export")
 
 
+def _on_interrupt(signum, frame):
+    from ..runtime.errors import note_interrupt
+
+    note_interrupt()
+    raise KeyboardInterrupt
+
+
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     sys.setrecursionlimit(max(sys.getrecursionlimit(), 20000))
+    from ..runtime import errors
+
+    errors._INTERRUPTED[0] = False
+    watching = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, _on_interrupt) if watching else None
+    try:
+        return _command(args)
+    finally:
+        if watching:
+            signal.signal(signal.SIGINT, previous)
+
+
+def _command(args) -> int:
     from . import commands
+    from ..runtime.errors import interrupted
 
     try:
         if args.command in ANALYSES:
@@ -130,18 +153,24 @@ def main(argv: list[str] | None = None) -> int:
 
             return getattr(analyze, args.command)(args)
         return getattr(commands, args.command)(args)
-    except SpecError as exc:
-        for d in exc.diagnostics:
-            print(render(d), file=sys.stderr)
-        return 1
     except KeyboardInterrupt:
         print("polesynth: interrupted", file=sys.stderr)
         return 130
+    except SpecError as exc:
+        if interrupted():  # a run stopped by Ctrl-C inside compiled code, not the model's
+            print("polesynth: interrupted", file=sys.stderr)
+            return 130
+        for d in exc.diagnostics:
+            print(render(d), file=sys.stderr)
+        return 1
     except BrokenPipeError:  # `polesynth plan ... | head`: the reader has what it wanted
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())  # so that Python's final flush cannot fail again
         return 0
     except Exception as exc:  # a bug of ours: say so plainly, without a traceback
+        if interrupted():  # Ctrl-C inside compiled code, come back as its error
+            print("polesynth: interrupted", file=sys.stderr)
+            return 130
         print(f"polesynth: internal error: {type(exc).__name__}: {exc}\n"
               "This is a bug in polesynth; please report it with the spec that caused it.",
               file=sys.stderr)

@@ -21,3 +21,17 @@ def format_time(t) -> str:
         return format(float(t), ".6g")
     except (TypeError, ValueError):
         return str(t)
+
+
+# Ctrl-C that lands inside compiled code (CasADi, SUNDIALS) comes back as that code's own error:
+# the command line notes every interrupt here, so that such an error is not taken for the
+# model's (nor answered by a fallback to the Python backend).
+_INTERRUPTED = [False]
+
+
+def note_interrupt() -> None:
+    _INTERRUPTED[0] = True
+
+
+def interrupted() -> bool:
+    return _INTERRUPTED[0]

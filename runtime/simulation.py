@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import integrate, newton
-from .errors import ModelError
+from .errors import ModelError, interrupted
 from .results import Results
 from .sweeps import Members, expand
 
@@ -159,6 +159,8 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
                            clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
                            backend=native.engine if s.method not in FIXED else "CasADi")
         except ModelError as exc:
+            if interrupted():
+                raise KeyboardInterrupt from None
             # the Python backend runs it instead: it checks at every evaluation, not at the
             # samples only, and so says exactly where and when a run fails (or, where SUNDIALS
             # gave up on a model that the Python backend's integrators get through, succeeds)
