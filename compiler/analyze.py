@@ -15,8 +15,8 @@ from ..runtime.errors import ModelError
 from .build import compile_bench
 from .commands import model_error, parse_sets, report_warnings
 from .diagnostics import did_you_mean, error
+from .opening import is_bench_parameter
 
-_BENCH = re.compile(r"^(op|follow|amplitude|frequency)\(")
 
 
 def _bench(args, inputs, outputs=None):
@@ -26,7 +26,7 @@ def _bench(args, inputs, outputs=None):
 
 
 def _user_parameters(model) -> list[str]:
-    return [n for n in model.SETTABLE if not _BENCH.match(n)]
+    return [n for n in model.SETTABLE if not is_bench_parameter(n)]
 
 
 def check_at(model, at: dict, flag: str = "--at") -> dict:

@@ -304,9 +304,10 @@ def _study(args, model, values, folder) -> int:
     """A sweep or Monte-Carlo study in chunks: on Dask workers, or here; into a results
     folder, or gathered as one run's results."""
     from ..runtime import studies
+    from ..runtime.progress import StudyProgress
 
     try:
-        with studies.StudyProgress(model.COMPONENT) as progress:
+        with StudyProgress(model.COMPONENT) as progress:
             study = studies.run_study(model, values, args.chunk or studies.CHUNK, args.workers,
                                       args.scheduler, folder, args.resume, args.trajectories,
                                       args.backend, progress, args.file)

@@ -746,17 +746,15 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         dynamic = _Writer(1)
         e.steps(dynamic_steps, dynamic, in_time=True)
     jacobian_code = start_code = linear_code = None
+    # the derivatives' code may be ten times the model's own before differences are cheaper
+    budget = 10 * (len(dynamic.lines) + sum(f.count("\n") for f in e.functions)) + 1000
     if goal_outputs is None and system.states:
-        size = len(dynamic.lines) + sum(f.count("\n") for f in e.functions)
-        jacobian_code = e.jacobian(dynamic_steps, list(system.states), 10 * size + 1000)
+        jacobian_code = e.jacobian(dynamic_steps, list(system.states), budget)
         if start is not None:
-            start_code = e.start_code(dynamic_steps, list(system.states), start,
-                                      10 * size + 1000)
-
+            start_code = e.start_code(dynamic_steps, list(system.states), start, budget)
     if bench is not None:  # a static model's too: its outputs by its inputs
-        size = len(dynamic.lines) + sum(f.count("\n") for f in e.functions)
         linear_code = e.linear(dynamic_steps, list(system.states), bench.inputs,
-                               bench.outputs, 10 * size + 1000)
+                               bench.outputs, budget)
     used_params = sorted(system.params)
     record = list(record or [])
     record_codes = [e.ident(r) for r in record]

@@ -25,6 +25,7 @@ import numpy as np
 
 from . import __version__
 from .diagnostics import error
+from .opening import is_bench_parameter
 
 _TEMPLATES = os.path.join(os.path.dirname(__file__), "templates")
 
@@ -90,16 +91,14 @@ class _Graph:
             raise error("the model's generated code is not at hand; compile it again")
         trace = native._Trace(ca)
         namespace = native.traced_namespace(model, trace)
-        bench = {n for n in model.SETTABLE if n.startswith(("op(", "follow(", "amplitude(",
-                                                             "frequency("))}
+        own = [n for n in model.SETTABLE if not is_bench_parameter(n)]
         self.inputs = list(model.INPUTS)
-        missing = [n for n in model.REQUIRED]
+        missing = list(model.REQUIRED)
         if missing:
             raise error(f"parameter `{missing[0]}` has no default; an FMU's parameters need "
                         "start values: give it one in the spec")
-        self.independent = [n for n in model.SETTABLE if n not in bench
-                            and n not in model.DERIVED]
-        self.derived = [n for n in model.SETTABLE if n not in bench and n in model.DERIVED]
+        self.independent = [n for n in own if n not in model.DERIVED]
+        self.derived = [n for n in own if n in model.DERIVED]
         defaults = model.parameters({})
         # every parameter is the FMU's: those that follow others (`Spool sp(E = E)`) follow
         # them as on `--set`, until the importer sets them
@@ -208,6 +207,7 @@ class _Graph:
         F = ca.vertcat(ode, g)
         self.functions.append(fn("f_steady", [F, ca.jacobian(F, ca.vertcat(x, z))]))
         self.z_start, self.z_scale, self.x_scale = _typical(model, trace.tear_names)
+        self.guid = "{" + str(uuid.uuid4()) + "}"  # this export's: the binary's and the XML's
         # affine in the tears, with the `if`s' branches held (as between events): one step
         self.linear = not trace.tears or not ca.depends_on(Jz, z)
         self.record = list(model.RECORD)
@@ -253,8 +253,6 @@ class _Graph:
                 out_index=", ".join(str(k) for _, k in outputs) or "0", nout=len(outputs))
         with open(os.path.join(folder, "fmi2.c"), "w") as f:
             f.write(text)
-
-    guid = "{" + str(uuid.uuid4()) + "}"
 
     def output_columns(self, model) -> list[tuple[str, int]]:
         """The recorded outputs that are none of the states, derivatives and inputs: (name, its

@@ -36,6 +36,11 @@ def bench_parameter(kind: str, name: str) -> str:
     return f"{kind}({name})"
 
 
+def is_bench_parameter(name: str) -> bool:
+    """One of the parameters the bench adds (`op(U)`), not the component's own."""
+    return name.partition("(")[0] in BENCH and name.endswith(")")
+
+
 def source_variable(name: str) -> str:
     return f"source({name})"
 

@@ -9,6 +9,7 @@ import sympy as sp
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.str import StrPrinter
 
+from .builtins import FIXED_STEP_METHODS
 from .flatten import System
 from .plan import Assign, Block, Call, Check, Plan, outputs_of
 
@@ -174,7 +175,7 @@ def _backend_line(plan: Plan, system: System) -> str:
                  len(plan.computed()), method, bool(system.whens) or _watches_ifs(plan, system))
     if why is not None:
         return f"backend: python: {why}"
-    if method in ("euler", "rk4"):
+    if method in FIXED_STEP_METHODS:
         return (f"backend: native (CasADi: each `{method}` step compiled"
                 + (f", the {_count(tears, 'tear')} of the loop blocks by Newton at every stage"
                    if tears else "") + "; the members of a sweep in parallel threads)")

@@ -9,6 +9,7 @@ import numpy as np
 
 from .errors import ModelError
 
+FIXED = ("euler", "rk4")  # the fixed-step methods
 SCIPY_METHODS = {"rk45": "RK45", "bdf": "BDF", "radau": "Radau", "lsoda": "LSODA"}
 
 statistics = {"evaluations": 0, "steps": 0, "jacobians": 0}
@@ -25,7 +26,7 @@ def integrate(rhs, x0, times, corners, method, step=None, rtol=1e-6, atol=1e-9, 
     x0 = np.array(x0, dtype=float)
     if x0.shape[0] == 0:  # no states: only the outputs change, with the time
         return np.zeros((len(times),) + x0.shape)
-    if method in ("euler", "rk4"):
+    if method in FIXED:
         return _fixed(rhs, x0, times, corners, method, step, progress)
     return _adaptive(rhs, x0, times, corners, SCIPY_METHODS[method], step, rtol, atol, progress,
                      jacobian)

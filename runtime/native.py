@@ -20,6 +20,7 @@ import types
 import numpy as np
 
 from .errors import ModelError
+from .integrate import FIXED, fixed_points
 from .support import BlockInfo
 
 # above this many computed variables, tracing the model into a graph takes longer than the
@@ -57,7 +58,7 @@ def reason(hosts: bool, states: int, variables: int, method: str,
         return "a model without states has nothing to integrate"
     if variables > MAX_VARIABLES:
         return f"the model is large ({variables} variables, more than {MAX_VARIABLES:,})"
-    if events and method in ("euler", "rk4"):
+    if events and method in FIXED:
         return f"the fixed-step method `{method}` with events runs on the Python backend"
     return None
 
@@ -494,7 +495,7 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
                   for k in native.positions]).reshape(-1, batch)
     identifiers = {name: ident for ident, name in model.NAMES.items()}
     tears = [identifiers[name] for name in native.tear_names]
-    n, m = len(native.states), len(tears)
+    n = len(native.states)
     as_input = (lambda x: x[:, 0].tolist()) if batch == 1 else (lambda x: x)
 
     members: dict = {}
@@ -517,16 +518,44 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
                          for i in tears])
 
     start, stop = float(times[0]), float(times[-1])
+    x = np.array(x0, dtype=float).reshape(n, batch)
+    if s.method in FIXED:
+        X, Z = _fixed_steps(native, s, times, corners, x, consistent_tears(start, x), P, batch,
+                            progress)
+    else:
+        X, Z = _segments(native, s, times, corners, x, P, batch, progress, consistent_tears)
+    # the recorded values and the assertions of every sample of every member in one call;
+    # where the polished tears do not solve their block (a kink crossed), the Python backend's
+    # solve of that sample instead
+    count = len(times)
+    T = np.tile(times, batch)[None, :]
+    columns = lambda A: A.transpose(1, 2, 0).reshape(A.shape[1], batch * count)  # noqa: E731
+    PP = np.vstack([P, np.full((1, batch), stop)])
+    z_all, solved, values, held = (np.array(v) for v in native.over_members(count, batch)(
+        T, columns(X), columns(Z), PP))
+    for c in np.flatnonzero(solved.ravel() == 0):
+        j, k = divmod(int(c), count)
+        zk = member_tears(j, float(times[k]), X[k, :, j])
+        args = (float(times[k]), X[k, :, j], zk, PP[:, j])
+        values[:, c] = np.array(native.output(*args)).ravel()
+        if native.checks:
+            held[:, c] = np.array(native.check_values(*args)).ravel()
+    values = values.reshape(-1, batch, count).transpose(0, 2, 1)  # (values, samples, members)
+    if native.checks:
+        _check(native, held.reshape(-1, batch, count).transpose(0, 2, 1), times)
+    return values, X
+
+
+def _segments(native, s, times, corners, x, P, batch, progress, consistent_tears):
+    """The adaptive methods natively: IDAS (or CVODES) from corner to corner over the output
+    times, the tears consistent where a segment starts. (X, Z) at the output times."""
+    n, m = x.shape[0], len(native.tear_names)
+    start, stop = float(times[0]), float(times[-1])
     edges = [start] + [c for c in corners if start < c < stop] + [stop]
     X = np.empty((len(times), n, batch))
     Z = np.empty((len(times), m, batch))
-    x = np.array(x0, dtype=float).reshape(n, batch)
     z = None
     tol = np.array([s.rtol, s.atol])
-    if s.method in ("euler", "rk4"):
-        X, Z = _fixed_steps(native, s, times, corners, x, consistent_tears(start, x), P, batch,
-                            progress)
-        edges = []
     for a, b in zip(edges, edges[1:]):
         if z is None or np.any(np.array(native.consistency(a, x, z, np.vstack(
                 [P, np.full((1, batch), b)]), tol)) > CONSISTENT):
@@ -556,33 +585,13 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
         X[inside] = xf[:, :, :len(inside)].transpose(2, 0, 1)
         Z[inside] = zf[:, :, :len(inside)].transpose(2, 0, 1)
         x, z = xf[:, :, -1], (zf[:, :, -1] if m else None)
-    # the recorded values and the assertions of every sample of every member in one call;
-    # where the polished tears do not solve their block (a kink crossed), the Python backend's
-    # solve of that sample instead
-    count = len(times)
-    T = np.tile(times, batch)[None, :]
-    columns = lambda A: A.transpose(1, 2, 0).reshape(A.shape[1], batch * count)  # noqa: E731
-    PP = np.vstack([P, np.full((1, batch), stop)])
-    z_all, solved, values, held = (np.array(v) for v in native.over_members(count, batch)(
-        T, columns(X), columns(Z), PP))
-    for c in np.flatnonzero(solved.ravel() == 0):
-        j, k = divmod(int(c), count)
-        zk = member_tears(j, float(times[k]), X[k, :, j])
-        args = (float(times[k]), X[k, :, j], zk, PP[:, j])
-        values[:, c] = np.array(native.output(*args)).ravel()
-        if native.checks:
-            held[:, c] = np.array(native.check_values(*args)).ravel()
-    values = values.reshape(-1, batch, count).transpose(0, 2, 1)  # (values, samples, members)
-    if native.checks:
-        _check(native, held.reshape(-1, batch, count).transpose(0, 2, 1), times)
-    return values, X
+    return X, Z
 
 
 def _fixed_steps(native, s, times, corners, x, z, P, batch, progress):
     """`euler` or `rk4` natively: the steps of the Python backend (its grid of `step`, the
     output times and the corners), each one call of the compiled step. (X, Z) at the output
     times."""
-    from .integrate import fixed_points
 
     n, m = x.shape[0], z.shape[0]
     points = fixed_points(times, corners, s.step)

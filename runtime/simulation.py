@@ -15,7 +15,6 @@ from .sweeps import Members, expand
 DEFAULTS = {"start": 0.0, "method": "lsoda", "rtol": 1e-6, "atol": 1e-9, "init": "rest",
             "seed": 0, "backend": "native"}
 BACKENDS = ("native", "python")
-FIXED = ("euler", "rk4")  # the fixed-step methods
 
 
 @dataclass(frozen=True)
@@ -58,7 +57,7 @@ def read_settings(model, p, overrides: dict | None = None) -> Settings:
     step = scalar("step") if "step" in raw else None
     if step is not None and not step > 0:
         fail(f"`step` must be positive, not {step:g}", "step")
-    if raw["method"] in ("euler", "rk4") and step is None:
+    if raw["method"] in integrate.FIXED and step is None:
         fail(f"method `{raw['method']}` needs a `step`", "method")
     output = scalar("output") if "output" in raw else (stop - start) / 1000
     if not output > 0:
@@ -157,7 +156,7 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
                                native=native)
             return Results(model.COMPONENT, times, series, members, model.UNITS,
                            clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
-                           backend=native.engine if s.method not in FIXED else "CasADi")
+                           backend=native.engine if s.method not in integrate.FIXED else "CasADi")
         except ModelError as exc:
             if interrupted():
                 raise KeyboardInterrupt from None

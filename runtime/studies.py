@@ -14,7 +14,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import sys
 import tempfile
 import time as clock
 import types
@@ -316,7 +315,9 @@ def _on_dask(model, source, given, tasks, monte_carlo, backend, workers, schedul
             client = Client(scheduler, timeout="20s")
         else:
             # each worker process its share of the cores, not every core for its threads
-            share = max(1, _cores() // workers)
+            from .native import threads
+
+            share = max(1, threads() // workers)
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                                    dashboard_address=None, silence_logs=40,
                                    env={"POLESYNTH_THREADS": str(share)})
@@ -347,12 +348,6 @@ def _on_dask(model, source, given, tasks, monte_carlo, backend, workers, schedul
             cluster.close()
 
 
-def _cores() -> int:
-    from .native import threads
-
-    return threads()
-
-
 def _summary_arrays(summary: Summary, times, members: Members) -> dict:
     arrays = {"time": times, "labels": np.array(members.labels)}
     for name, values in members.values.items():
@@ -379,42 +374,3 @@ def report(study: Study, component: str, method: str, units: dict) -> str:
         lines.append(f"  {name} at the end: mean {np.mean(final):.6g}, sd {np.std(final):.3g}, "
                      f"5% {p5:.6g}, 95% {p95:.6g}{unit}")
     return "\n".join(lines)
-
-
-class StudyProgress:
-    """Members done, members a second and the time left, on standard error (a terminal)."""
-
-    def __init__(self, label: str, stream=None):
-        self.label = label
-        self.stream = stream or sys.stderr
-        self.enabled = hasattr(self.stream, "isatty") and self.stream.isatty()
-        self.began = clock.perf_counter()
-        self.total = self.done = self.reused = 0
-        self.shown = False
-
-    def begin(self, total: int, done: int) -> None:
-        self.total, self.done, self.reused = total, done, done
-        self.began = clock.perf_counter()
-
-    def advance(self, count: int) -> None:
-        self.done += count
-        if not self.enabled:
-            return
-        elapsed = clock.perf_counter() - self.began
-        rate = (self.done - self.reused) / elapsed if elapsed > 0 else 0.0
-        left = (self.total - self.done) / rate if rate > 0 else float("nan")
-        width = 30
-        filled = int(round(width * self.done / max(self.total, 1)))
-        self.stream.write(f"\r{self.label} [{'#' * filled}{'.' * (width - filled)}] "
-                          f"{self.done}/{self.total} members, {rate:.1f}/s, {left:.0f} s left ")
-        self.stream.flush()
-        self.shown = True
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        if self.shown:
-            self.stream.write("\r\033[K")
-            self.stream.flush()
-        return False
