@@ -36,6 +36,12 @@ SOLVED = np.array([1e-8, 1e-15])
 
 
 ACCURACY = 2
+# Newton steps of a block's tears where a run starts or a source jumps, and the error (the
+# Python backend's, relative) below which they have converged
+ITERATIONS = 12
+ROUND_OFF = 1e-8
+# the segments of a run (from corner to corner) that are integrated in one call
+CHAINED = 16
 # Newton steps on the tears at each stage of a fixed step, from the stage before
 NEWTON_STEPS = 3
 
@@ -91,6 +97,7 @@ class _Trace:
         self.checks: list = []         # (condition, message, place)
         self.blocks: dict = {}         # block number -> its tears
         self.infos: dict = {}          # block number -> its BlockInfo
+        self.starts: dict = {}         # block number -> its start list, as bind() made it
         self.modes: dict = {}          # watched relation as written -> its parameter
         self.mode_values: list = []    # each watched relation's expression, in that order
         self.again = False             # tracing the code a second time
@@ -102,6 +109,7 @@ class _Trace:
             self.blocks[info.number] = [self.ca.SX.sym(f"tear{len(self.tears) + k}")
                                         for k in range(len(info.tears))]
             self.infos[info.number] = info
+            self.starts[info.number] = start
         tears = self.blocks[info.number]
         residuals, _, scales, values = fn(tears, env)
         if not again:
@@ -270,25 +278,37 @@ class Native:
         pp = ca.vertcat(*symbols, *trace.modes.values(), t_cap)
         ode = ca.vertcat(*[ca.SX(v) if not isinstance(v, ca.SX) else v for v in derivatives])
         self.dae = {"x": x, "z": z, "p": pp, "t": t, "ode": ode}
+        # each block's start list as bind() makes it: its place among bind()'s values
+        self.blocks = [(len(tears), next((k for k, v in enumerate(env) if v is trace.starts[b]),
+                                         None)) for b, tears in trace.blocks.items()]
+        self.constraints = any(info.constraint for info in trace.infos.values())
+        tol = ca.SX.sym("tol", 2)  # rtol, atol
+        close = ca.SX(1)
         if trace.tears:
             self.dae["alg"] = ca.vertcat(*trace.residuals)
-            # each residual against what it may be off by: a fraction of its terms, and
-            # what moving the tears by their tolerance (rtol of each, or atol) changes it by
             g = self.dae["alg"]
-            tol = ca.SX.sym("tol", 2)  # rtol, atol
-            terms = ca.vertcat(*[ca.fabs(v) for v in trace.scales])
-            slack = ca.mtimes(ca.fabs(ca.jacobian(g, z)), tol[0] * ca.fabs(z) + tol[1])
-            self.consistency = ca.Function("consistency", [t, x, z, pp, tol], [
-                ca.fabs(g) / (tol[0] * terms + slack + 1e-300)])
-            # two chord-Newton steps on the tears at fixed states (one Jacobian): from what
-            # IDAS interpolates between its steps (off by about rtol) to the block's solution
-            # at the sample
-            residual = ca.Function("residual", [t, x, z, pp], [g])
+            self.terms = ca.vertcat(*[ca.fabs(v) for v in trace.scales])
             J = ca.jacobian(g, z)
+            # at a segment's start, the tears are consistent where each residual is within
+            # rtol of its terms plus what moving the tears by their tolerance (rtol of each,
+            # or atol) changes it by: IDAS's own tolerance
+            slack = ca.mtimes(ca.fabs(J), tol[0] * ca.fabs(z) + tol[1])
+            off = ca.fabs(g) / (tol[0] * self.terms + slack + 1e-300)
+            self.consistency = ca.Function("consistency", [t, x, z, pp, tol], [off])
+            # at a sample, IDAS's tears are recorded as they are where they solve their block
+            # to the Python backend's measure (each residual against its terms and what a
+            # relative change of the tears changes it by) within rtol: atol says nothing of
+            # a tear whose error a large gain carries into what is recorded
+            close = ca.mmax(ca.fabs(g) - tol[0] * (self.terms + ca.mtimes(
+                ca.fabs(J), ca.fabs(z)))) <= 0
+            # elsewhere (a kink crossed between IDAS's steps, a tear of tiny magnitude), two
+            # chord-Newton steps on the tears at fixed states (one Jacobian) to the block's
+            # solution
+            residual = ca.Function("residual", [t, x, z, pp], [g])
             once = z - _equilibrated_solve(ca, J, g)
             last = _equilibrated_solve(ca, J, residual(t, x, once, pp))  # what is left
-            self.polish = ca.Function("polish", [t, x, z, pp], [once - last, last],
-                                      {"cse": True})
+            polished = once - last
+            solved = ca.mmax(ca.fabs(last) - SOLVED[0] * ca.fabs(polished) - SOLVED[1]) <= 0
         values = [v if isinstance(v, ca.SX) else ca.SX(float(v)) for v in records]
         self.output = ca.Function("record", [t, x, z, pp], [ca.vertcat(*values)]
                                   if values else [ca.SX(0, 1)])
@@ -298,17 +318,16 @@ class Native:
         if self.checks:
             self.check_values = ca.Function("checks", [t, x, z, pp],
                                             [ca.vertcat(*[c for c, _, _ in self.checks])])
-        # a sample in one call: the tears polished and whether they solve their block, the
-        # recorded values and the assertions with them
-        polished, solved = z, ca.SX(1)
-        if trace.tears:
-            # solved where the last step is below SOLVED (a kink crossed leaves a large one)
-            polished, last = self.polish(t, x, z, pp)
-            solved = ca.mmax(ca.fabs(last) - SOLVED[0] * ca.fabs(polished) - SOLVED[1]) <= 0
-        self.sample = ca.Function("sample", [t, x, z, pp], [
-            polished, solved, self.output(t, x, polished, pp),
-            self.check_values(t, x, polished, pp) if self.checks else ca.SX(0, 1)],
-            {"cse": True})
+        recorded = lambda tears: [  # noqa: E731
+            self.output(t, x, tears, pp),
+            self.check_values(t, x, tears, pp) if self.checks else ca.SX(0, 1)]
+        # a sample in one call: whether IDAS's tears are recorded as they are, the recorded
+        # values and the assertions
+        self.sample = ca.Function("sample", [t, x, z, pp, tol], [close, *recorded(z)],
+                                  {"cse": True})
+        if trace.tears:  # a sample whose are not: whether the polished ones are solved, and so on
+            self.repair = ca.Function("repair", [t, x, z, pp], [solved, *recorded(polished)],
+                                      {"cse": True})
         # the crossing functions and the `when` conditions, for the event loop
         sx = lambda v: v if isinstance(v, ca.SX) else ca.SX(float(v))  # noqa: E731
         self.events = ca.Function("events", [t, x, z, pp], [
@@ -332,17 +351,102 @@ class Native:
         once each), the members in threads."""
         key = ("members", count, batch)
         if key not in self._mapped:
-            f = self.sample.map("samples", "serial", count, [3], [])
+            f = self.sample.map("samples", "serial", count, [3, 4], [])
             self._mapped[key] = f if batch == 1 else f.map(batch, "thread",
                                                              min(threads(), batch))
         return self._mapped[key]
 
-    def segment(self, t0: float, grid, s, batch: int):
-        """The integrator from t0 over the grid, mapped over `batch` members in threads;
-        made once per process for each segment and settings."""
-        key = (t0, tuple(grid), s.rtol, s.atol, s.step, batch)
+    def samples_of(self, count: int):
+        """`sample` over `count` samples, each with its own parameters."""
+        key = ("samples", count)
+        if key not in self._mapped:
+            self._mapped[key] = self.sample.map("samples", "serial", count, [4], [])
+        return self._mapped[key]
+
+    def consistency_of(self, batch: int):
+        """`consistency` of each of `batch` members."""
+        key = ("consistency", batch)
+        if key not in self._mapped:
+            self._mapped[key] = self.consistency.map("consistency", "serial", batch, [4], [])
+        return self._mapped[key]
+
+    def repaired(self, count: int):
+        """`repair` over `count` samples, each with its own parameters."""
+        key = ("repair", count)
+        if key not in self._mapped:
+            self._mapped[key] = self.repair.map(count)
+        return self._mapped[key]
+
+    def tear_solver(self, batch: int):
+        """(t, x, guess, p) -> (the tears, solved): each loop block in turn by Newton's method
+        from the guess, ITERATIONS full steps of it in compiled code. Solved where no step made
+        the block's error (the Python backend's measure: each residual against its terms and
+        what its tears change it by) worse and the last one is at round-off: the Python
+        backend's damped Newton takes those same full steps to the same solution. Elsewhere
+        (a step that made things worse, a singular Jacobian, too few steps) its solve is the
+        one to use. Mapped over `batch` members; made once a process."""
+        key = ("tears", batch)
+        if key in self._mapped:
+            return self._mapped[key]
+        ca = self.ca
+        d = self.dae
+        t, x, z, pp = d["t"], d["x"], d["z"], d["p"]
+        g = d["alg"]
+        T, X, P = ca.MX.sym("t"), ca.MX.sym("x", x.shape[0]), ca.MX.sym("p", pp.shape[0])
+        guess = tears = ca.MX.sym("guess", z.shape[0])
+        solved = ca.MX(1)
+        first = 0
+        for size, _ in self.blocks:
+            block = slice(first, first + size)
+            gb, zb = g[block], z[block]
+            J = ca.jacobian(gb, zb)
+            error = ca.Function("error", [t, x, z, pp], [ca.mmax(ca.if_else(
+                gb == 0, 0, ca.fabs(gb) / (ca.mtimes(ca.fabs(J), ca.fabs(zb))
+                                            + self.terms[block])))])
+            e, ok = ca.SX.sym("e"), ca.SX.sym("ok")
+            every = ca.vertsplit(z)  # (a slice of a 1-by-1 SX is not empty)
+            moved = ca.vertcat(*every[:first], zb - _equilibrated_solve(ca, J, gb),
+                               *every[first + size:])
+            e_new = error(t, x, moved, pp)
+            better = ca.logic_or(e_new <= e * (1 + 1e-9), e <= 1e-6)
+            step = ca.Function("newton", [ca.vertcat(z, e, ok), ca.vertcat(t, x, pp)], [
+                ca.vertcat(moved, e_new, ca.logic_and(ok, ca.logic_and(e_new < ca.inf,
+                                                                       better)))],
+                {"cse": True})
+            where = ca.vertcat(T, X, P)
+            last = step.fold(ITERATIONS)(ca.vertcat(tears, error(T, X, tears, P), 1),
+                                         ca.repmat(where, 1, ITERATIONS))
+            tears = last[:z.shape[0]]
+            solved = ca.logic_and(solved, ca.logic_and(last[-1], last[-2] <= ROUND_OFF))
+            first += size
+        f = ca.Function("tears", [T, X, guess, P], [tears, solved])
+        if batch > 1:
+            f = f.map(batch, "thread", min(threads(), batch))
+        self._mapped[key] = f
+        return f
+
+    def segments(self, spans: tuple, s, batch: int):
+        """The integration over each span (t0, grid) in turn, each from where the one before
+        ended (IDAS's own initial calculation at each start): (x0, z0, each span's parameters
+        side by side) -> (x and z over every span's grid, side by side); mapped over `batch`
+        members in threads (a member's spans one after the other in its thread). Made once a
+        process for each run's spans and settings."""
+        key = ("spans", spans, s.rtol, s.atol, s.step, batch)
         if key not in self._segments:
-            F = self.integrator(t0, grid, s)
+            integrators = [self.integrator(t0, grid, s) for t0, grid in spans]
+            F = integrators[0]
+            if len(spans) > 1:
+                ca = self.ca
+                x = ca.MX.sym("x", F.size1_in(0))
+                z = ca.MX.sym("z", F.size1_in(1))
+                p = ca.MX.sym("p", F.size1_in(2), len(spans))
+                xs, zs, at = [], [], (x, z)
+                for k, G in enumerate(integrators):
+                    out = G(x0=at[0], z0=at[1], p=p[:, k])
+                    xs.append(out["xf"])
+                    zs.append(out["zf"])
+                    at = (out["xf"][:, -1], out["zf"][:, -1] if z.shape[0] else z)
+                F = ca.Function("spans", [x, z, p], [ca.horzcat(*xs), ca.horzcat(*zs)])
             if batch > 1:
                 F = F.map(batch, "thread", min(threads(), batch))
             self._segments[key] = F
@@ -464,6 +568,37 @@ def _equilibrated_solve(ca, A, b):
     return columns * ca.solve(scaled @ ca.diag(columns), rows * b)
 
 
+def evaluate(f, *args, outputs: int | None = None) -> list:
+    """f at numbers (each a scalar, a column its calls repeat, or f's input as it is), its
+    first `outputs` outputs (all by default) as numpy arrays of their shapes. Through a buffer
+    of f's own: CasADi's own call converts every number to and from its matrices, at about
+    50 ns a number each way, more than a sample's whole evaluation."""
+    count = f.n_out() if outputs is None else outputs
+    if not all(f.sparsity_out(i).is_dense() for i in range(count)):
+        out = f.call([np.asarray(a, dtype=float) for a in args])
+        return [np.array(v) for v in out[:count]]
+    buffer, run = f.buffer()
+    held = []
+    for i, a in enumerate(args):
+        rows, columns = f.size_in(i)
+        if rows * columns == 0:
+            continue
+        a = np.asarray(a, dtype=float)
+        if a.ndim < 2 and a.size == rows * columns:
+            values = a.reshape(columns, rows).T
+        else:  # as it is, or a column for each call of a mapped function
+            values = np.broadcast_to(a if a.ndim == 2 else a.reshape(rows, -1), (rows, columns))
+        held.append(np.ravel(values, order="F"))
+        buffer.set_arg(i, memoryview(held[-1]))
+    results = []
+    for i in range(count):
+        results.append(np.empty(f.size_out(i), order="F"))
+        if results[-1].size:
+            buffer.set_res(i, memoryview(results[-1].reshape(-1, order="F")))
+    run()
+    return results
+
+
 def _bound_env(bound) -> tuple:
     """The values bind() computed once, as the function it returns holds them."""
     closure = dict(zip(bound.__code__.co_freevars, (c.cell_contents for c in
@@ -487,12 +622,12 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
     """Integrate every member from the states x0 (n, batch) over `times`, segment by segment
     between the corners: (the recorded values (values, samples, members), the states (samples,
     n, members)), the assertions checked at every sample. The tears where the run starts, and
-    where a source jumps at a corner, come from the Python model's own solve (damped Newton and
-    homotopy), so that IDAS starts consistent; elsewhere from the segment before."""
+    where a source jumps at a corner, are solved by compiled Newton where its full steps
+    converge, else by the Python model's own solve (damped Newton and homotopy), so that IDAS
+    starts consistent; elsewhere they come from the segment before."""
     python = model.bind(p)  # its assertions on the parameters are checked here
     env = _bound_env(python)
-    P = np.array([np.broadcast_to(np.asarray(env[k], dtype=float), (batch,))
-                  for k in native.positions]).reshape(-1, batch)
+    P = _columns([env[k] for k in native.positions], batch)
     identifiers = {name: ident for ident, name in model.NAMES.items()}
     tears = [identifiers[name] for name in native.tear_names]
     n = len(native.states)
@@ -508,9 +643,16 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
         values = members[j](t, list(x), "all")
         return np.array([float(np.ravel(values[i])[0]) for i in tears])
 
-    def consistent_tears(t, x):
+    def consistent_tears(t, x, guess, cap):
+        """The tears at (t, x) from the guess (None: the blocks' start values)."""
         if not tears:
             return np.zeros((0, batch))
+        guess = _start_tears(native, env, batch) if guess is None else guess
+        if guess is not None:
+            solved_tears, solved = evaluate(native.tear_solver(batch), t, x, guess,
+                                            np.vstack([P, np.full((1, batch), cap)]))
+            if np.all(solved):
+                return solved_tears.reshape(-1, batch)
         if batch <= 8:  # on floats, member by member: numpy costs more on arrays that small
             return np.array([member_tears(j, t, x[:, j]) for j in range(batch)]).T
         values = python(t, as_input(x), "all")
@@ -520,71 +662,133 @@ def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, 
     start, stop = float(times[0]), float(times[-1])
     x = np.array(x0, dtype=float).reshape(n, batch)
     if s.method in FIXED:
-        X, Z = _fixed_steps(native, s, times, corners, x, consistent_tears(start, x), P, batch,
-                            progress)
+        X, Z = _fixed_steps(native, s, times, corners, x, consistent_tears(start, x, None, stop),
+                            P, batch, progress)
     else:
         X, Z = _segments(native, s, times, corners, x, P, batch, progress, consistent_tears)
     # the recorded values and the assertions of every sample of every member in one call;
-    # where the polished tears do not solve their block (a kink crossed), the Python backend's
-    # solve of that sample instead
+    # where IDAS's tears do not solve their block, they are solved first
     count = len(times)
     T = np.tile(times, batch)[None, :]
     columns = lambda A: A.transpose(1, 2, 0).reshape(A.shape[1], batch * count)  # noqa: E731
     PP = np.vstack([P, np.full((1, batch), stop)])
-    z_all, solved, values, held = (np.array(v) for v in native.over_members(count, batch)(
-        T, columns(X), columns(Z), PP))
-    for c in np.flatnonzero(solved.ravel() == 0):
-        j, k = divmod(int(c), count)
-        zk = member_tears(j, float(times[k]), X[k, :, j])
-        args = (float(times[k]), X[k, :, j], zk, PP[:, j])
-        values[:, c] = np.array(native.output(*args)).ravel()
-        if native.checks:
-            held[:, c] = np.array(native.check_values(*args)).ravel()
+    tol = [s.rtol, s.atol]
+    if s.method in FIXED and tears:
+        # a fixed step's tears are those of its last stage, at a state short of the step's
+        # end: solved again at the recorded states
+        solved_tears, solved = evaluate(native.tear_solver(batch * count), T, columns(X),
+                                        columns(Z), np.repeat(PP, count, axis=1))
+        if not np.all(solved):
+            at = float(times[int(np.argmin(solved.reshape(batch, count).min(axis=0)))])
+            raise IntegratorFailed(f"the native `{s.method}` run leaves the loop blocks "
+                                   f"unsolved at t = {at:g} s", None, at)
+        Z = solved_tears.reshape(-1, batch, count).transpose(2, 0, 1)
+    close, values, held = evaluate(native.over_members(count, batch), T, columns(X),
+                                   columns(Z), PP, tol)
+    bad = np.flatnonzero(close.ravel() == 0)
+    if bad.size:
+        j, k = np.divmod(bad, count)
+        values[:, bad], held[:, bad] = _repair(
+            native, times[k], X[k, :, j].T, Z[k, :, j].T, PP[:, j],
+            lambda i: member_tears(int(j[i]), float(times[k[i]]), X[k[i], :, j[i]]))
     values = values.reshape(-1, batch, count).transpose(0, 2, 1)  # (values, samples, members)
     if native.checks:
         _check(native, held.reshape(-1, batch, count).transpose(0, 2, 1), times)
     return values, X
 
 
+def _columns(values, batch: int):
+    """Values each a number or an array over the members, as rows of a (len, batch) array."""
+    out = np.empty((len(values), batch))
+    for i, v in enumerate(values):
+        out[i] = v
+    return out
+
+
+def _start_tears(native, env, batch: int):
+    """The blocks' start values as bind() made them, (tears, batch); None where a block's are
+    not at hand or it is a constraint of index reduction (the Python backend watches those)."""
+    if native.constraints or any(k is None for _, k in native.blocks):
+        return None
+    parts = []
+    for size, k in native.blocks:
+        start = np.asarray(env[k][-1], dtype=float)
+        parts.append(np.broadcast_to(start.reshape(size, -1), (size, batch)))
+    return np.vstack(parts)
+
+
+def _repair(native, t, X, Z, PP, python_tears):
+    """The recorded values and the assertions (as columns) of samples whose tears IDAS did not
+    leave solved: polished by two chord-Newton steps, and where that does not solve them,
+    python_tears(i), the Python backend's solve."""
+    solved, values, held = evaluate(native.repaired(len(t)), t[None, :], X, Z, PP)
+    for i in np.flatnonzero(solved.ravel() == 0):
+        args = (float(t[i]), X[:, i], python_tears(i), PP[:, i])
+        values[:, i] = evaluate(native.output, *args)[0].ravel()
+        if native.checks:
+            held[:, i] = evaluate(native.check_values, *args)[0].ravel()
+    return values, held
+
+
 def _segments(native, s, times, corners, x, P, batch, progress, consistent_tears):
     """The adaptive methods natively: IDAS (or CVODES) from corner to corner over the output
-    times, the tears consistent where a segment starts. (X, Z) at the output times."""
+    times, the tears consistent where a segment starts. (X, Z) at the output times. A run of
+    up to CHAINED segments is one call (each member's segments in a thread of its own, one
+    after the other); where the tears at a corner turn out not to be consistent after all (a
+    source that jumps there), the segments from that corner on go one at a time, the tears
+    solved again at each corner that needs it."""
     n, m = x.shape[0], len(native.tear_names)
     start, stop = float(times[0]), float(times[-1])
     edges = [start] + [c for c in corners if start < c < stop] + [stop]
+    spans, insides = [], []
+    for a, b in zip(edges, edges[1:]):
+        insides.append(np.flatnonzero((times > a) & (times <= b)))
+        grid = list(times[insides[-1]])
+        spans.append((a, tuple(grid if grid and grid[-1] == b else grid + [b])))
     X = np.empty((len(times), n, batch))
     Z = np.empty((len(times), m, batch))
-    z = None
     tol = np.array([s.rtol, s.atol])
-    for a, b in zip(edges, edges[1:]):
-        if z is None or np.any(np.array(native.consistency(a, x, z, np.vstack(
-                [P, np.full((1, batch), b)]), tol)) > CONSISTENT):
-            z = consistent_tears(a, x)
-        at = np.searchsorted(times, a)
-        if at < len(times) and times[at] == a:  # the value after a corner is the right one
-            X[at], Z[at] = x, z
-        inside = np.flatnonzero((times > a) & (times <= b))
-        grid = list(times[inside])
-        if not grid or grid[-1] != b:
-            grid.append(b)
-        segment = native.segment(a, grid, s, batch)
-        cap = np.full((1, batch), np.nextafter(b, a))
+
+    def consistent(k, x, z):  # the tears at the start of span k
+        return not m or np.all(evaluate(native.consistency_of(batch), edges[k], x, z, np.vstack(
+            [P, np.full((1, batch), edges[k + 1])]), tol)[0] <= CONSISTENT)
+
+    z = consistent_tears(start, x, None, edges[1])
+    k, chained = 0, len(spans) <= CHAINED
+    while k < len(spans):
+        if k > 0 and not consistent(k, x, z):
+            z = consistent_tears(edges[k], x, z, edges[k + 1])
+        run = spans[k:] if chained else spans[k:k + 1]
+        caps = [np.nextafter(edges[i + 1], edges[i]) for i in range(k, k + len(run))]
+        PP = np.vstack([np.repeat(P, len(run), axis=1), np.tile(caps, batch)[None, :]])
         try:
             with _quiet():
-                out = segment(x0=x, z0=z, p=np.vstack([P, cap]))
+                xf, zf = evaluate(native.segments(tuple(run), s, batch), x, z, PP, outputs=2)
         except RuntimeError as exc:
+            a, b = edges[k], edges[k + len(run)]
             raise IntegratorFailed(f"the native integrator ({native.engine}) failed between "
                                    f"t = {a:g} and {b:g} s: {_sundials_reason(exc)}", None,
                                    a) from None
-        xf = np.array(out["xf"]).reshape(n, batch, len(grid))
-        zf = np.array(out["zf"]).reshape(m, batch, len(grid)) if m else np.zeros((0, batch,
-                                                                                   len(grid)))
-        if progress is not None:  # a segment at a time: its samples all arrive at once
-            for t in grid:
-                progress(t)
-        X[inside] = xf[:, :, :len(inside)].transpose(2, 0, 1)
-        Z[inside] = zf[:, :, :len(inside)].transpose(2, 0, 1)
-        x, z = xf[:, :, -1], (zf[:, :, -1] if m else None)
+        xf = xf.reshape(n, batch, -1)
+        zf = zf.reshape(m, batch, xf.shape[2])
+        done = accepted = 0
+        for i, (a, grid) in enumerate(run):
+            if i and not consistent(k + i, xf[:, :, done - 1], zf[:, :, done - 1]):
+                chained = False  # from this corner on, a segment at a time
+                break
+            at = np.searchsorted(times, a)
+            if at < len(times) and times[at] == a:  # the value after a corner is the right one
+                X[at], Z[at] = x, z
+            inside = insides[k + i]
+            X[inside] = xf[:, :, done:done + len(inside)].transpose(2, 0, 1)
+            Z[inside] = zf[:, :, done:done + len(inside)].transpose(2, 0, 1)
+            done += len(grid)
+            x, z = xf[:, :, done - 1], zf[:, :, done - 1]
+            if progress is not None:  # a segment at a time: its samples all arrive at once
+                for t in grid:
+                    progress(t)
+            accepted += 1
+        k += accepted
     return X, Z
 
 
@@ -748,15 +952,14 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
         X = np.vstack([X[keep_rows & (np.arange(len(X)) < len(times) - 1)], x[None, :]])
         Z = np.vstack([Z[:len(times) - 1], z[None, :]])
         PP = np.vstack([PP[:len(times) - 1], params(modes, end)[None, :]])
-    count = len(times)
-    sample = native.sample.map(count)
-    z_all, solved, values, held = (np.array(v) for v in sample(
-        times[None, :], X.T, Z.T, PP.T))
-    for k in np.flatnonzero(solved.ravel() == 0):
-        zk = tears_at(float(times[k]), X[k])
-        values[:, k] = np.array(native.output(float(times[k]), X[k], zk, PP[k])).ravel()
-        if native.checks:
-            held[:, k] = np.array(native.check_values(float(times[k]), X[k], zk, PP[k])).ravel()
+    tol = [s.rtol, s.atol]
+    close, values, held = evaluate(native.samples_of(len(times)), times[None, :], X.T, Z.T,
+                                   PP.T, tol)
+    bad = np.flatnonzero(close.ravel() == 0)
+    if bad.size:
+        values[:, bad], held[:, bad] = _repair(
+            native, times[bad], X[bad].T, Z[bad].T, PP[bad].T,
+            lambda i: tears_at(float(times[bad[i]]), X[bad[i]]))
     if native.checks:
         _check(native, held[:, :, None], times)
     log = list(loop.log) + ([(end, f"terminate: {loop.terminated}", None)]
