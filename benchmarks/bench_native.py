@@ -24,21 +24,25 @@ VARIANTS = ROOT / "benchmarks" / "specs" / "fig4_variants.spec"
 STROKE = 6.8e-4
 
 
-def in_process():
+def in_process(rounds: int = 30):
+    """Best of `rounds` of each, the native backend and the peer taking turns (a busy moment
+    of the machine falls on both), the Python backend best of 5."""
     from polesynth import load
     from polesynth.runtime.simulation import run
 
     model = load(str(FIG4)).module
-    rows, results = [], {}
-    for backend in ("native", "python"):
-        results[backend] = run(model, {}, None, backend)  # traced, compiled, warmed up
-        seconds = best_of(5, lambda: _timed(lambda: run(model, {}, None, backend)))
-        rows.append((f"polesynth, {backend} backend", f"{seconds * 1000:.1f}"))
+    results = {backend: run(model, {}, None, backend) for backend in ("native", "python")}
     ramp, rest = peer.integrators()
-    seconds = best_of(5, lambda: _timed(lambda: [peer.simulate(ramp, rest, [u] + peer.DEFAULT[1:])
-                                                 for u in (2.0, 8.0)]))
-    rows.append(("CasADi peer (IDAS)", f"{seconds * 1000:.1f}"))
-    z_peer = [peer.simulate(ramp, rest, [u] + peer.DEFAULT[1:]) for u in (2.0, 8.0)]
+    both = lambda: [peer.simulate(ramp, rest, [u] + peer.DEFAULT[1:]) for u in (2.0, 8.0)]  # noqa: E731
+    native, peer_time = [], []
+    for _ in range(rounds):
+        native.append(_timed(lambda: run(model, {}, None, "native")))
+        peer_time.append(_timed(both))
+    python = best_of(5, lambda: _timed(lambda: run(model, {}, None, "python")))
+    rows = [("polesynth, native backend", f"{min(native) * 1000:.1f}"),
+            ("polesynth, python backend", f"{python * 1000:.1f}"),
+            ("CasADi peer (IDAS)", f"{min(peer_time) * 1000:.1f}")]
+    z_peer = both()
     apart = np.max(np.abs(results["native"]["sv.z"] - results["python"]["sv.z"])) / STROKE
     apart_peer = max(np.max(np.abs(results["native"]["sv.z"][1:, k] - z_peer[k])) / STROKE
                      for k in range(2))

@@ -19,6 +19,7 @@ import sys
 import types
 from dataclasses import dataclass
 
+from ..runtime.compiled import cache_directory
 from . import __version__
 from .diagnostics import Diagnostic, Span, error
 from .goals import DYNAMICS, Problem, goal_problem, parse_goal
@@ -98,12 +99,6 @@ def generate_bench(program: Program, ctype: ComponentType, inputs: list[str],
     start = start_problem(system, plan, start_equations(system))
     source = emit_module(system, plan, record, system.simulate, None, [], start, False, opened)
     return source, plan, system
-
-
-def cache_directory() -> str:
-    root = os.environ.get("POLESYNTH_CACHE") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "polesynth")
-    return root
 
 
 def _digest(path: str) -> str | None:

@@ -23,6 +23,7 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from ..runtime.compiled import c_compiler
 from . import __version__
 from .diagnostics import error
 from .opening import is_bench_parameter
@@ -400,16 +401,9 @@ def _platform() -> str:
     return system + bits
 
 
-def compiler() -> str | None:
-    for name in (os.environ.get("CC"), "cc", "gcc", "clang"):
-        if name and shutil.which(name):
-            return shutil.which(name)
-    return None
-
-
 def _build(sources: str, work: str, identifier: str) -> tuple[str | None, str | None]:
     """The shared library for this platform, or (None, why not)."""
-    cc = compiler()
+    cc = c_compiler()
     if cc is None:
         return None, "no C compiler found (cc, gcc or clang; or set CC)"
     platform = _platform()

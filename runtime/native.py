@@ -19,6 +19,7 @@ import types
 
 import numpy as np
 
+from .compiled import Compiled
 from .errors import ModelError
 from .integrate import FIXED, fixed_points
 from .support import BlockInfo
@@ -42,6 +43,10 @@ ITERATIONS = 12
 ROUND_OFF = 1e-8
 # the segments of a run (from corner to corner) that are integrated in one call
 CHAINED = 16
+# the samples of a run from which on recording is worth machine code (built in the background)
+MACHINE_CODE_SAMPLES = 1_000
+# the fixed steps in one call (of each member)
+STEPS = 4096
 # Newton steps on the tears at each stage of a fixed step, from the stage before
 NEWTON_STEPS = 3
 
@@ -313,6 +318,7 @@ class Native:
         self.output = ca.Function("record", [t, x, z, pp], [ca.vertcat(*values)]
                                   if values else [ca.SX(0, 1)])
         self._mapped: dict = {}  # functions of (t, x, z, p[, tol]) over samples
+        self._machine = None  # `sample`'s machine code, once a run has many samples
         self._segments: dict = {}
         self.checks = trace.checks  # those on the parameters alone bind() checked
         if self.checks:
@@ -348,12 +354,16 @@ class Native:
 
     def over_members(self, count: int, batch: int):
         """`sample` over `count` samples of each of `batch` members (their parameters given
-        once each), the members in threads."""
-        key = ("members", count, batch)
+        once each): its machine code where it is built (a run of many samples has it built),
+        the members in threads where there is enough work for them."""
+        if self._machine is None and count * batch >= MACHINE_CODE_SAMPLES:
+            self._machine = Compiled(self.ca, self.sample)
+        f = self._machine.function() if self._machine is not None else self.sample
+        machine = f is not self.sample
+        key = ("members", count, batch, machine)
         if key not in self._mapped:
-            f = self.sample.map("samples", "serial", count, [3, 4], [])
-            self._mapped[key] = f if batch == 1 else f.map(batch, "thread",
-                                                             min(threads(), batch))
+            self._mapped[key] = _members(f.map("samples", "serial", count, [3, 4], []), batch,
+                                         count * batch >= (20_000 if machine else 1_000))
         return self._mapped[key]
 
     def samples_of(self, count: int):
@@ -419,9 +429,8 @@ class Native:
             tears = last[:z.shape[0]]
             solved = ca.logic_and(solved, ca.logic_and(last[-1], last[-2] <= ROUND_OFF))
             first += size
-        f = ca.Function("tears", [T, X, guess, P], [tears, solved])
-        if batch > 1:
-            f = f.map(batch, "thread", min(threads(), batch))
+        f = _members(ca.Function("tears", [T, X, guess, P], [tears, solved]), batch,
+                     batch >= 16)
         self._mapped[key] = f
         return f
 
@@ -447,9 +456,7 @@ class Native:
                     zs.append(out["zf"])
                     at = (out["xf"][:, -1], out["zf"][:, -1] if z.shape[0] else z)
                 F = ca.Function("spans", [x, z, p], [ca.horzcat(*xs), ca.horzcat(*zs)])
-            if batch > 1:
-                F = F.map(batch, "thread", min(threads(), batch))
-            self._segments[key] = F
+            self._segments[key] = _members(F, batch, True)
         return self._segments[key]
 
     def scaled(self, count: int, s, start=None):
@@ -500,15 +507,14 @@ class Native:
                              opts)
 
 
-    def stepper(self, method: str, batch: int):
+    def stepper(self, method: str):
         """One step of `euler` or `rk4` as the Python backend takes it, (a, dt, x, z, p) ->
         (x at a + dt, the tears of its last stage, how far the tears are from solved): at
         every stage the tears take NEWTON_STEPS steps of Newton's method with the block's
         Jacobian (equilibrated) from the stage before, a fixed number that a step this short
         needs (the last one's size, against SOLVED, says where it was not enough); the last
-        stage at the left limit of a + dt (p's last entry). Mapped over `batch` members in
-        threads; made once a process."""
-        key = ("step", method, batch)
+        stage at the left limit of a + dt (p's last entry). Made once a process."""
+        key = ("step", method)
         if key in self._mapped:
             return self._mapped[key]
         ca = self.ca
@@ -543,19 +549,34 @@ class Native:
             x_new = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         worst = ca.mmax(ca.vertcat(*off)) if off else ca.SX(-1)
         f = ca.Function("step", [a, dt, x, z, pp], [x_new, last, worst], {"cse": True})
-        if batch > 1:
-            f = f.map(batch, "thread", min(threads(), batch))
         self._mapped[key] = f
         return f
 
     def steps(self, method: str, batch: int, count: int):
-        """`count` steps in one call: (a and dt as rows of `count`, x, z, p) -> (every step's
-        x and z side by side, how far each step's tears are from solved)."""
+        """`count` steps of each member in one call, a member's steps one after the other in
+        its thread: (a, dt and the left limit of each step's end as rows of `count`, x, z, the
+        parameters but that limit) -> (every step's x, z and how far its tears are from solved,
+        side by side)."""
         key = ("steps", method, batch, count)
         if key not in self._mapped:
-            self._mapped[key] = self.stepper(method, batch).mapaccum("steps", count, [2, 3],
-                                                                    [0, 1])
+            ca = self.ca
+            step = self.stepper(method)
+            a, dt, cap = (ca.MX.sym(name, 1, count) for name in ("a", "dt", "cap"))
+            x, z = ca.MX.sym("x", step.size1_in(2)), ca.MX.sym("z", step.size1_in(3))
+            p = ca.MX.sym("p", step.size1_in(4) - 1)
+            xs, zs, off = step.mapaccum("steps", count, [2, 3], [0, 1])(
+                a, dt, x, z, ca.vertcat(ca.repmat(p, 1, count), cap))
+            self._mapped[key] = _members(ca.Function("steps", [a, dt, cap, x, z, p],
+                                                     [xs, zs, off]), batch, True)
         return self._mapped[key]
+
+
+def _members(f, batch: int, threaded: bool):
+    """f over `batch` members: in threads where there is enough work for them (a thread's
+    start and end cost about a tenth of a millisecond here), else one after the other."""
+    if batch == 1:
+        return f
+    return f.map(batch, "thread", min(threads(), batch)) if threaded else f.map(batch)
 
 
 def _equilibrated_solve(ca, A, b):
@@ -794,36 +815,34 @@ def _segments(native, s, times, corners, x, P, batch, progress, consistent_tears
 
 def _fixed_steps(native, s, times, corners, x, z, P, batch, progress):
     """`euler` or `rk4` natively: the steps of the Python backend (its grid of `step`, the
-    output times and the corners), each one call of the compiled step. (X, Z) at the output
+    output times and the corners), up to STEPS of them in one call. (X, Z) at the output
     times."""
-
     n, m = x.shape[0], z.shape[0]
     points = fixed_points(times, corners, s.step)
+    a, b = points[:-1], points[1:]
+    caps = np.nextafter(b, a)  # the left limit of each step's end, where a source has a corner
+    after = np.searchsorted(points, times) - 1  # the step each output time ends
     X = np.empty((len(times), n, batch))
     Z = np.empty((len(times), m, batch))
     X[0], Z[0] = x, z
-    # the steps from one output time to the next in one call (the left limit of each step's
-    # end, where a source has a corner, is the last parameter: one per step, as a row)
-    ends = np.searchsorted(points, times)
-    for i in range(1, len(times)):
-        a, b = points[ends[i - 1]:ends[i]], points[ends[i - 1] + 1:ends[i] + 1]
-        # each step's inputs side by side, each of them once per member
-        count = len(a)
-        caps = np.repeat(np.nextafter(b, a), batch)[None, :]
-        PP = np.vstack([np.tile(P, (1, count)), caps])
-        run = native.steps(s.method, batch, count)
-        xs, zs, off = run(np.repeat(a, batch)[None, :], np.repeat(b - a, batch)[None, :], x, z,
-                          PP)
-        if not np.all(np.array(off) <= 0):
-            raise IntegratorFailed(f"the native `{s.method}` steps from t = {a[0]:g} s left "
-                                   "the loop blocks unsolved", None, float(a[0]))
-        x = np.array(xs)[:, -batch:].reshape(n, batch)
-        z = np.array(zs)[:, -batch:].reshape(m, batch) if m else z
-        X[i], Z[i] = x, z
-        if progress is not None:
-            progress(float(times[i]))
+    for first in range(0, len(a), STEPS):
+        count = min(STEPS, len(a) - first)
+        chunk = slice(first, first + count)
+        row = lambda v: np.tile(v[chunk], batch)[None, :]  # noqa: E731
+        xs, zs, off = evaluate(native.steps(s.method, batch, count), row(a), row(b - a),
+                               row(caps), x, z, P)
+        xs, zs = xs.reshape(n, batch, count), zs.reshape(m, batch, count)
+        bad = np.flatnonzero((off.reshape(batch, count) > 0).any(axis=0))
+        if bad.size:
+            t = float(a[first + bad[0]])
+            raise IntegratorFailed(f"the native `{s.method}` step from t = {t:g} s left the "
+                                   "loop blocks unsolved", None, t)
+        for i in np.flatnonzero((after >= first) & (after < first + count)):
+            X[i], Z[i] = xs[:, :, after[i] - first], zs[:, :, after[i] - first]
+            if progress is not None:  # a call at a time: its samples all arrive at once
+                progress(float(times[i]))
+        x, z = xs[:, :, -1], zs[:, :, -1]
     return X, Z
-
 
 
 def _check(native, held, times):

@@ -4,10 +4,17 @@ results are the Python backend's."""
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from conftest import ROOT
+from polesynth.runtime import compiled
 
 NATIVE = ["examples/decay.spec", "examples/integrators.spec", "examples/ladder.spec",
           "examples/sources.spec", "msl/CauerLowPassAnalog.spec", "msl/DCPM_Start.spec",
@@ -199,3 +206,55 @@ def test_a_fixed_step_method_with_events_runs_on_the_python_backend(cli, write):
     r = cli("plan", path)
     assert "backend: python: the fixed-step method `rk4` with events runs on the Python " \
            "backend" in r.out
+
+
+MANY_SAMPLES = """
+    component Loop {
+        param k = 3;
+        var x, v, a, b;
+        der(x) = v;
+        der(v) = -k*a - 0.2*v;
+        a + b = x;
+        a - b^3 = 0;
+        init x = 1;
+        simulate { stop = 2; output = 0.001; record = (x, a); }
+    }
+"""
+
+
+@pytest.mark.skipif(compiled.c_compiler() is None, reason="no C compiler on this machine")
+def test_a_run_of_many_samples_records_in_machine_code_built_for_the_next_runs(write, tmp_path):
+    """The first run has the recording built in the background (and records on CasADi's
+    virtual machine); the runs after load it and record the same values; a damaged library is
+    removed and built again."""
+    path = write("loop.spec", MANY_SAMPLES)
+    env = {**os.environ, "POLESYNTH_CACHE": str(tmp_path / "cache")}
+    library = tmp_path / "cache" / "machine-code"
+
+    def run(name, **extra):
+        out = tmp_path / f"{name}.csv"
+        r = subprocess.run([str(Path(sys.executable).parent / "polesynth"), "run", str(path),
+                            "--out", str(out)], capture_output=True, text=True,
+                           env={**env, **extra})
+        assert r.returncode == 0, r.stderr
+        return np.loadtxt(out, delimiter=",", skiprows=1)
+
+    def built():
+        for _ in range(300):
+            found = list(library.glob("*.so")) if library.exists() else []
+            if found and not list(library.glob("*.c")):
+                return found
+            time.sleep(0.1)
+        raise AssertionError("the machine code was not built")
+
+    virtual = run("virtual", POLESYNTH_MACHINE_CODE="0")
+    assert not library.exists()
+    first = run("first")
+    [so] = built()
+    machine = run("machine")
+    assert np.array_equal(first, virtual)
+    assert np.allclose(machine, virtual, rtol=1e-12, atol=1e-15)
+    so.write_bytes(b"not a library")
+    assert np.allclose(run("damaged"), virtual, rtol=1e-12, atol=1e-15)
+    [again] = built()
+    assert again.read_bytes() != b"not a library"
