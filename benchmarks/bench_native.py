@@ -26,12 +26,17 @@ STROKE = 6.8e-4
 
 def in_process(rounds: int = 30):
     """Best of `rounds` of each, the native backend and the peer taking turns (a busy moment
-    of the machine falls on both), the Python backend best of 5."""
+    of the machine falls on both), the Python backend best of 5. The native backend's
+    recording in machine code where the machine has a C compiler (built in the background
+    by the first run: two seconds of runs first)."""
     from polesynth import load
     from polesynth.runtime.simulation import run
 
     model = load(str(FIG4)).module
     results = {backend: run(model, {}, None, backend) for backend in ("native", "python")}
+    warm = time.perf_counter() + 2  # traced, and its recording built into machine code
+    while time.perf_counter() < warm:
+        run(model, {}, None, "native")
     ramp, rest = peer.integrators()
     both = lambda: [peer.simulate(ramp, rest, [u] + peer.DEFAULT[1:]) for u in (2.0, 8.0)]  # noqa: E731
     native, peer_time = [], []

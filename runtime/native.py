@@ -354,11 +354,8 @@ class Native:
 
     def over_members(self, count: int, batch: int):
         """`sample` over `count` samples of each of `batch` members (their parameters given
-        once each): its machine code where it is built (a run of many samples has it built),
-        the members in threads where there is enough work for them."""
-        if self._machine is None and count * batch >= MACHINE_CODE_SAMPLES:
-            self._machine = Compiled(self.ca, self.sample)
-        f = self._machine.function() if self._machine is not None else self.sample
+        once each), the members in threads where there is enough work for them."""
+        f = self._recording(count * batch)
         machine = f is not self.sample
         key = ("members", count, batch, machine)
         if key not in self._mapped:
@@ -368,10 +365,18 @@ class Native:
 
     def samples_of(self, count: int):
         """`sample` over `count` samples, each with its own parameters."""
-        key = ("samples", count)
+        f = self._recording(count)
+        key = ("samples", count, f is not self.sample)
         if key not in self._mapped:
-            self._mapped[key] = self.sample.map("samples", "serial", count, [4], [])
+            self._mapped[key] = f.map("samples", "serial", count, [4], [])
         return self._mapped[key]
+
+    def _recording(self, samples: int):
+        """`sample`, or its machine code where it is built: a run of many samples has it
+        built (in the background, for the runs after)."""
+        if self._machine is None and samples >= MACHINE_CODE_SAMPLES:
+            self._machine = Compiled(self.ca, self.sample)
+        return self._machine.function() if self._machine is not None else self.sample
 
     def consistency_of(self, batch: int):
         """`consistency` of each of `batch` members."""
@@ -496,8 +501,8 @@ class Native:
         if self.tear_names:
             # the error test on the states, as the Python backend's integrators do it (an
             # algebraic variable that starts moving fast would otherwise stall the first
-            # step); the recorded tears are polished by Newton at each sample instead, and
-            # they are consistent where a segment starts
+            # step); the recorded tears are tested at each sample instead (and polished where
+            # they fail), and they are consistent where a segment starts
             opts.update({"suppress_algebraic": True, "calc_ic": start is None})
             if start is not None:
                 opts["init_xdot"] = list(start)
@@ -639,14 +644,15 @@ def threads() -> int:
 
 # ---- running ------------------------------------------------------------------------------------
 
-def simulate(native: Native, model, p: dict, s, times, corners, x0, batch: int, progress=None):
+def simulate(native: Native, model, python, p: dict, s, times, corners, x0, batch: int,
+             progress=None):
     """Integrate every member from the states x0 (n, batch) over `times`, segment by segment
     between the corners: (the recorded values (values, samples, members), the states (samples,
     n, members)), the assertions checked at every sample. The tears where the run starts, and
     where a source jumps at a corner, are solved by compiled Newton where its full steps
     converge, else by the Python model's own solve (damped Newton and homotopy), so that IDAS
-    starts consistent; elsewhere they come from the segment before."""
-    python = model.bind(p)  # its assertions on the parameters are checked here
+    starts consistent; elsewhere they come from the segment before. `python` is the Python
+    model bound to p (bind() checked the assertions on the parameters)."""
     env = _bound_env(python)
     P = _columns([env[k] for k in native.positions], batch)
     identifiers = {name: ident for ident, name in model.NAMES.items()}

@@ -275,8 +275,8 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
     if native is not None:
         from . import native as backend
 
-        values, states = backend.simulate(native, model, p, s, times, corners, x0, batch,
-                                          progress)
+        values, states = backend.simulate(native, model, evaluate, p, s, times, corners, x0,
+                                          batch, progress)
         return _store_all(model, evaluate, times, values, states, s.rtol, s.atol)
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress, jacobian)
