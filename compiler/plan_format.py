@@ -154,12 +154,6 @@ def _steps(steps, lines, prefix, system: System) -> None:
             _block(step, number, lines, static)
 
 
-def _watches_ifs(plan, system) -> bool:
-    from .emit import equation_crossings
-
-    return bool(equation_crossings(plan, system))
-
-
 def _backend_line(plan: Plan, system: System) -> str:
     """Where a run of the plan goes: the native backend, or the Python backend and why."""
     from ..runtime.native import reason
@@ -172,7 +166,7 @@ def _backend_line(plan: Plan, system: System) -> str:
     tears = sum(len(s.tears) for s in plan.steps if isinstance(s, Block) and not s.static)
     why = reason(any(isinstance(s, Call) for s in plan.steps),
                  len([n for n in plan.inputs if n not in system.discrete]),
-                 len(plan.computed()), method, bool(system.whens) or _watches_ifs(plan, system))
+                 len(plan.computed()))
     if why is not None:
         return f"backend: python: {why}"
     if method in FIXED_STEP_METHODS:

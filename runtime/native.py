@@ -59,8 +59,7 @@ class IntegratorFailed(ModelError):
     """SUNDIALS gave up on a segment; the Python backend, run instead, locates the trouble."""
 
 
-def reason(hosts: bool, states: int, variables: int, method: str,
-           events: bool = False) -> str | None:
+def reason(hosts: bool, states: int, variables: int) -> str | None:
     """Why the native backend does not apply to a model (what the plan and the run say), or
     None where it does."""
     if hosts:
@@ -69,16 +68,13 @@ def reason(hosts: bool, states: int, variables: int, method: str,
         return "a model without states has nothing to integrate"
     if variables > MAX_VARIABLES:
         return f"the model is large ({variables} variables, more than {MAX_VARIABLES:,})"
-    if events and method in FIXED:
-        return f"the fixed-step method `{method}` with events runs on the Python backend"
     return None
 
 
-def static_reason(model, method: str) -> str | None:
-    """reason() for a generated module run with `method`."""
-    events = bool(getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None))
+def static_reason(model) -> str | None:
+    """reason() for a generated module."""
     return reason(any(name.startswith("host_") for name in vars(model)), len(model.STATES),
-                  len(getattr(model, "PLACES", {})), method, events)
+                  len(getattr(model, "PLACES", {})))
 
 
 # ---- tracing ------------------------------------------------------------------------------------
@@ -345,6 +341,10 @@ class Native:
             [ode, self.dae.get("alg", ca.SX(0, 1)), ca.SX(0, 1), ca.SX(0, 1)],
             ca.dyn_in(), ca.dyn_out(), {"cse": True})
 
+    def engine_of(self, method: str) -> str:
+        """What integrates a run of `method`: SUNDIALS, or the compiled steps."""
+        return "CasADi" if method in FIXED else self.engine
+
     def events_over(self, count: int):
         """`events` over `count` samples of one member, the parameters given once."""
         key = ("events", count)
@@ -573,6 +573,13 @@ class Native:
                 a, dt, x, z, ca.vertcat(ca.repmat(p, 1, count), cap))
             self._mapped[key] = _members(ca.Function("steps", [a, dt, cap, x, z, p],
                                                      [xs, zs, off]), batch, True)
+        return self._mapped[key]
+
+    def partial_steps(self, method: str, count: int):
+        """`stepper` over `count` steps, each with its own start, length and parameters."""
+        key = ("partial", method, count)
+        if key not in self._mapped:
+            self._mapped[key] = self.stepper(method).map(count)
         return self._mapped[key]
 
 
@@ -928,6 +935,7 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
             if progress is not None:
                 progress(t)
 
+    advance = _fixed_until_event if s.method in FIXED else _until_event
     t, x = start, np.array(x0, dtype=float).ravel()
     if start in sampled_at:
         x = loop.fire_logged(start, x, loop.conditions(start, x), sampled_at[start])
@@ -938,7 +946,7 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
     try:
         for edge in edges:
             while t < edge and loop.terminated is None:
-                t, x, z, modes = _until_event(native, loop, t, x, z, modes, edge, times, params,
+                t, x, z, modes = advance(native, loop, t, x, z, modes, edge, times, params,
                                               keep, tears_at, modes_at, s, _crossed, _last_side)
                 ends.append(t)
                 if len(ends) > MAX_STALLS and ends[-1] - ends[-1 - MAX_STALLS] < \
@@ -1034,6 +1042,118 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
         keep(tj, xs[:, j], zs[:, j], pp)
         g = last_side(g, g_all[:, j])
     return grid[-1], xs[:, -1], zs[:, -1], modes
+
+
+def _fixed_until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_at,
+                       modes_at, s, crossed, last_side):
+    """`euler` or `rk4` from t toward `edge`, the Python backend's steps (`step` apart from t,
+    the last one to the edge), up to STEPS of them: to where they end, or to the first crossing,
+    located and fired. The crossing functions are compared, and the output times recorded, at
+    each step's end and at the output times inside a step (a partial step from its start, as
+    the Python backend takes them), with the tears solved there; a crossing is located by
+    rounds of LOCATE_POINTS partial steps until the bracket is within `eventtol`. (t, x, z,
+    modes) where it stopped."""
+    h = s.step
+    ends, at = [], t
+    while at < edge and len(ends) < STEPS:
+        at = edge if edge - at <= h else at + min(h, edge - at)
+        ends.append(at)
+    ends = np.array(ends)
+    starts = np.concatenate([[t], ends[:-1]])
+    pp = params(modes, np.nextafter(edge, t))  # the crossings and the tears at their times
+    P = params(modes, 0.0)[:-1]
+    count = len(ends)
+    dts = ends - starts
+    xs, zs, off = evaluate(native.steps(s.method, 1, count), starts[None, :], dts[None, :],
+                           np.nextafter(starts + dts, starts)[None, :], x, z, P)
+    if np.any(off > 0):
+        t_bad = float(starts[int(np.argmax(off.ravel() > 0))])
+        raise IntegratorFailed(f"the native `{s.method}` step from t = {t_bad:g} s left the loop "
+                               "blocks unsolved", None, t_bad)
+    # where the steps start (their states and tears) and the points compared: the step ends
+    # and the output times inside a step, in time order
+    x_start = np.hstack([x[:, None], xs[:, :-1]])
+    z_start = np.hstack([z[:, None], zs[:, :-1]])
+    inside = times[(times > t) & (times < ends[-1]) & ~np.isin(times, ends)]
+    owner = np.searchsorted(ends, inside)  # the step each lies in
+    ts = np.concatenate([ends, inside])
+    order = np.argsort(ts, kind="stable")
+    partial = _partial_steps(native, s.method, starts[owner], inside, x_start[:, owner],
+                             z_start[:, owner], P)
+    points_x = np.hstack([xs, partial[0]])[:, order]
+    points_z = np.hstack([zs, partial[1]])[:, order]
+    ts, steps_of = ts[order], np.concatenate([np.arange(count), owner])[order]
+    points_z = _tears_solved(native, ts, points_x, points_z, pp, s.method)
+    g_all = evaluate(native.events_over(len(ts)), ts[None, :], points_x, points_z, pp)[0]
+    g, before = (np.ravel(v) for v in evaluate(native.events, t, x, tears_at(t, x)
+                                                if len(z) else z, pp))
+    previous = t
+    for j, tj in enumerate(ts):
+        changed = [i for i in range(len(g)) if crossed(g[i], g_all[i, j])]
+        if changed:
+            k = steps_of[j]
+            t_event, x_event, z_event, first = _locate_fixed(
+                native, loop, s.method, starts[k], x_start[:, k], z_start[:, k], P, pp,
+                previous, tj, g, changed, crossed)
+            text, place = loop.model.CROSSINGS[first]
+            if text.startswith("a branch"):
+                loop.log.append((t_event, text, place))
+                loop.pairs.append((t_event, x_event, x_event))
+            x_new = loop.fire_logged(t_event, x_event, [bool(c) for c in before])
+            modes = modes_at(t_event, x_new)
+            z_new = tears_at(t_event, x_new)
+            keep(t_event, x_new, z_new, params(modes, edge))
+            return t_event, x_new, z_new, modes
+        keep(tj, points_x[:, j], points_z[:, j], pp)
+        g, previous = last_side(g, g_all[:, j]), tj
+    return float(ends[-1]), xs[:, -1], zs[:, -1], modes
+
+
+def _partial_steps(native, method, starts, ends, x, z, P):
+    """The states and tears at `ends`, each by one step from its start (x, z there)."""
+    if not len(ends):
+        return np.zeros((len(x), 0)), np.zeros((len(z), 0))
+    dts = ends - starts
+    pp = np.vstack([np.repeat(P[:, None], len(ends), axis=1),
+                    np.nextafter(starts + dts, starts)[None, :]])
+    xs, zs, _ = evaluate(native.partial_steps(method, len(ends)), starts[None, :],
+                         dts[None, :], x, z, pp)
+    return xs, zs
+
+
+def _tears_solved(native, ts, xs, zs, pp, method):
+    """The tears at each (t, x), solved from a step's (its last stage's, at another state)."""
+    if not len(zs):
+        return zs
+    solved_tears, solved = evaluate(native.tear_solver(len(ts)), ts[None, :], xs, zs, pp)
+    if not np.all(solved):
+        t_bad = float(ts[int(np.argmin(solved.ravel()))])
+        raise IntegratorFailed(f"the native `{method}` run leaves the loop blocks unsolved at "
+                               f"t = {t_bad:g} s", None, t_bad)
+    return solved_tears
+
+
+def _locate_fixed(native, loop, method, start, x0, z0, P, pp, a, b, g_a, changed, crossed):
+    """The earliest crossing of `changed` in (a, b], both inside the step from `start` (x0, z0
+    there): rounds of partial steps over LOCATE_POINTS points until the bracket is no longer
+    than `eventtol`. (its time, the states and tears there, which crossing)."""
+    while True:
+        ts = a + (b - a) * np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS
+        ts[-1] = b
+        xs, zs = _partial_steps(native, method, np.full(LOCATE_POINTS, start), ts,
+                                np.repeat(x0[:, None], LOCATE_POINTS, axis=1),
+                                np.repeat(z0[:, None], LOCATE_POINTS, axis=1), P)
+        zs = _tears_solved(native, ts, xs, zs, pp, method)
+        g_all = evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
+        hit = next(((j, now[0]) for j in range(LOCATE_POINTS)
+                    if (now := [i for i in changed if crossed(g_a[i], g_all[i, j])])), None)
+        if hit is None:  # no crossing before b on the finer points: the event is at b
+            return b, xs[:, -1], zs[:, -1], changed[0]
+        j, first = hit
+        lo = ts[j - 1] if j else a
+        if ts[j] - lo <= loop.tolerance or b - a <= loop.tolerance:
+            return float(ts[j]), xs[:, j], zs[:, j], first
+        a, b = lo, float(ts[j])
 
 
 STRETCH = 1024  # samples a stretch of the native event loop integrates at most

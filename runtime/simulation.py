@@ -112,7 +112,7 @@ def _native(model, s: Settings, p: dict):
         return None, None
     from . import native
 
-    reason = native.static_reason(model, s.method)
+    reason = native.static_reason(model)
     if reason is not None:
         return None, reason
     found = getattr(model, "_native_model", None)  # traced once a process
@@ -156,7 +156,7 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
                                native=native)
             return Results(model.COMPONENT, times, series, members, model.UNITS,
                            clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
-                           backend=native.engine if s.method not in integrate.FIXED else "CasADi")
+                           backend=native.engine_of(s.method))
         except ModelError as exc:
             if interrupted():
                 raise KeyboardInterrupt from None
@@ -227,7 +227,7 @@ def _native_events(model, native, p, s, times, corners, progress, members, began
     series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
     return Results(model.COMPONENT, times, series, members, model.UNITS,
                    clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""), logs,
-                   rows if s.events else None, backend=native.engine)
+                   rows if s.events else None, backend=native.engine_of(s.method))
 
 
 def _for_member(exc: ModelError, members: Members, k: int) -> ModelError:

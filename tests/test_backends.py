@@ -193,19 +193,39 @@ def test_the_fixed_step_methods_natively_as_in_python(cli, write, tmp_path, meth
     assert np.allclose(runs["native"], runs["python"], rtol=1e-10, atol=1e-12)
 
 
-def test_a_fixed_step_method_with_events_runs_on_the_python_backend(cli, write):
-    path = write("e.spec", """
-        component E {
-            var x;
-            der(x) = -x;
-            when x < 0.5 { reinit(x, 1); }
+@pytest.mark.parametrize("method", ["euler", "rk4"])
+def test_a_fixed_step_method_with_events_natively_as_in_python(cli, write, method):
+    """The Python backend's steps, restarted at each event; the crossings compared at the
+    steps' ends and the output times inside them; the tears of a loop block solved there."""
+    path = write("e.spec", f"""
+        component E {{
+            param k = 3;
+            var x, v, a, b;
+            der(x) = v;
+            der(v) = -k*a - 0.1*v + 2*step(time, 0.7);
+            a + b = x;
+            a - b^3 = 0;
+            when a < -0.4 {{ reinit(v, -0.8*v); }}
+            when sample(0.25, 0.5) {{ reinit(x, x + 0.1); }}
             init x = 1;
-            simulate { stop = 1; method = rk4; step = 0.01; }
-        }
+            simulate {{ stop = 3; output = 0.01; method = {method}; step = 0.003;
+                       record = (x, a); }}
+        }}
     """)
     r = cli("plan", path)
-    assert "backend: python: the fixed-step method `rk4` with events runs on the Python " \
-           "backend" in r.out
+    assert f"backend: native (CasADi: each `{method}` step compiled" in r.out
+    from polesynth import load
+    from polesynth.runtime.simulation import run as simulate
+
+    model = load(str(path)).module
+    native, python = simulate(model, {}, None, "native"), simulate(model, {}, None, "python")
+    assert native.backend == "CasADi"
+    [ours], [theirs] = native.events, python.events
+    assert len(ours) == len(theirs) > 5
+    assert [w for _, w, _ in ours] == [w for _, w, _ in theirs]
+    assert np.allclose([t for t, _, _ in ours], [t for t, _, _ in theirs], rtol=0, atol=1e-9)
+    for name in python.series:
+        assert np.allclose(native[name], python[name], rtol=1e-8, atol=1e-8), name
 
 
 MANY_SAMPLES = """
