@@ -606,14 +606,20 @@ def evaluate(f, *args, outputs: int | None = None) -> list:
     first `outputs` outputs (all by default) as numpy arrays of their shapes. Through a buffer
     of f's own: CasADi's own call converts every number to and from its matrices, at about
     50 ns a number each way, more than a sample's whole evaluation."""
-    count = f.n_out() if outputs is None else outputs
-    if not all(f.sparsity_out(i).is_dense() for i in range(count)):
+    shapes = getattr(f, "_polesynth_shapes", None)
+    if shapes is None:  # (its inputs' shapes, its outputs' shapes, whether they are dense)
+        shapes = f._polesynth_shapes = (
+            [f.size_in(i) for i in range(f.n_in())], [f.size_out(i) for i in range(f.n_out())],
+            [f.sparsity_out(i).is_dense() for i in range(f.n_out())])
+    sizes_in, sizes_out, dense = shapes
+    count = len(sizes_out) if outputs is None else outputs
+    if not all(dense[:count]):
         out = f.call([np.asarray(a, dtype=float) for a in args])
         return [np.array(v) for v in out[:count]]
     buffer, run = f.buffer()
     held = []
     for i, a in enumerate(args):
-        rows, columns = f.size_in(i)
+        rows, columns = sizes_in[i]
         if rows * columns == 0:
             continue
         a = np.asarray(a, dtype=float)
@@ -625,7 +631,7 @@ def evaluate(f, *args, outputs: int | None = None) -> list:
         buffer.set_arg(i, memoryview(held[-1]))
     results = []
     for i in range(count):
-        results.append(np.empty(f.size_out(i), order="F"))
+        results.append(np.empty(sizes_out[i], order="F"))
         if results[-1].size:
             buffer.set_res(i, memoryview(results[-1].reshape(-1, order="F")))
     run()
@@ -961,7 +967,7 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
                 # a corner or a sample instant: the sources and the branches change here; the
                 # conditions before it are those of its left limit
                 cap = params(modes, np.nextafter(edge, -np.inf))
-                g_left, before = (np.array(v).ravel() for v in native.events(edge, x, z, cap))
+                g_left, before = (v.ravel() for v in evaluate(native.events, edge, x, z, cap))
                 count = len(loop.log)
                 x = loop.fire_logged(edge, x, [bool(c) for c in before],
                                      sampled_at.get(edge, ()))
@@ -1010,10 +1016,9 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
     out = _integrate(native, lambda retry: native.scaled(count, s, width * _xdot(
         native, t, x, z, pp)) if retry else native.scaled(count, s), t, x, z,
         np.concatenate([pp, [t, width]]), f"between t = {t:g} and {grid[-1]:g} s")
-    xs = np.array(out["xf"]).reshape(len(x), len(grid))
-    zs = np.array(out["zf"]).reshape(len(z), len(grid))
-    g_before, c_before = (np.array(v).ravel() for v in native.events(t, x, z, pp))
-    g_all = np.array(native.events_over(len(grid))(np.array(grid)[None, :], xs, zs, pp)[0])
+    xs, zs = out
+    g_before, c_before = (v.ravel() for v in evaluate(native.events, t, x, z, pp))
+    g_all = evaluate(native.events_over(len(grid)), np.array(grid)[None, :], xs, zs, pp)[0]
     # a crossing function exactly 0 where the stretch starts (after an event put it there)
     # is on the side it moves to: else every stretch would end at once at a new "crossing"
     g = np.where(g_before == 0, g_all[:, 0], g_before)
@@ -1164,32 +1169,30 @@ def _stretch(t, edge, times) -> list:
     an event), else a power of two (up to STRETCH) of equally spaced samples, else to the edge;
     equal steps, so that an integrator of the time scaled to them serves every stretch of that
     length. (Long stretches: each start of IDAS costs accuracy as well as time.)"""
-    after = times[(times > t) & (times <= edge)]
+    after = times[np.searchsorted(times, t, "right"):np.searchsorted(times, edge, "right")]
     if not len(after):
         return [edge]
     step = after[0] - t
     if len(after) > 1 and abs((after[1] - after[0]) - step) > 1e-9 * step:
         return [float(after[0])]  # t is between two samples
-    n = 1
-    while n < min(STRETCH, len(after)) and \
-            abs((after[n] - after[n - 1]) - step) <= 1e-9 * step:
-        n += 1
+    equal = np.abs(np.diff(after[:STRETCH]) - step) <= 1e-9 * step
+    n = 1 + (len(equal) if equal.all() else int(np.argmin(equal)))
     n = 1 << (n.bit_length() - 1)  # a power of two: a few integrators serve every stretch
-    return [float(v) for v in after[:n]]
+    return after[:n].tolist()
 
 
 def _integrate(native, make, t, x, z, pp, what: str):
-    """One member by the integrator `make(False)`. Where IDAS's own consistent initialization
+    """One member by the integrator `make(False)`: its states and tears on its grid. Where IDAS's own consistent initialization
     fails on tears that are consistent already (its line search finds no step to take), again
     by `make(True)`: the derivatives at the start given, no initialization."""
     with _quiet():
         try:
-            return make(False)(x0=x, z0=z, p=pp)
+            return evaluate(make(False), x, z, pp, outputs=2)
         except RuntimeError as exc:
             first = exc
         if native.tear_names:
             try:
-                return make(True)(x0=x, z0=z, p=pp)
+                return evaluate(make(True), x, z, pp, outputs=2)
             except RuntimeError as exc:
                 first = exc
     raise IntegratorFailed(f"the native integrator ({native.engine}) failed {what}: "
@@ -1200,13 +1203,16 @@ class _quiet:
     """Standard error closed while SUNDIALS tries: it prints what it gave up on, and a
     failure that the retry mends is no news (one that it does not is reported, once)."""
 
+    null = None  # the file descriptor of os.devnull, opened once
+
     def __enter__(self):
         import sys
 
         sys.stderr.flush()
+        if _quiet.null is None:
+            _quiet.null = os.open(os.devnull, os.O_WRONLY)
         self.saved = os.dup(2)
-        with open(os.devnull, "w") as null:
-            os.dup2(null.fileno(), 2)
+        os.dup2(_quiet.null, 2)
 
     def __exit__(self, *exc):
         os.dup2(self.saved, 2)
@@ -1215,7 +1221,7 @@ class _quiet:
 
 def _xdot(native, t, x, z, pp):
     """The derivatives of the states at (t, x, z)."""
-    return np.array(native.dae_function(t, x, z, pp, native.ca.DM(0, 1))[0]).ravel()
+    return evaluate(native.dae_function, t, x, z, pp, (), outputs=1)[0].ravel()
 
 
 def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
@@ -1229,11 +1235,10 @@ def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
         out = _integrate(native, lambda retry: native.scaled(LOCATE_POINTS, s, width * _xdot(
             native, a, xa, za, pp)) if retry else locate, a, xa, za, scaled,
             f"locating an event between t = {a:g} and {b:g} s")
-        xs = np.array(out["xf"]).reshape(len(xa), LOCATE_POINTS)
-        zs = np.array(out["zf"]).reshape(len(za), LOCATE_POINTS)
+        xs, zs = out
         ts = a + width * np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS
         ts[-1] = b
-        g_all = np.array(native.events_over(LOCATE_POINTS)(ts[None, :], xs, zs, pp)[0])
+        g_all = evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
         hit = None
         for j in range(LOCATE_POINTS):
             now = [i for i in changed if crossed(g_a[i], g_all[i, j])]

@@ -31,7 +31,7 @@ def expand(sweeps, seed: int = 0) -> Members:
     same number of samples are drawn jointly (member k takes the k-th sample of each)."""
     if not sweeps:
         return Members({}, [""], False)
-    rng = np.random.default_rng(int(seed))
+    rng = None  # made where a sweep is random (making it costs more than a grid)
     axes: list[tuple[list[str], np.ndarray, bool]] = []  # (names, values (n, k), random?)
     random_groups: dict[int, int] = {}
     for name, kind, args, place in sweeps:
@@ -43,6 +43,7 @@ def expand(sweeps, seed: int = 0) -> Members:
         if kind == "linspace":
             axes.append(([name], np.linspace(float(args[0]), float(args[1]), n)[:, None], False))
             continue
+        rng = rng or np.random.default_rng(int(seed))
         if kind == "normal":
             sd = float(args[1])
             if sd < 0:
