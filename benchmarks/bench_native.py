@@ -1,7 +1,7 @@
 """The native backend against the Python backend and the CasADi peer
 (benchmarks/peers/servovalve_casadi.py), measured side by side in one run: Fig. 4 in process,
-Fig. 4 as a whole process (cold and from the cache), the 1,000-member Monte Carlo, and how far
-the backends' trajectories are apart.
+Fig. 4 as a whole process (cold and from the cache), Fig. 4 with the fixed-step methods, the
+1,000-member Monte Carlo, and how far the backends' trajectories are apart.
 
     python benchmarks/bench_native.py [--quick]
 """
@@ -72,6 +72,30 @@ def whole_process():
                         "from the cache s"))
 
 
+def fixed_steps():
+    """Fig. 4 with the fixed-step methods (rk4 at 5e-6 s, euler at 2e-6 s, the steps stability
+    asks for) in process, the model compiled, on both backends."""
+    from polesynth import load
+    from polesynth.runtime.simulation import run
+
+    model = load(str(FIG4)).module
+    rows = []
+    for method, step in (("rk4", 5e-6), ("euler", 2e-6)):
+        settings = {"method": method, "step": step}
+        results, seconds = {}, {}
+        for backend in ("native", "python"):
+            run(model, {}, None, backend, settings if backend == "native" else
+                {**settings, "stop": 1e-4})  # traced and compiled
+            began = time.perf_counter()
+            results[backend] = run(model, {}, None, backend, settings)
+            seconds[backend] = time.perf_counter() - began
+        apart = np.max(np.abs(results["native"]["sv.z"] - results["python"]["sv.z"])) / STROKE
+        rows.append((f"`{method}`, step {step:g} s", f"{seconds['native']:.2f}",
+                     f"{seconds['python']:.2f}", f"{apart:.1g}"))
+    return table(rows, ("Fig. 4, both curves, in process", "native s", "python s",
+                        "apart (of the stroke)"))
+
+
 def monte_carlo(members: int):
     rows = []
     for backend in ("native", "python"):
@@ -97,6 +121,7 @@ def main():
     print(f"native against python: {apart:.2g} of the stroke apart; against the peer: "
           f"{apart_peer:.2g}\n", flush=True)
     print(whole_process(), "\n", flush=True)
+    print(fixed_steps(), "\n", flush=True)
     print(monte_carlo(100 if quick else 1000), flush=True)
 
 
