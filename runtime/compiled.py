@@ -11,6 +11,7 @@ model or CasADi builds anew; an entry that does not load is removed and built ag
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import shutil
@@ -80,14 +81,18 @@ class Compiled:
         folder = os.path.join(cache_directory(), "machine-code")
         self.target = os.path.join(folder, key + (".dll" if os.name == "nt" else ".so"))
         if not self._load() and not _building(folder, key):
-            os.makedirs(folder, exist_ok=True)
-            path = os.path.join(folder, f"{key}.{os.getpid()}.c")
-            with open(path, "w") as out:
-                out.write(source)
-            self._build = subprocess.Popen(
-                [sys.executable, "-c", _BUILD, cc, path, self.target],
-                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                start_new_session=True)  # a build outlives a short run, for the next one
+            try:
+                os.makedirs(folder, exist_ok=True)
+                path = os.path.join(folder, f"{key}.{os.getpid()}.c")
+                with open(path, "w") as out:
+                    out.write(source)
+                self._build = subprocess.Popen(
+                    [sys.executable, "-c", _BUILD, cc, path, self.target],
+                    stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                    start_new_session=True)  # a build outlives a short run, for the next one
+            except OSError:  # a cache this process cannot write: the virtual machine it is
+                self._build = None
 
     def function(self):
         if self.machine is None and self._build is not None and self._build.poll() is not None:
@@ -102,5 +107,6 @@ class Compiled:
             self.machine = self.ca.external(self.original.name(), self.target)
             return True
         except RuntimeError:  # a damaged entry: built again by the next run
-            os.remove(self.target)
+            with contextlib.suppress(OSError):
+                os.remove(self.target)
             return False

@@ -20,9 +20,10 @@ NATIVE = ["examples/decay.spec", "examples/integrators.spec", "examples/ladder.s
           "examples/sources.spec", "msl/CauerLowPassAnalog.spec", "msl/DCPM_Start.spec",
           "msl/Filter.spec", "msl/First.spec", "msl/Oscillator.spec",
           "servovalve/fig4_step.spec", "servovalve/fig5_pressure.spec",
-          "servovalve/fig6_jump.spec", "servovalve/fig7_jump_pressure.spec"]
+          "servovalve/fig6_jump.spec", "servovalve/fig7_jump_pressure.spec",
+          "servovalve/drive_step.spec", "servovalve/drive_sweep.spec"]
 # with events: the native event loop against the Python backend's
-EVENTS = ["msl/ControlledTemperature.spec"]
+EVENTS = ["msl/ControlledTemperature.spec", "msl/Rectifier.spec"]
 
 
 def run(path, backend):
