@@ -1028,25 +1028,33 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
             a = grid[j - 1] if j else t
             xa = xs[:, j - 1] if j else x
             za = zs[:, j - 1] if j else z
-            t_event, x_event, z_event, first = _locate(native, a, tj, xa, za, pp, g, changed,
-                                                       loop.tolerance, crossed, s)
+            t_event, x_event, _, first = _locate(native, a, tj, xa, za, pp, g, changed,
+                                                 loop.tolerance, crossed, s)
             # the conditions before the event: as at the start, since no watched relation
             # changed in between
-            before = c_before
-            text, place = loop.model.CROSSINGS[first]
-            again = loop.log and loop.log[-1][1] == text and \
-                abs(loop.log[-1][0] - t_event) <= 10 * loop.tolerance  # branches settling
-            if text.startswith("a branch") and not again:
-                loop.log.append((t_event, text, place))
-                loop.pairs.append((t_event, x_event, x_event))
-            x_new = loop.fire_logged(t_event, x_event, [bool(c) for c in before])
-            modes = modes_at(t_event, x_new)
-            z_new = tears_at(t_event, x_new)
-            keep(t_event, x_new, z_new, params(modes, edge))
-            return t_event, x_new, z_new, modes
+            return _fire(loop, t_event, x_event, first, c_before, edge, params, keep,
+                         tears_at, modes_at)
         keep(tj, xs[:, j], zs[:, j], pp)
         g = last_side(g, g_all[:, j])
     return grid[-1], xs[:, -1], zs[:, -1], modes
+
+
+def _fire(loop, t, x, first, before, edge, params, keep, tears_at, modes_at):
+    """The event at t, of the `first` crossing: a branch's switch logged (once while the
+    branches settle), the `when`s fired by the Python backend's event loop (`before`: their
+    conditions before it), the branches and the tears taken anew there. (t, x, z, modes)
+    after it."""
+    text, place = loop.model.CROSSINGS[first]
+    again = loop.log and loop.log[-1][1] == text and \
+        abs(loop.log[-1][0] - t) <= 10 * loop.tolerance  # branches settling
+    if text.startswith("a branch") and not again:
+        loop.log.append((t, text, place))
+        loop.pairs.append((t, x, x))
+    x_new = loop.fire_logged(t, x, [bool(c) for c in before])
+    modes = modes_at(t, x_new)
+    z_new = tears_at(t, x_new)
+    keep(t, x_new, z_new, params(modes, edge))
+    return t, x_new, z_new, modes
 
 
 def _fixed_until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_at,
@@ -1097,18 +1105,11 @@ def _fixed_until_event(native, loop, t, x, z, modes, edge, times, params, keep, 
         changed = [i for i in range(len(g)) if crossed(g[i], g_all[i, j])]
         if changed:
             k = steps_of[j]
-            t_event, x_event, z_event, first = _locate_fixed(
+            t_event, x_event, _, first = _locate_fixed(
                 native, loop, s.method, starts[k], x_start[:, k], z_start[:, k], P, pp,
                 previous, tj, g, changed, crossed)
-            text, place = loop.model.CROSSINGS[first]
-            if text.startswith("a branch"):
-                loop.log.append((t_event, text, place))
-                loop.pairs.append((t_event, x_event, x_event))
-            x_new = loop.fire_logged(t_event, x_event, [bool(c) for c in before])
-            modes = modes_at(t_event, x_new)
-            z_new = tears_at(t_event, x_new)
-            keep(t_event, x_new, z_new, params(modes, edge))
-            return t_event, x_new, z_new, modes
+            return _fire(loop, t_event, x_event, first, before, edge, params, keep, tears_at,
+                         modes_at)
         keep(tj, points_x[:, j], points_z[:, j], pp)
         g, previous = last_side(g, g_all[:, j]), tj
     return float(ends[-1]), xs[:, -1], zs[:, -1], modes

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import ROOT, read_csv, values
+from conftest import read_csv, values
 from test_diagnostics import first
 
 BALL = """
