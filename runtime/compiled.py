@@ -5,8 +5,10 @@ CasADi's code generator writes the function as C; a separate process builds it w
 into the cache, so that no run waits for it; the runs after (in this process, and in every
 process after it) load the built library and call it instead of CasADi's virtual machine, with
 the same results to round-off. Without a compiler, while the build runs, or where it fails, the
-function stays on the virtual machine. The key of a build is its C source, so that a changed
-model or CasADi builds anew; an entry that does not load is removed and built again.
+function stays on the virtual machine. The key of a build is its C source and the compiler, so
+that a changed model, CasADi or compiler builds anew; an entry that does not load is removed and
+built again; a build the compiler refused is not tried again (its complaint is kept beside the
+entry, `KEY.so.failed`).
 """
 
 from __future__ import annotations
@@ -19,15 +21,20 @@ import subprocess
 import sys
 
 # builds the library from the C source, then moves it into place at once (a process that
-# looks meanwhile finds either nothing or the whole library)
+# looks meanwhile finds either nothing or the whole library); where the compiler fails, its
+# complaint stays beside, so that no later run tries again with the same compiler
 _BUILD = """
 import os, subprocess, sys
 cc, source, target = sys.argv[1:4]
 partial = target + ".%d" % os.getpid()
 try:
-    if subprocess.run([cc, "-O2", "-shared", "-fPIC", "-o", partial, source, "-lm"],
-                      capture_output=True).returncode == 0:
+    done = subprocess.run([cc, "-O2", "-shared", "-fPIC", "-o", partial, source, "-lm"],
+                          capture_output=True)
+    if done.returncode == 0:
         os.replace(partial, target)
+    else:
+        with open(target + ".failed", "wb") as out:
+            out.write(done.stderr)
 finally:
     for path in (partial, source):
         if os.path.exists(path):
@@ -80,7 +87,8 @@ class Compiled:
         key = hashlib.sha256(f"{cc}\n{ca.__version__}\n{source}".encode()).hexdigest()[:32]
         folder = os.path.join(cache_directory(), "machine-code")
         self.target = os.path.join(folder, key + (".dll" if os.name == "nt" else ".so"))
-        if not self._load() and not _building(folder, key):
+        if not self._load() and not _building(folder, key) and \
+                not os.path.exists(self.target + ".failed"):
             try:
                 os.makedirs(folder, exist_ok=True)
                 path = os.path.join(folder, f"{key}.{os.getpid()}.c")

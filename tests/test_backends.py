@@ -279,3 +279,31 @@ def test_a_run_of_many_samples_records_in_machine_code_built_for_the_next_runs(w
     assert np.allclose(run("damaged"), virtual, rtol=1e-12, atol=1e-15)
     [again] = built()
     assert again.read_bytes() != b"not a library"
+
+
+def test_a_compiler_that_fails_leaves_the_recording_on_the_virtual_machine(write, tmp_path):
+    """A compiler that refuses the code: the runs give the same values, and no run after
+    tries again with it."""
+    path = write("loop.spec", MANY_SAMPLES)
+    broken = tmp_path / "cc"
+    broken.write_text("#!/bin/sh\necho 'cc: no good' >&2\nexit 1\n")
+    broken.chmod(0o755)
+    env = {**os.environ, "POLESYNTH_CACHE": str(tmp_path / "cache"), "CC": str(broken)}
+    library = tmp_path / "cache" / "machine-code"
+    outputs, stamps = [], []
+    for name in ("first", "second"):
+        out = tmp_path / f"{name}.csv"
+        r = subprocess.run([str(Path(sys.executable).parent / "polesynth"), "run", str(path),
+                            "--out", str(out)], capture_output=True, text=True, env=env)
+        assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
+        outputs.append(np.loadtxt(out, delimiter=",", skiprows=1))
+        for _ in range(300):  # the build, in the background, is over
+            if library.exists() and not list(library.glob("*.c")):
+                break
+            time.sleep(0.1)
+        stamps.append([f.stat().st_mtime_ns for f in library.glob("*.failed")])
+    [failed] = library.glob("*.failed")
+    assert b"cc: no good" in failed.read_bytes()
+    assert stamps[0] == stamps[1]  # not built again
+    assert not list(library.glob("*.so"))
+    assert np.array_equal(outputs[0], outputs[1])
