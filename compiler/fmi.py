@@ -128,7 +128,7 @@ class _Graph:
             p = namespace["parameters"](given)
             x0 = namespace["initial_state"](p)
             bound = namespace["bind"](p)
-            env = native._bound_env(bound)
+            env = native.bound_env(bound)
             derivatives, records = namespace["evaluate"](env, t, ca.vertsplit(x), "record")
             crossings, conditions, actions = [], [], []
             if getattr(model, "CROSSINGS", None) or getattr(model, "WHENS", None):

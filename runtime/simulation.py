@@ -204,7 +204,7 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
 
 def _native_events(model, native, p, s, times, corners, progress, members, began):
     """Every member on its own with its events, on the native backend."""
-    from .native import simulate_events
+    from .native_events import simulate_events
 
     runs, logs, rows = [], [], []
     for k in range(members.size):

@@ -1,0 +1,357 @@
+"""The native backend's event loop: a member with `when`s and watched relations integrated by
+SUNDIALS (or by the compiled fixed steps) from one event to the next, the crossings located on
+the integration's own output, and the `when`s fired by the Python backend's event loop."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .integrate import FIXED
+from .native import (STEPS, IntegratorFailed, Native, bound_env, check_assertions, evaluate,
+                     quiet, repair, sundials_reason)
+
+LOCATE_POINTS = 32  # the grid of a round of locating an event
+MAX_STALLS = 20  # events in a row without the time moving on
+
+
+def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progress=None):
+    """One member with its events, on the native backend: IDAS (or CVODES) integrates from one
+    event to the next with the watched relations fixed (parameters of the graph), the crossing
+    functions are compared at every output time, a crossing is located by rounds of a
+    time-scaled integration over a grid, and the `when`s fire as on the Python backend (its
+    event loop, with the Python model). (the recorded values (values, samples), the states
+    (samples, n), the event log, the states on both sides of each event, where the run ended)."""
+    from . import support
+    from .events import EventLoop, _crossed, _last_side
+
+    python = model.bind(p)
+    loop = EventLoop(model, lambda t, x, want: python(t, list(x), want), p, s)
+    env = bound_env(python)
+    E = [float(np.ravel(env[k])[0]) for k in native.positions]
+    identifiers = {name: ident for ident, name in model.NAMES.items()}
+    tears = [identifiers[name] for name in native.tear_names]
+    n, m = len(native.states), len(tears)
+    start, stop = float(times[0]), float(times[-1])
+    sampled_at: dict[float, list[int]] = {}
+    for t_, k in loop.sample_instants(start, stop):
+        sampled_at.setdefault(t_, []).append(k)
+    edges = sorted({c for c in corners if start < c < stop}
+                   | {t_ for t_ in sampled_at if start < t_ < stop}) + [stop]
+
+    def tears_at(t, x):
+        if not m:
+            return np.zeros(0)
+        values = python(t, list(x), "all")
+        return np.array([float(np.ravel(values[i])[0]) for i in tears])
+
+    def modes_at(t, x):
+        support.capture_modes(lambda: python(t, list(x), "derivatives"))
+        return [float(bool(support.FROZEN.get(k, False))) for k in native.mode_keys]
+
+    def params(modes, cap):
+        return np.array(E + modes + [cap])
+
+    X = np.full((len(times), n), np.nan)
+    Z = np.full((len(times), m), np.nan)
+    PP = np.zeros((len(times), len(E) + len(native.mode_keys) + 1))
+
+    def keep(t, x, z, pp):
+        k = np.searchsorted(times, t)
+        if k < len(times) and times[k] == t:
+            X[k], Z[k], PP[k] = x, z, pp
+            if progress is not None:
+                progress(t)
+
+    advance = _fixed_until_event if s.method in FIXED else _until_event
+    t, x = start, np.array(x0, dtype=float).ravel()
+    if start in sampled_at:
+        x = loop.fire_logged(start, x, loop.conditions(start, x), sampled_at[start])
+    modes = modes_at(t, x)
+    z = tears_at(t, x)
+    keep(t, x, z, params(modes, stop))
+    ends: list[float] = []
+    try:
+        for edge in edges:
+            while t < edge and loop.terminated is None:
+                t, x, z, modes = advance(native, loop, t, x, z, modes, edge, times, params,
+                                              keep, tears_at, modes_at, s, _crossed, _last_side)
+                ends.append(t)
+                if len(ends) > MAX_STALLS and ends[-1] - ends[-1 - MAX_STALLS] < \
+                        1e-6 * (stop - start) and t < edge:
+                    # stretches that end at once at crossings of their own making: the Python
+                    # backend's event loop takes over
+                    raise IntegratorFailed(f"the native event loop does not get past t = {t:g} "
+                                           "s", None, t)
+            if loop.terminated is not None:
+                break
+            if edge < stop or edge in sampled_at:
+                # a corner or a sample instant: the sources and the branches change here; the
+                # conditions before it are those of its left limit
+                cap = params(modes, np.nextafter(edge, -np.inf))
+                g_left, before = (v.ravel() for v in evaluate(native.events, edge, x, z, cap))
+                count = len(loop.log)
+                x = loop.fire_logged(edge, x, [bool(c) for c in before],
+                                     sampled_at.get(edge, ()))
+                old, modes = modes, modes_at(edge, x)
+                z = tears_at(edge, x)
+                if modes != old and len(loop.log) == count and len(g_left):
+                    # a branch of a relation of time switched at the corner: the crossing
+                    # function nearest to 0 there says which
+                    text, place = loop.model.CROSSINGS[int(np.argmin(np.abs(g_left)))]
+                    loop.log.append((edge, text, place))
+                    loop.pairs.append((edge, x, x))
+                if len(loop.log) > count or edge < stop:
+                    keep(edge, x, z, params(modes, edges[min(edges.index(edge) + 1,
+                                                               len(edges) - 1)]))
+    finally:
+        support.release_modes()
+    end = t
+    if loop.terminated is not None:
+        keep_rows = times <= end
+        times = np.append(times[keep_rows & (times < end)], end)
+        X = np.vstack([X[keep_rows & (np.arange(len(X)) < len(times) - 1)], x[None, :]])
+        Z = np.vstack([Z[:len(times) - 1], z[None, :]])
+        PP = np.vstack([PP[:len(times) - 1], params(modes, end)[None, :]])
+    tol = [s.rtol, s.atol]
+    close, values, held = evaluate(native.samples_of(len(times)), times[None, :], X.T, Z.T,
+                                   PP.T, tol)
+    bad = np.flatnonzero(close.ravel() == 0)
+    if bad.size:
+        values[:, bad], held[:, bad] = repair(
+            native, times[bad], X[bad].T, Z[bad].T, PP[bad].T,
+            lambda i: tears_at(float(times[bad[i]]), X[bad[i]]))
+    if native.checks:
+        check_assertions(native, held[:, :, None], times)
+    log = list(loop.log) + ([(end, f"terminate: {loop.terminated}", None)]
+                            if loop.terminated is not None else [])
+    return values, X, log, loop.pairs, times
+
+
+def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_at, modes_at, s,
+                 crossed, last_side):
+    """From t toward `edge`: to the edge, or to the first crossing, located and fired.
+    (t, x, z, modes) where it stopped."""
+    pp = params(modes, np.nextafter(edge, t))
+    grid = _stretch(t, edge, times)
+    width, count = grid[-1] - t, len(grid)
+    out = _integrate(native, lambda retry: native.scaled(count, s, width * _xdot(
+        native, t, x, z, pp)) if retry else native.scaled(count, s), t, x, z,
+        np.concatenate([pp, [t, width]]), f"between t = {t:g} and {grid[-1]:g} s")
+    xs, zs = out
+    g_before, c_before = (v.ravel() for v in evaluate(native.events, t, x, z, pp))
+    g_all = evaluate(native.events_over(len(grid)), np.array(grid)[None, :], xs, zs, pp)[0]
+    # a crossing function exactly 0 where the stretch starts (after an event put it there)
+    # is on the side it moves to: else every stretch would end at once at a new "crossing"
+    g = np.where(g_before == 0, g_all[:, 0], g_before)
+    for j, tj in enumerate(grid):
+        changed = [i for i in range(len(g)) if crossed(g[i], g_all[i, j])]
+        if changed:
+            a = grid[j - 1] if j else t
+            xa = xs[:, j - 1] if j else x
+            za = zs[:, j - 1] if j else z
+            t_event, x_event, _, first = _locate(native, a, tj, xa, za, pp, g, changed,
+                                                 loop.tolerance, crossed, s)
+            # the conditions before the event: as at the start, since no watched relation
+            # changed in between
+            return _fire(loop, t_event, x_event, first, c_before, edge, params, keep,
+                         tears_at, modes_at)
+        keep(tj, xs[:, j], zs[:, j], pp)
+        g = last_side(g, g_all[:, j])
+    return grid[-1], xs[:, -1], zs[:, -1], modes
+
+
+def _fire(loop, t, x, first, before, edge, params, keep, tears_at, modes_at):
+    """The event at t, of the `first` crossing: a branch's switch logged (once while the
+    branches settle), the `when`s fired by the Python backend's event loop (`before`: their
+    conditions before it), the branches and the tears taken anew there. (t, x, z, modes)
+    after it."""
+    text, place = loop.model.CROSSINGS[first]
+    again = loop.log and loop.log[-1][1] == text and \
+        abs(loop.log[-1][0] - t) <= 10 * loop.tolerance  # branches settling
+    if text.startswith("a branch") and not again:
+        loop.log.append((t, text, place))
+        loop.pairs.append((t, x, x))
+    x_new = loop.fire_logged(t, x, [bool(c) for c in before])
+    modes = modes_at(t, x_new)
+    z_new = tears_at(t, x_new)
+    keep(t, x_new, z_new, params(modes, edge))
+    return t, x_new, z_new, modes
+
+
+def _fixed_until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_at,
+                       modes_at, s, crossed, last_side):
+    """`euler` or `rk4` from t toward `edge`, the Python backend's steps (`step` apart from t,
+    the last one to the edge), up to STEPS of them: to where they end, or to the first crossing,
+    located and fired. The crossing functions are compared, and the output times recorded, at
+    each step's end and at the output times inside a step (a partial step from its start, as
+    the Python backend takes them), with the tears solved there; a crossing is located by
+    rounds of LOCATE_POINTS partial steps until the bracket is within `eventtol`. (t, x, z,
+    modes) where it stopped."""
+    h = s.step
+    ends, at = [], t
+    while at < edge and len(ends) < STEPS:
+        at = edge if edge - at <= h else at + min(h, edge - at)
+        ends.append(at)
+    ends = np.array(ends)
+    starts = np.concatenate([[t], ends[:-1]])
+    pp = params(modes, np.nextafter(edge, t))  # the crossings and the tears at their times
+    P = params(modes, 0.0)[:-1]
+    count = len(ends)
+    dts = ends - starts
+    xs, zs, off = evaluate(native.steps(s.method, 1, count), starts[None, :], dts[None, :],
+                           np.nextafter(starts + dts, starts)[None, :], x, z, P)
+    if np.any(off > 0):
+        t_bad = float(starts[int(np.argmax(off.ravel() > 0))])
+        raise IntegratorFailed(f"the native `{s.method}` step from t = {t_bad:g} s left the loop "
+                               "blocks unsolved", None, t_bad)
+    # where the steps start (their states and tears) and the points compared: the step ends
+    # and the output times inside a step, in time order
+    x_start = np.hstack([x[:, None], xs[:, :-1]])
+    z_start = np.hstack([z[:, None], zs[:, :-1]])
+    inside = times[(times > t) & (times < ends[-1]) & ~np.isin(times, ends)]
+    owner = np.searchsorted(ends, inside)  # the step each lies in
+    ts = np.concatenate([ends, inside])
+    order = np.argsort(ts, kind="stable")
+    partial = _partial_steps(native, s.method, starts[owner], inside, x_start[:, owner],
+                             z_start[:, owner], P)
+    points_x = np.hstack([xs, partial[0]])[:, order]
+    points_z = np.hstack([zs, partial[1]])[:, order]
+    ts, steps_of = ts[order], np.concatenate([np.arange(count), owner])[order]
+    points_z = _tears_solved(native, ts, points_x, points_z, pp, s.method)
+    g_all = evaluate(native.events_over(len(ts)), ts[None, :], points_x, points_z, pp)[0]
+    g, before = (np.ravel(v) for v in evaluate(native.events, t, x, tears_at(t, x)
+                                                if len(z) else z, pp))
+    previous = t
+    for j, tj in enumerate(ts):
+        changed = [i for i in range(len(g)) if crossed(g[i], g_all[i, j])]
+        if changed:
+            k = steps_of[j]
+            t_event, x_event, _, first = _locate_fixed(
+                native, loop, s.method, starts[k], x_start[:, k], z_start[:, k], P, pp,
+                previous, tj, g, changed, crossed)
+            return _fire(loop, t_event, x_event, first, before, edge, params, keep, tears_at,
+                         modes_at)
+        keep(tj, points_x[:, j], points_z[:, j], pp)
+        g, previous = last_side(g, g_all[:, j]), tj
+    return float(ends[-1]), xs[:, -1], zs[:, -1], modes
+
+
+def _partial_steps(native, method, starts, ends, x, z, P):
+    """The states and tears at `ends`, each by one step from its start (x, z there)."""
+    if not len(ends):
+        return np.zeros((len(x), 0)), np.zeros((len(z), 0))
+    dts = ends - starts
+    pp = np.vstack([np.repeat(P[:, None], len(ends), axis=1),
+                    np.nextafter(starts + dts, starts)[None, :]])
+    xs, zs, _ = evaluate(native.partial_steps(method, len(ends)), starts[None, :],
+                         dts[None, :], x, z, pp)
+    return xs, zs
+
+
+def _tears_solved(native, ts, xs, zs, pp, method):
+    """The tears at each (t, x), solved from a step's (its last stage's, at another state)."""
+    if not len(zs):
+        return zs
+    solved_tears, solved = evaluate(native.tear_solver(len(ts)), ts[None, :], xs, zs, pp)
+    if not np.all(solved):
+        t_bad = float(ts[int(np.argmin(solved.ravel()))])
+        raise IntegratorFailed(f"the native `{method}` run leaves the loop blocks unsolved at "
+                               f"t = {t_bad:g} s", None, t_bad)
+    return solved_tears
+
+
+def _locate_fixed(native, loop, method, start, x0, z0, P, pp, a, b, g_a, changed, crossed):
+    """The earliest crossing of `changed` in (a, b], both inside the step from `start` (x0, z0
+    there): rounds of partial steps over LOCATE_POINTS points until the bracket is no longer
+    than `eventtol`. (its time, the states and tears there, which crossing)."""
+    while True:
+        ts = a + (b - a) * np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS
+        ts[-1] = b
+        xs, zs = _partial_steps(native, method, np.full(LOCATE_POINTS, start), ts,
+                                np.repeat(x0[:, None], LOCATE_POINTS, axis=1),
+                                np.repeat(z0[:, None], LOCATE_POINTS, axis=1), P)
+        zs = _tears_solved(native, ts, xs, zs, pp, method)
+        g_all = evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
+        hit = next(((j, now[0]) for j in range(LOCATE_POINTS)
+                    if (now := [i for i in changed if crossed(g_a[i], g_all[i, j])])), None)
+        if hit is None:  # no crossing before b on the finer points: the event is at b
+            return b, xs[:, -1], zs[:, -1], changed[0]
+        j, first = hit
+        lo = ts[j - 1] if j else a
+        if ts[j] - lo <= loop.tolerance or b - a <= loop.tolerance:
+            return float(ts[j]), xs[:, j], zs[:, j], first
+        a, b = lo, float(ts[j])
+
+
+STRETCH = 1024  # samples a stretch of the native event loop integrates at most
+
+
+def _stretch(t, edge, times) -> list:
+    """The times a stretch from t integrates to: up to the next sample where t is none (after
+    an event), else a power of two (up to STRETCH) of equally spaced samples, else to the edge;
+    equal steps, so that an integrator of the time scaled to them serves every stretch of that
+    length. (Long stretches: each start of IDAS costs accuracy as well as time.)"""
+    after = times[np.searchsorted(times, t, "right"):np.searchsorted(times, edge, "right")]
+    if not len(after):
+        return [edge]
+    step = after[0] - t
+    if len(after) > 1 and abs((after[1] - after[0]) - step) > 1e-9 * step:
+        return [float(after[0])]  # t is between two samples
+    equal = np.abs(np.diff(after[:STRETCH]) - step) <= 1e-9 * step
+    n = 1 + (len(equal) if equal.all() else int(np.argmin(equal)))
+    n = 1 << (n.bit_length() - 1)  # a power of two: a few integrators serve every stretch
+    return after[:n].tolist()
+
+
+def _integrate(native, make, t, x, z, pp, what: str):
+    """One member by the integrator `make(False)`: its states and tears on its grid. Where IDAS's own consistent initialization
+    fails on tears that are consistent already (its line search finds no step to take), again
+    by `make(True)`: the derivatives at the start given, no initialization."""
+    with quiet():
+        try:
+            return evaluate(make(False), x, z, pp, outputs=2)
+        except RuntimeError as exc:
+            first = exc
+        if native.tear_names:
+            try:
+                return evaluate(make(True), x, z, pp, outputs=2)
+            except RuntimeError as exc:
+                first = exc
+    raise IntegratorFailed(f"the native integrator ({native.engine}) failed {what}: "
+                           f"{sundials_reason(first)}", None, t) from None
+
+
+def _xdot(native, t, x, z, pp):
+    """The derivatives of the states at (t, x, z)."""
+    return evaluate(native.dae_function, t, x, z, pp, (), outputs=1)[0].ravel()
+
+
+def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
+    """The earliest crossing of `changed` in (a, b]: rounds of the time-scaled integration
+    from the last point before it over LOCATE_POINTS points, until the bracket is no longer
+    than `tolerance`. (its time, the states and tears there, which crossing)."""
+    locate = native.scaled(LOCATE_POINTS, s)
+    while True:
+        width = b - a
+        scaled = np.concatenate([pp, [a, width]])
+        out = _integrate(native, lambda retry: native.scaled(LOCATE_POINTS, s, width * _xdot(
+            native, a, xa, za, pp)) if retry else locate, a, xa, za, scaled,
+            f"locating an event between t = {a:g} and {b:g} s")
+        xs, zs = out
+        ts = a + width * np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS
+        ts[-1] = b
+        g_all = evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
+        hit = None
+        for j in range(LOCATE_POINTS):
+            now = [i for i in changed if crossed(g_a[i], g_all[i, j])]
+            if now:
+                hit = (j, now[0])
+                break
+        if hit is None:  # the finer integration does not cross before b: the event is at b
+            return b, xs[:, -1], zs[:, -1], changed[0]
+        j, first = hit
+        if ts[j] - (ts[j - 1] if j else a) <= tolerance or width <= tolerance:
+            return float(ts[j]), xs[:, j], zs[:, j], first
+        a, b = (ts[j - 1], ts[j]) if j else (a, ts[j])
+        if j:
+            xa, za = xs[:, j - 1], zs[:, j - 1]
