@@ -19,6 +19,7 @@ import os
 import shutil
 import subprocess
 import sys
+import time
 
 # builds the library from the C source, then moves it into place at once (a process that
 # looks meanwhile finds either nothing or the whole library); where the compiler fails, its
@@ -60,8 +61,6 @@ STALE = 600  # seconds after which a build's leftover source no longer means it 
 
 def _building(folder: str, key: str) -> bool:
     """Whether another process is building this key (its source is there, and fresh)."""
-    import time
-
     try:
         names = os.listdir(folder)
     except OSError:
