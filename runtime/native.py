@@ -285,39 +285,46 @@ class Native:
         self.blocks = [(len(tears), next((k for k, v in enumerate(env) if v is trace.starts[b]),
                                          None)) for b, tears in trace.blocks.items()]
         self.constraints = any(info.constraint for info in trace.infos.values())
+        self.block_rows, first = [], 0  # each block's rows of the residuals (and its tears)
+        for size, _ in self.blocks:
+            self.block_rows.append(slice(first, first + size))
+            first += size
         tol = ca.SX.sym("tol", 2)  # rtol, atol
         close = ca.SX(1)
         if trace.tears:
             self.dae["alg"] = ca.vertcat(*trace.residuals)
             g = self.dae["alg"]
             self.terms = ca.vertcat(*[ca.fabs(v) for v in trace.scales])
-            J = ca.jacobian(g, z)
+            J = self.jacobian = ca.jacobian(g, z)  # of the residuals by the tears
             # at a segment's start, the tears are consistent where each residual is within
             # rtol of its terms plus what moving the tears by their tolerance (rtol of each,
             # or atol) changes it by: IDAS's own tolerance
             slack = ca.mtimes(ca.fabs(J), tol[0] * ca.fabs(z) + tol[1])
             off = ca.fabs(g) / (tol[0] * self.terms + slack + 1e-300)
             self.consistency = ca.Function("consistency", [t, x, z, pp, tol], [off])
-            # at a sample, IDAS's tears are recorded as they are where they solve their block
-            # to the Python backend's measure (each residual against its terms and what a
-            # relative change of the tears changes it by) within rtol: atol says nothing of
-            # a tear whose error a large gain carries into what is recorded
-            close = ca.mmax(ca.fabs(g) - tol[0] * (self.terms + ca.mtimes(
-                ca.fabs(J), ca.fabs(z)))) <= 0
+            # how far the tears are from solving their blocks, by the Python backend's
+            # measure: each residual against its terms and what a relative change of its
+            # block's tears changes it by
+            scale = self.terms + ca.vertcat(*[
+                ca.mtimes(ca.fabs(J[rows, rows]), ca.fabs(z[rows])) for rows in self.block_rows])
+            self.error = ca.if_else(g == 0, 0, ca.fabs(g) / scale)
+            # at a sample, IDAS's tears are recorded as they are where that is within rtol:
+            # atol says nothing of a tear whose error a large gain carries into the record
+            close = ca.mmax(self.error) <= tol[0]
             # elsewhere (a kink crossed between IDAS's steps, a tear of tiny magnitude), two
             # chord-Newton steps on the tears at fixed states (one Jacobian) to the block's
             # solution
             residual = ca.Function("residual", [t, x, z, pp], [g])
             once = z - _equilibrated_solve(ca, J, g)
+            self.newton = ca.Function("newton", [t, x, z, pp], [once])  # one Newton step
             last = _equilibrated_solve(ca, J, residual(t, x, once, pp))  # what is left
             polished = once - last
             solved = ca.mmax(ca.fabs(last) - SOLVED[0] * ca.fabs(polished) - SOLVED[1]) <= 0
         values = [v if isinstance(v, ca.SX) else ca.SX(float(v)) for v in records]
         self.output = ca.Function("record", [t, x, z, pp], [ca.vertcat(*values)]
                                   if values else [ca.SX(0, 1)])
-        self._mapped: dict = {}  # functions of (t, x, z, p[, tol]) over samples
+        self._made: dict = {}  # the functions made from these, by what they are for
         self._machine = None  # `sample`'s machine code, once a run has many samples
-        self._segments: dict = {}
         self.checks = trace.checks  # those on the parameters alone bind() checked
         if self.checks:
             self.check_values = ca.Function("checks", [t, x, z, pp],
@@ -347,31 +354,31 @@ class Native:
         """What integrates a run of `method`: SUNDIALS, or the compiled steps."""
         return "CasADi" if method in FIXED else self.engine
 
+    def _once(self, key, make):
+        """make(), made once a process for each key."""
+        if key not in self._made:
+            self._made[key] = make()
+        return self._made[key]
+
     def events_over(self, count: int):
         """`events` over `count` samples of one member, the parameters given once."""
-        key = ("events", count)
-        if key not in self._mapped:
-            self._mapped[key] = self.events.map("events", "serial", count, [3], [])
-        return self._mapped[key]
+        return self._once(("events", count),
+                          lambda: self.events.map("events", "serial", count, [3], []))
 
     def over_members(self, count: int, batch: int):
         """`sample` over `count` samples of each of `batch` members (their parameters given
         once each), the members in threads where there is enough work for them."""
         f = self._recording(count * batch)
         machine = f is not self.sample
-        key = ("members", count, batch, machine)
-        if key not in self._mapped:
-            self._mapped[key] = _members(f.map("samples", "serial", count, [3, 4], []), batch,
-                                         count * batch >= (20_000 if machine else 1_000))
-        return self._mapped[key]
+        return self._once(("members", count, batch, machine), lambda: _members(
+            f.map("samples", "serial", count, [3, 4], []), batch,
+            count * batch >= (20_000 if machine else 1_000)))
 
     def samples_of(self, count: int):
         """`sample` over `count` samples, each with its own parameters."""
         f = self._recording(count)
-        key = ("samples", count, f is not self.sample)
-        if key not in self._mapped:
-            self._mapped[key] = f.map("samples", "serial", count, [4], [])
-        return self._mapped[key]
+        return self._once(("samples", count, f is not self.sample),
+                          lambda: f.map("samples", "serial", count, [4], []))
 
     def _recording(self, samples: int):
         """`sample`, or its machine code where it is built: a run of many samples has it
@@ -382,17 +389,12 @@ class Native:
 
     def consistency_of(self, batch: int):
         """`consistency` of each of `batch` members."""
-        key = ("consistency", batch)
-        if key not in self._mapped:
-            self._mapped[key] = self.consistency.map("consistency", "serial", batch, [4], [])
-        return self._mapped[key]
+        return self._once(("consistency", batch), lambda: self.consistency.map(
+            "consistency", "serial", batch, [4], []))
 
     def repaired(self, count: int):
         """`repair` over `count` samples, each with its own parameters."""
-        key = ("repair", count)
-        if key not in self._mapped:
-            self._mapped[key] = self.repair.map(count)
-        return self._mapped[key]
+        return self._once(("repair", count), lambda: self.repair.map(count))
 
     def tear_solver(self, batch: int):
         """(t, x, guess, p) -> (the tears, solved): each loop block in turn by Newton's method
@@ -402,28 +404,24 @@ class Native:
         backend's damped Newton takes those same full steps to the same solution. Elsewhere
         (a step that made things worse, a singular Jacobian, too few steps) its solve is the
         one to use. Mapped over `batch` members; made once a process."""
-        key = ("tears", batch)
-        if key in self._mapped:
-            return self._mapped[key]
+        return self._once(("tears", batch), lambda: _members(self._tear_solver(), batch,
+                                                             batch >= 16))
+
+    def _tear_solver(self):
         ca = self.ca
         d = self.dae
         t, x, z, pp = d["t"], d["x"], d["z"], d["p"]
-        g = d["alg"]
+        g, J = d["alg"], self.jacobian
         T, X, P = ca.MX.sym("t"), ca.MX.sym("x", x.shape[0]), ca.MX.sym("p", pp.shape[0])
         guess = tears = ca.MX.sym("guess", z.shape[0])
         solved = ca.MX(1)
-        first = 0
-        for size, _ in self.blocks:
-            block = slice(first, first + size)
-            gb, zb = g[block], z[block]
-            J = ca.jacobian(gb, zb)
-            error = ca.Function("error", [t, x, z, pp], [ca.mmax(ca.if_else(
-                gb == 0, 0, ca.fabs(gb) / (ca.mtimes(ca.fabs(J), ca.fabs(zb))
-                                            + self.terms[block])))])
+        every = ca.vertsplit(z)  # (a slice of a 1-by-1 SX is not empty)
+        for rows in self.block_rows:
+            error = ca.Function("error", [t, x, z, pp], [ca.mmax(self.error[rows])])
             e, ok = ca.SX.sym("e"), ca.SX.sym("ok")
-            every = ca.vertsplit(z)  # (a slice of a 1-by-1 SX is not empty)
-            moved = ca.vertcat(*every[:first], zb - _equilibrated_solve(ca, J, gb),
-                               *every[first + size:])
+            moved = ca.vertcat(*every[:rows.start],
+                               z[rows] - _equilibrated_solve(ca, J[rows, rows], g[rows]),
+                               *every[rows.stop:])
             e_new = error(t, x, moved, pp)
             better = ca.logic_or(e_new <= e * (1 + 1e-9), e <= 1e-6)
             step = ca.Function("newton", [ca.vertcat(z, e, ok), ca.vertcat(t, x, pp)], [
@@ -435,11 +433,7 @@ class Native:
                                          ca.repmat(where, 1, ITERATIONS))
             tears = last[:z.shape[0]]
             solved = ca.logic_and(solved, ca.logic_and(last[-1], last[-2] <= ROUND_OFF))
-            first += size
-        f = _members(ca.Function("tears", [T, X, guess, P], [tears, solved]), batch,
-                     batch >= 16)
-        self._mapped[key] = f
-        return f
+        return ca.Function("tears", [T, X, guess, P], [tears, solved])
 
     def segments(self, spans: tuple, s, batch: int):
         """The integration over each span (t0, grid) in turn, each from where the one before
@@ -447,24 +441,24 @@ class Native:
         side by side) -> (x and z over every span's grid, side by side); mapped over `batch`
         members in threads (a member's spans one after the other in its thread). Made once a
         process for each run's spans and settings."""
-        key = ("spans", spans, s.rtol, s.atol, s.step, batch)
-        if key not in self._segments:
-            integrators = [self.integrator(t0, grid, s) for t0, grid in spans]
-            F = integrators[0]
-            if len(spans) > 1:
-                ca = self.ca
-                x = ca.MX.sym("x", F.size1_in(0))
-                z = ca.MX.sym("z", F.size1_in(1))
-                p = ca.MX.sym("p", F.size1_in(2), len(spans))
-                xs, zs, at = [], [], (x, z)
-                for k, G in enumerate(integrators):
-                    out = G(x0=at[0], z0=at[1], p=p[:, k])
-                    xs.append(out["xf"])
-                    zs.append(out["zf"])
-                    at = (out["xf"][:, -1], out["zf"][:, -1] if z.shape[0] else z)
-                F = ca.Function("spans", [x, z, p], [ca.horzcat(*xs), ca.horzcat(*zs)])
-            self._segments[key] = _members(F, batch, True)
-        return self._segments[key]
+        return self._once(("spans", spans, s.rtol, s.atol, s.step, batch),
+                          lambda: _members(self._spans(spans, s), batch, True))
+
+    def _spans(self, spans: tuple, s):
+        integrators = [self.integrator(t0, grid, s) for t0, grid in spans]
+        if len(spans) == 1:
+            return integrators[0]
+        ca = self.ca
+        x = ca.MX.sym("x", integrators[0].size1_in(0))
+        z = ca.MX.sym("z", integrators[0].size1_in(1))
+        p = ca.MX.sym("p", integrators[0].size1_in(2), len(spans))
+        xs, zs, at = [], [], (x, z)
+        for k, G in enumerate(integrators):
+            out = G(x0=at[0], z0=at[1], p=p[:, k])
+            xs.append(out["xf"])
+            zs.append(out["zf"])
+            at = (out["xf"][:, -1], out["zf"][:, -1] if z.shape[0] else z)
+        return ca.Function("spans", [x, z, p], [ca.horzcat(*xs), ca.horzcat(*zs)])
 
     def scaled(self, count: int, s, start=None):
         """The integration over (a, a + w) to `count` equal steps of the scaled time
@@ -472,7 +466,7 @@ class Native:
         that many samples and every round of locating an event (a new one where the
         derivatives at the start are given)."""
         key = ("scaled", count, s.rtol, s.atol, s.step)
-        if key not in self._segments or start is not None:
+        if key not in self._made or start is not None:
             ca = self.ca
             f = self.dae_function
             tau = ca.SX.sym("tau")
@@ -488,8 +482,8 @@ class Native:
             made = self.integrator(0.0, grid, s, scaled, start)
             if start is not None:
                 return made
-            self._segments[key] = made
-        return self._segments[key]
+            self._made[key] = made
+        return self._made[key]
 
     def integrator(self, t0: float, grid, s, dae=None, start=None) -> object:
         ca = self.ca
@@ -521,25 +515,21 @@ class Native:
         Jacobian (equilibrated) from the stage before, a fixed number that a step this short
         needs (the last one's size, against SOLVED, says where it was not enough); the last
         stage at the left limit of a + dt (p's last entry). Made once a process."""
-        key = ("step", method)
-        if key in self._mapped:
-            return self._mapped[key]
+        return self._once(("step", method), lambda: self._stepper(method))
+
+    def _stepper(self, method: str):
         ca = self.ca
         d = self.dae
         n, m = d["x"].shape[0], d["z"].shape[0]
         a, dt = ca.SX.sym("a"), ca.SX.sym("dt")
         x, z, pp = ca.SX.sym("x", n), ca.SX.sym("z", m), ca.SX.sym("p", d["p"].shape[0])
         ode = ca.Function("ode", [d["t"], d["x"], d["z"], d["p"]], [d["ode"]])
-        if m:
-            g = d["alg"]
-            newton = ca.Function("newton", [d["t"], d["x"], d["z"], d["p"]],
-                                 [d["z"] - _equilibrated_solve(ca, ca.jacobian(g, d["z"]), g)])
         off = []
 
         def derivative(t, xs, guess):
             tears = guess
             for _ in range(NEWTON_STEPS if m else 0):
-                before, tears = tears, newton(t, xs, tears, pp)
+                before, tears = tears, self.newton(t, xs, tears, pp)
             if m:
                 off.append(ca.mmax(ca.fabs(tears - before) - SOLVED[0] * ca.fabs(tears)
                                    - SOLVED[1]))
@@ -555,34 +545,29 @@ class Native:
             k4, last = derivative(a + dt, x + dt * k3, z3)
             x_new = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         worst = ca.mmax(ca.vertcat(*off)) if off else ca.SX(-1)
-        f = ca.Function("step", [a, dt, x, z, pp], [x_new, last, worst], {"cse": True})
-        self._mapped[key] = f
-        return f
+        return ca.Function("step", [a, dt, x, z, pp], [x_new, last, worst], {"cse": True})
 
     def steps(self, method: str, batch: int, count: int):
         """`count` steps of each member in one call, a member's steps one after the other in
         its thread: (a, dt and the left limit of each step's end as rows of `count`, x, z, the
         parameters but that limit) -> (every step's x, z and how far its tears are from solved,
         side by side)."""
-        key = ("steps", method, batch, count)
-        if key not in self._mapped:
-            ca = self.ca
-            step = self.stepper(method)
-            a, dt, cap = (ca.MX.sym(name, 1, count) for name in ("a", "dt", "cap"))
-            x, z = ca.MX.sym("x", step.size1_in(2)), ca.MX.sym("z", step.size1_in(3))
-            p = ca.MX.sym("p", step.size1_in(4) - 1)
-            xs, zs, off = step.mapaccum("steps", count, [2, 3], [0, 1])(
-                a, dt, x, z, ca.vertcat(ca.repmat(p, 1, count), cap))
-            self._mapped[key] = _members(ca.Function("steps", [a, dt, cap, x, z, p],
-                                                     [xs, zs, off]), batch, True)
-        return self._mapped[key]
+        return self._once(("steps", method, batch, count),
+                          lambda: _members(self._steps(method, count), batch, True))
+
+    def _steps(self, method: str, count: int):
+        ca = self.ca
+        step = self.stepper(method)
+        a, dt, cap = (ca.MX.sym(name, 1, count) for name in ("a", "dt", "cap"))
+        x, z = ca.MX.sym("x", step.size1_in(2)), ca.MX.sym("z", step.size1_in(3))
+        p = ca.MX.sym("p", step.size1_in(4) - 1)
+        xs, zs, off = step.mapaccum("steps", count, [2, 3], [0, 1])(
+            a, dt, x, z, ca.vertcat(ca.repmat(p, 1, count), cap))
+        return ca.Function("steps", [a, dt, cap, x, z, p], [xs, zs, off])
 
     def partial_steps(self, method: str, count: int):
         """`stepper` over `count` steps, each with its own start, length and parameters."""
-        key = ("partial", method, count)
-        if key not in self._mapped:
-            self._mapped[key] = self.stepper(method).map(count)
-        return self._mapped[key]
+        return self._once(("partial", method, count), lambda: self.stepper(method).map(count))
 
 
 def _members(f, batch: int, threaded: bool):

@@ -304,9 +304,10 @@ def _stretch(t, edge, times) -> list:
 
 
 def _integrate(native, make, t, x, z, pp, what: str):
-    """One member by the integrator `make(False)`: its states and tears on its grid. Where IDAS's own consistent initialization
-    fails on tears that are consistent already (its line search finds no step to take), again
-    by `make(True)`: the derivatives at the start given, no initialization."""
+    """One member by the integrator `make(False)`: its states and tears on its grid. Where
+    IDAS's own consistent initialization fails on tears that are consistent already (its line
+    search finds no step to take), again by `make(True)`: the derivatives at the start given,
+    no initialization."""
     with quiet():
         try:
             return evaluate(make(False), x, z, pp, outputs=2)
