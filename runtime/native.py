@@ -703,13 +703,8 @@ def simulate(native: Native, model, python, p: dict, s, times, corners, x0, batc
     if s.method in FIXED and tears:
         # a fixed step's tears are those of its last stage, at a state short of the step's
         # end: solved again at the recorded states
-        solved_tears, solved = evaluate(native.tear_solver(batch * count), T, columns(X),
-                                        columns(Z), np.repeat(PP, count, axis=1))
-        if not np.all(solved):
-            at = float(times[int(np.argmin(solved.reshape(batch, count).min(axis=0)))])
-            raise IntegratorFailed(f"the native `{s.method}` run leaves the loop blocks "
-                                   f"unsolved at t = {at:g} s", None, at)
-        Z = solved_tears.reshape(-1, batch, count).transpose(2, 0, 1)
+        Z = tears_solved(native, T.ravel(), columns(X), columns(Z), np.repeat(PP, count, axis=1),
+                         s.method).reshape(-1, batch, count).transpose(2, 0, 1)
     close, values, held = evaluate(native.over_members(count, batch), T, columns(X),
                                    columns(Z), PP, tol)
     bad = np.flatnonzero(close.ravel() == 0)
@@ -722,6 +717,19 @@ def simulate(native: Native, model, python, p: dict, s, times, corners, x0, batc
     if native.checks:
         check_assertions(native, held.reshape(-1, batch, count).transpose(0, 2, 1), times)
     return values, X
+
+
+def tears_solved(native, ts, xs, zs, pp, method):
+    """The tears at each (t, x) (as columns, pp one column or one each), solved from a fixed
+    step's (its last stage's, at another state)."""
+    if not len(zs):
+        return zs
+    solved_tears, solved = evaluate(native.tear_solver(len(ts)), ts[None, :], xs, zs, pp)
+    if not np.all(solved):
+        t_bad = float(np.min(ts[solved.ravel() == 0]))
+        raise IntegratorFailed(f"the native `{method}` run leaves the loop blocks unsolved at "
+                               f"t = {t_bad:g} s", None, t_bad)
+    return solved_tears
 
 
 def _columns(values, batch: int):

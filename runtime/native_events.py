@@ -8,7 +8,7 @@ import numpy as np
 
 from .integrate import FIXED
 from .native import (STEPS, IntegratorFailed, Native, bound_env, check_assertions, evaluate,
-                     quiet, repair, sundials_reason)
+                     quiet, repair, sundials_reason, tears_solved)
 
 LOCATE_POINTS = 32  # the grid of a round of locating an event
 MAX_STALLS = 20  # events in a row without the time moving on
@@ -190,7 +190,7 @@ def _fixed_until_event(native, loop, t, x, z, modes, edge, times, params, keep, 
     h = s.step
     ends, at = [], t
     while at < edge and len(ends) < STEPS:
-        at = edge if edge - at <= h else at + min(h, edge - at)
+        at = edge if edge - at <= h else at + h
         ends.append(at)
     ends = np.array(ends)
     starts = np.concatenate([[t], ends[:-1]])
@@ -217,10 +217,10 @@ def _fixed_until_event(native, loop, t, x, z, modes, edge, times, params, keep, 
     points_x = np.hstack([xs, partial[0]])[:, order]
     points_z = np.hstack([zs, partial[1]])[:, order]
     ts, steps_of = ts[order], np.concatenate([np.arange(count), owner])[order]
-    points_z = _tears_solved(native, ts, points_x, points_z, pp, s.method)
+    points_z = tears_solved(native, ts, points_x, points_z, pp, s.method)
     g_all = evaluate(native.events_over(len(ts)), ts[None, :], points_x, points_z, pp)[0]
-    g, before = (np.ravel(v) for v in evaluate(native.events, t, x, tears_at(t, x)
-                                                if len(z) else z, pp))
+    z_t = tears_solved(native, np.array([t]), x[:, None], z[:, None], pp, s.method)[:, 0]
+    g, before = (np.ravel(v) for v in evaluate(native.events, t, x, z_t, pp))
     previous = t
     for j, tj in enumerate(ts):
         changed = [i for i in range(len(g)) if crossed(g[i], g_all[i, j])]
@@ -248,38 +248,40 @@ def _partial_steps(native, method, starts, ends, x, z, P):
     return xs, zs
 
 
-def _tears_solved(native, ts, xs, zs, pp, method):
-    """The tears at each (t, x), solved from a step's (its last stage's, at another state)."""
-    if not len(zs):
-        return zs
-    solved_tears, solved = evaluate(native.tear_solver(len(ts)), ts[None, :], xs, zs, pp)
-    if not np.all(solved):
-        t_bad = float(ts[int(np.argmin(solved.ravel()))])
-        raise IntegratorFailed(f"the native `{method}` run leaves the loop blocks unsolved at "
-                               f"t = {t_bad:g} s", None, t_bad)
-    return solved_tears
-
-
 def _locate_fixed(native, loop, method, start, x0, z0, P, pp, a, b, g_a, changed, crossed):
     """The earliest crossing of `changed` in (a, b], both inside the step from `start` (x0, z0
-    there): rounds of partial steps over LOCATE_POINTS points until the bracket is no longer
-    than `eventtol`. (its time, the states and tears there, which crossing)."""
+    there), on partial steps from there. (its time, the states and tears there, which
+    crossing)."""
+    def points(a, ts, at):
+        xs, zs = _partial_steps(native, method, np.full(len(ts), start), ts,
+                                np.repeat(x0[:, None], len(ts), axis=1),
+                                np.repeat(z0[:, None], len(ts), axis=1), P)
+        zs = tears_solved(native, ts, xs, zs, pp, method)
+        return xs, zs, evaluate(native.events_over(len(ts)), ts[None, :], xs, zs, pp)[0]
+
+    return _bracketed(a, b, (x0, z0), points, g_a, changed, loop.tolerance, crossed)
+
+
+def _bracketed(a, b, at, points, g_a, changed, tolerance, crossed):
+    """The earliest crossing of `changed` in (a, b] (at: the states and tears at a): rounds over
+    LOCATE_POINTS points of the bracket, `points(a, ts, at)` giving the states, tears and
+    crossing functions there, each round narrowing the bracket to the first point where one
+    crosses, until it is no longer than `tolerance`. (its time, the states and tears there,
+    which crossing)."""
     while True:
         ts = a + (b - a) * np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS
         ts[-1] = b
-        xs, zs = _partial_steps(native, method, np.full(LOCATE_POINTS, start), ts,
-                                np.repeat(x0[:, None], LOCATE_POINTS, axis=1),
-                                np.repeat(z0[:, None], LOCATE_POINTS, axis=1), P)
-        zs = _tears_solved(native, ts, xs, zs, pp, method)
-        g_all = evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
+        xs, zs, g_all = points(a, ts, at)
         hit = next(((j, now[0]) for j in range(LOCATE_POINTS)
                     if (now := [i for i in changed if crossed(g_a[i], g_all[i, j])])), None)
         if hit is None:  # no crossing before b on the finer points: the event is at b
             return b, xs[:, -1], zs[:, -1], changed[0]
         j, first = hit
         lo = ts[j - 1] if j else a
-        if ts[j] - lo <= loop.tolerance or b - a <= loop.tolerance:
+        if ts[j] - lo <= tolerance or b - a <= tolerance:
             return float(ts[j]), xs[:, j], zs[:, j], first
+        if j:
+            at = (xs[:, j - 1], zs[:, j - 1])
         a, b = lo, float(ts[j])
 
 
@@ -328,31 +330,15 @@ def _xdot(native, t, x, z, pp):
 
 
 def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
-    """The earliest crossing of `changed` in (a, b]: rounds of the time-scaled integration
-    from the last point before it over LOCATE_POINTS points, until the bracket is no longer
-    than `tolerance`. (its time, the states and tears there, which crossing)."""
+    """The earliest crossing of `changed` in (a, b], on rounds of the time-scaled integration
+    from the last point before it. (its time, the states and tears there, which crossing)."""
     locate = native.scaled(LOCATE_POINTS, s)
-    while True:
-        width = b - a
-        scaled = np.concatenate([pp, [a, width]])
-        out = _integrate(native, lambda retry: native.scaled(LOCATE_POINTS, s, width * _xdot(
-            native, a, xa, za, pp)) if retry else locate, a, xa, za, scaled,
-            f"locating an event between t = {a:g} and {b:g} s")
-        xs, zs = out
-        ts = a + width * np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS
-        ts[-1] = b
-        g_all = evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
-        hit = None
-        for j in range(LOCATE_POINTS):
-            now = [i for i in changed if crossed(g_a[i], g_all[i, j])]
-            if now:
-                hit = (j, now[0])
-                break
-        if hit is None:  # the finer integration does not cross before b: the event is at b
-            return b, xs[:, -1], zs[:, -1], changed[0]
-        j, first = hit
-        if ts[j] - (ts[j - 1] if j else a) <= tolerance or width <= tolerance:
-            return float(ts[j]), xs[:, j], zs[:, j], first
-        a, b = (ts[j - 1], ts[j]) if j else (a, ts[j])
-        if j:
-            xa, za = xs[:, j - 1], zs[:, j - 1]
+
+    def points(a, ts, at):
+        width = ts[-1] - a
+        xs, zs = _integrate(native, lambda retry: native.scaled(LOCATE_POINTS, s, width * _xdot(
+            native, a, *at, pp)) if retry else locate, a, *at, np.concatenate([pp, [a, width]]),
+            f"locating an event between t = {a:g} and {ts[-1]:g} s")
+        return xs, zs, evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
+
+    return _bracketed(a, b, (xa, za), points, g_a, changed, tolerance, crossed)
