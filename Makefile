@@ -3,7 +3,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: demo test bench msl clean
+.PHONY: demo test agree bench msl clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -19,6 +19,9 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+agree: $(STAMP)
+	$(BIN)/python tests/agreement.py --fmu
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

@@ -460,16 +460,23 @@ def _relations(expr: sp.Expr) -> list[sp.Expr]:
     those under `noEvent`)."""
     from .symbolic import unwatched
 
-    out = []
+    return [g for g, _ in _watched(expr)]
+
+
+def _watched(expr: sp.Expr) -> list[tuple[sp.Expr, sp.Expr]]:
+    """(lhs - rhs, the relation) of each relation of _relations(), in its order."""
+    from .symbolic import unwatched
+
+    out = {}
     for rel in expr.atoms(sp.Rel):
         if isinstance(rel, (sp.StrictLessThan, sp.LessThan, sp.StrictGreaterThan,
                             sp.GreaterThan)) and not rel.lhs.has(unwatched):
-            out.append(rel.lhs - rel.rhs)
-    return sorted(out, key=str)
+            out.setdefault(rel.lhs - rel.rhs, rel)
+    return sorted(out.items(), key=lambda item: str(item[0]))
 
 
 def equation_crossings(plan: Plan, system: System) -> list[sp.Expr]:
-    """(lhs - rhs, where) of the relations in the `if` conditions of the equations the run
+    """(lhs - rhs, where, the relation) of the relations in the `if` conditions of the equations the run
     evaluates, where they depend on the states, variables or time (not on parameters only)."""
     seen, out = set(), []
     params = {symbol(n) for n in system.params}
@@ -485,10 +492,10 @@ def equation_crossings(plan: Plan, system: System) -> list[sp.Expr]:
                 for _, cond in piece.args:
                     if cond in (sp.true, sp.false):
                         continue
-                    for g in _relations(cond):
+                    for g, rel in _watched(cond):
                         if (g.free_symbols - params or g.has(TIME)) and g not in seen:
                             seen.add(g)
-                            out.append((g, eq.span))
+                            out.append((g, eq.span, rel))
     return out
 
 
@@ -499,9 +506,10 @@ def when_code(e: "Emitter", system: System, plan: Plan):
     where the branch changes."""
     states = list(system.states)
     crossings, conditions, values, rows, samples, owners = [], [], [], [], [], []
-    for g, span in equation_crossings(plan, system):
+    for g, span, rel in equation_crossings(plan, system):
         crossings.append(e.code(g))
-        owners.append(f"('a branch of an `if` changes', {place_of(span)})")
+        text = f"a branch of an `if` changes: {_when_text(rel)}"
+        owners.append(f"({text!r}, {place_of(span)})")
     for k, w in enumerate(system.whens):
         sample = None
         if w.sample is not None:
@@ -683,7 +691,7 @@ def _time_events(plan: Plan, system: System, emitter: Emitter) -> list[str]:
     """The times where a relation of `time` and parameters only (`if time >= t0 + 1`, `when
     time > t1`) changes: time events, which the integration steps onto."""
     params = {symbol(n) for n in system.params}
-    relations = [g for g, _ in equation_crossings(plan, system)]
+    relations = [g for g, _, _ in equation_crossings(plan, system)]
     relations += [g for w in system.whens if w.cond is not None for g in _relations(w.cond)]
     out = []
     for g in relations:
@@ -807,6 +815,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
                   for n, p in system.params.items() if p.value is None},
         param_idents=[(n, e.ident(n)) for n in used_params],
         states=[(s, e.ident(s)) for s in states],
+        discrete=[k for k, s in enumerate(states) if s in system.discrete],
         derivatives=[e.ident(f"der({s})") for s in states],
         init_values=init_values,
         record=list(zip(record, record_codes[:len(record)])),

@@ -11,9 +11,19 @@ class ModelError(Exception):
         self.member = member  # which member of a batch, where the error concerns one
         super().__init__(self.describe())
 
+    # a failure of the model itself (chattering, an event iteration that does not settle):
+    # every backend meets it alike, and none is asked to try instead
+    final = False
+
     def describe(self) -> str:
         when = f" at t = {format_time(self.time)} s" if self.time is not None else ""
         return f"{self.message}{when}"
+
+
+class EventError(ModelError):
+    """The model's events cannot go on: the same on every backend."""
+
+    final = True
 
 
 def format_time(t) -> str:

@@ -18,9 +18,14 @@ import math
 import numpy as np
 
 from . import integrate as integrators
-from .errors import ModelError
+from .errors import EventError, ModelError
 
 MAX_ROUNDS = 100
+MAX_EVENTS = 100_000  # in a run, unless `maxevents` says otherwise
+# chattering: this many events in a row within CHATTER_SPAN of the run's span (the events of a
+# condition that is switched back by what it switches, each a round-off apart)
+CHATTER_EVENTS = 100
+CHATTER_SPAN = 1e-9
 
 
 class EventLoop:
@@ -31,15 +36,43 @@ class EventLoop:
         span = settings.stop - settings.start
         self.tolerance = settings.eventtol if settings.eventtol is not None else \
             1e-12 * span + 1e-14
-        self.max_events = int(settings.maxevents) if settings.maxevents is not None else 100_000
+        self.max_events = int(settings.maxevents) if settings.maxevents is not None \
+            else MAX_EVENTS
+        self.chatter_span = CHATTER_SPAN * span
         self.log: list[tuple[float, str, tuple]] = []
-        self.fired: dict[int, int] = {}
+        self.fired: dict[tuple, int] = {}  # (what, where) -> how often it happened
         self.samples = []
         for k, (t0, dt) in enumerate(model.samples(p)):
             self.samples.append((float(t0), float(dt)))
         self.terminated: str | None = None
         self.jacobian = None  # d der(x)/dx as a dense matrix of (t, x), for the implicit methods
         self.pairs: list[tuple[float, np.ndarray, np.ndarray]] = []  # (t, before, after)
+
+    def happened(self, t, text, place):
+        """An event logged and counted: more than `maxevents` of them, or CHATTER_EVENTS in a
+        row within a billionth of the run, are chattering, an error that names the condition
+        that happens most."""
+        self.log.append((t, text, place))
+        key = (text, place)
+        self.fired[key] = self.fired.get(key, 0) + 1
+        many = len(self.log) > self.max_events
+        if many or (len(self.log) >= CHATTER_EVENTS and
+                    t - self.log[-CHATTER_EVENTS][0] <= self.chatter_span):
+            worst = max(self.fired, key=self.fired.get)
+            what = (f"`{worst[0].split(': ', 1)[-1]}` switched" if worst[0].startswith("a branch")
+                    else f"`{worst[0]}` fired")
+            why = (f"more than {self.max_events} events (`maxevents` in the `simulate` block "
+                   "raises the limit)" if many else
+                   f"{CHATTER_EVENTS} events within {t - self.log[-CHATTER_EVENTS][0]:.3g} s")
+            raise EventError(f"the model chatters: {why}; {what} {self.fired[worst]} times",
+                             worst[1], t)
+
+    def branch_switched(self, t, x, first):
+        """The event of crossing `first` where it is a branch of an `if`: logged, counted."""
+        text, place = self.model.CROSSINGS[first]
+        if text.startswith("a branch"):
+            self.happened(t, text, place)
+            self.pairs.append((t, np.array(x, dtype=float), np.array(x, dtype=float)))
 
     def fire_logged(self, t, x, before, sampled=()):
         """fire(), keeping the states on both sides of the instant when something fired."""
@@ -97,27 +130,21 @@ class EventLoop:
             rounds += 1
             if rounds > MAX_ROUNDS:
                 names = ", ".join(f"`{self.whens[k][0]}`" for k in sorted(set(firing)))
-                raise ModelError(f"the event iteration does not settle in {MAX_ROUNDS} rounds: "
+                raise EventError(f"the event iteration does not settle in {MAX_ROUNDS} rounds: "
                                  f"{names} keep firing", self.whens[firing[0]][1], t)
             values = self.evaluate(t, list(x), "actions")
             assigned: dict[int, int] = {}
             new = x.copy()
             for k in sorted(set(firing)):
                 text, place, _, actions = self.whens[k]
-                self.log.append((t, text, place))
-                self.fired[k] = self.fired.get(k, 0) + 1
-                if len(self.log) > self.max_events:
-                    worst = max(self.fired, key=self.fired.get)
-                    raise ModelError(
-                        f"more than {self.max_events} events (chattering): `{self.whens[worst][0]}`"
-                        f" fired {self.fired[worst]} times", self.whens[worst][1], t)
+                self.happened(t, text, place)
                 for (kind, target, action_place), value in zip(actions, values[k]):
                     if kind == "terminate":
                         self.terminated = target
                         continue
                     if target in assigned and assigned[target] != k:
                         other = self.whens[assigned[target]]
-                        raise ModelError(
+                        raise EventError(
                             f"`{self.model.STATES[target]}` is assigned by two `when`s at the "
                             f"same instant: `{other[0]}` ({other[1][0]}:{other[1][1]}) and "
                             f"`{text}`", action_place, t)
@@ -205,12 +232,8 @@ def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol,
         if changed:
             t_event, first = _locate(loop, state_at, t, t_mid, changed, g, loop.tolerance)
             x_event = state_at(t_event)
-            text, place = loop.model.CROSSINGS[first]
-            if text.startswith("a branch"):
-                loop.log.append((t_event, text, place))
             filled = _fill(times, out, filled, t_event, state_at, progress, inclusive=False)
-            if text.startswith("a branch"):
-                loop.pairs.append((t_event, x_event, x_event))
+            loop.branch_switched(t_event, x_event, first)
             x_fired = loop.fire_logged(t_event, x_event, before)
             if filled < len(times) and times[filled] == t_event:
                 out[filled] = x_fired

@@ -261,14 +261,22 @@ class Native:
                 env.append(symbols[-1])
             else:
                 env.append(value)
+        # a discrete variable is a parameter of the graph, its value held since the last
+        # event: as a state of the integrator it would drift by round-off, and an `==` on it
+        # would take the other branch
+        self.discrete = list(getattr(model, "DISCRETE", []))
+        held = [ca.SX.sym(f"held{k}") for k in range(len(self.discrete))]
+        seen = ca.vertsplit(x)
+        for k, i in enumerate(self.discrete):
+            seen[i] = held[k]
         try:
-            derivatives, records = namespace["evaluate"](tuple(env), ca.fmin(t, t_cap),
-                                                         ca.vertsplit(x), "record")
+            derivatives, records = namespace["evaluate"](tuple(env), ca.fmin(t, t_cap), seen,
+                                                         "record")
             crossings, conditions = [], []
             if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
                 trace.again = True
                 crossings, conditions = namespace["evaluate"](tuple(env), ca.fmin(t, t_cap),
-                                                              ca.vertsplit(x), "events")
+                                                              seen, "events")
         except NotNative:
             raise
         except Exception as exc:  # a construct the graph cannot hold
@@ -278,7 +286,7 @@ class Native:
         self.tear_names = trace.tear_names
         self.engine = "IDAS" if trace.tears else "CVODES"
         self.mode_keys = list(trace.modes)
-        pp = ca.vertcat(*symbols, *trace.modes.values(), t_cap)
+        pp = ca.vertcat(*symbols, *trace.modes.values(), *held, t_cap)
         ode = ca.vertcat(*[ca.SX(v) if not isinstance(v, ca.SX) else v for v in derivatives])
         self.dae = {"x": x, "z": z, "p": pp, "t": t, "ode": ode}
         # each block's start list as bind() makes it: its place among bind()'s values
@@ -344,6 +352,16 @@ class Native:
         self.events = ca.Function("events", [t, x, z, pp], [
             ca.vertcat(*[sx(g) for g in crossings]) if crossings else ca.SX(0, 1),
             ca.vertcat(*[sx(c) for c in conditions]) if conditions else ca.SX(0, 1)])
+        # each watched relation as computed now, not as held (those it reads computed now
+        # too): its branch from here on
+        fresh = ca.vertcat(*[sx(v) for v in trace.mode_values]) if trace.mode_values \
+            else ca.SX(0, 1)
+        held_modes = ca.vertcat(*trace.modes.values()) if trace.modes else ca.SX(0, 1)
+        for _ in range(len(trace.modes)):
+            if not ca.depends_on(fresh, held_modes):
+                break
+            fresh = ca.substitute(fresh, held_modes, fresh)
+        self.relations = ca.Function("relations", [t, x, z, pp], [fresh])
         # the DAE as SUNDIALS calls it, its common subexpressions computed once
         self.dae_function = ca.Function(
             "dae", [t, x, z, pp, ca.SX(0, 1)],
@@ -654,10 +672,11 @@ def simulate(native: Native, model, python, p: dict, s, times, corners, x0, batc
     starts consistent; elsewhere they come from the segment before. `python` is the Python
     model bound to p (bind() checked the assertions on the parameters)."""
     env = bound_env(python)
-    P = _columns([env[k] for k in native.positions], batch)
+    n = len(native.states)
+    x = np.array(x0, dtype=float).reshape(n, batch)
+    P = np.vstack([_columns([env[k] for k in native.positions], batch), x[native.discrete]])
     identifiers = {name: ident for ident, name in model.NAMES.items()}
     tears = [identifiers[name] for name in native.tear_names]
-    n = len(native.states)
     as_input = (lambda x: x[:, 0].tolist()) if batch == 1 else (lambda x: x)
 
     members: dict = {}
@@ -687,7 +706,6 @@ def simulate(native: Native, model, python, p: dict, s, times, corners, x0, batc
                          for i in tears])
 
     start, stop = float(times[0]), float(times[-1])
-    x = np.array(x0, dtype=float).reshape(n, batch)
     if s.method in FIXED:
         X, Z = _fixed_steps(native, s, times, corners, x, consistent_tears(start, x, None, stop),
                             P, batch, progress)
@@ -805,6 +823,7 @@ def _segments(native, s, times, corners, x, P, batch, progress, consistent_tears
                                    f"t = {a:g} and {b:g} s: {sundials_reason(exc)}", None,
                                    a) from None
         xf = xf.reshape(n, batch, -1)
+        xf[native.discrete] = x[native.discrete, :, None]  # held, not integrated
         zf = zf.reshape(m, batch, xf.shape[2])
         done = accepted = 0
         for i, (a, grid) in enumerate(run):

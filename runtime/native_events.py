@@ -44,16 +44,17 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
         values = python(t, list(x), "all")
         return np.array([float(np.ravel(values[i])[0]) for i in tears])
 
-    def modes_at(t, x):
+    def modes_at(t, x):  # what is held between events: the watched relations, the discretes
         support.capture_modes(lambda: python(t, list(x), "derivatives"))
-        return [float(bool(support.FROZEN.get(k, False))) for k in native.mode_keys]
+        return [float(bool(support.FROZEN.get(k, False))) for k in native.mode_keys] + \
+            [float(x[i]) for i in native.discrete]
 
     def params(modes, cap):
         return np.array(E + modes + [cap])
 
     X = np.full((len(times), n), np.nan)
     Z = np.full((len(times), m), np.nan)
-    PP = np.zeros((len(times), len(E) + len(native.mode_keys) + 1))
+    PP = np.zeros((len(times), len(E) + len(native.mode_keys) + len(native.discrete) + 1))
 
     def keep(t, x, z, pp):
         k = np.searchsorted(times, t)
@@ -97,9 +98,7 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
                 if modes != old and len(loop.log) == count and len(g_left):
                     # a branch of a relation of time switched at the corner: the crossing
                     # function nearest to 0 there says which
-                    text, place = loop.model.CROSSINGS[int(np.argmin(np.abs(g_left)))]
-                    loop.log.append((edge, text, place))
-                    loop.pairs.append((edge, x, x))
+                    loop.branch_switched(edge, x, int(np.argmin(np.abs(g_left))))
                 if len(loop.log) > count or edge < stop:
                     keep(edge, x, z, params(modes, edges[min(edges.index(edge) + 1,
                                                                len(edges) - 1)]))
@@ -139,6 +138,12 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
         np.concatenate([pp, [t, width]]), f"between t = {t:g} and {grid[-1]:g} s")
     xs, zs = out
     g_before, c_before = (v.ravel() for v in evaluate(native.events, t, x, z, pp))
+    located = getattr(loop, "located", None)
+    if located is not None and located[0] == t and np.array_equal(located[1], x):
+        # right after a branch's event, the states as they were: each crossing on the side
+        # where it was located (the tears solved anew there move one at 0 by round-off only,
+        # and a crossing back and forth by round-off would stall the run)
+        g_before = np.where(np.sign(g_before) != np.sign(located[2]), located[2], g_before)
     g_all = evaluate(native.events_over(len(grid)), np.array(grid)[None, :], xs, zs, pp)[0]
     # a crossing function exactly 0 where the stretch starts (after an event put it there)
     # is on the side it moves to: else every stretch would end at once at a new "crossing"
@@ -149,8 +154,15 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
             a = grid[j - 1] if j else t
             xa = xs[:, j - 1] if j else x
             za = zs[:, j - 1] if j else z
-            t_event, x_event, _, first = _locate(native, a, tj, xa, za, pp, g, changed,
-                                                 loop.tolerance, crossed, s)
+            t_event, x_event, z_event, first = _locate(native, a, tj, xa, za, pp, g, changed,
+                                                       loop.tolerance, crossed, s)
+            # the crossings and the branches where the event was located, with the tears
+            # that located it
+            loop.located = (t_event, np.array(x_event), evaluate(
+                native.events, t_event, x_event, z_event, pp)[0].ravel(), [
+                float(bool(v)) for v in evaluate(native.relations, t_event, x_event, z_event,
+                                                 pp)[0].ravel()] + list(pp[len(pp) - 1 - len(
+                                                     native.discrete):len(pp) - 1]))
             # the conditions before the event: as at the start, since no watched relation
             # changed in between
             return _fire(loop, t_event, x_event, first, c_before, edge, params, keep,
@@ -165,14 +177,17 @@ def _fire(loop, t, x, first, before, edge, params, keep, tears_at, modes_at):
     branches settle), the `when`s fired by the Python backend's event loop (`before`: their
     conditions before it), the branches and the tears taken anew there. (t, x, z, modes)
     after it."""
-    text, place = loop.model.CROSSINGS[first]
+    text, _ = loop.model.CROSSINGS[first]
     again = loop.log and loop.log[-1][1] == text and \
         abs(loop.log[-1][0] - t) <= 10 * loop.tolerance  # branches settling
-    if text.startswith("a branch") and not again:
-        loop.log.append((t, text, place))
-        loop.pairs.append((t, x, x))
+    if not again:
+        loop.branch_switched(t, x, first)
     x_new = loop.fire_logged(t, x, [bool(c) for c in before])
-    modes = modes_at(t, x_new)
+    located = getattr(loop, "located", None)
+    if located is not None and located[0] == t and np.array_equal(located[1], x_new):
+        modes = located[3]  # the branches as the located point has them
+    else:
+        modes = modes_at(t, x_new)
     z_new = tears_at(t, x_new)
     keep(t, x_new, z_new, params(modes, edge))
     return t, x_new, z_new, modes
@@ -311,13 +326,11 @@ def _integrate(native, make, t, x, z, pp, what: str):
     search finds no step to take), again by `make(True)`: the derivatives at the start given,
     no initialization."""
     with quiet():
-        try:
-            return evaluate(make(False), x, z, pp, outputs=2)
-        except RuntimeError as exc:
-            first = exc
-        if native.tear_names:
+        for retry in (False, True) if native.tear_names else (False,):
             try:
-                return evaluate(make(True), x, z, pp, outputs=2)
+                xs, zs = evaluate(make(retry), x, z, pp, outputs=2)
+                xs[native.discrete] = np.asarray(x)[native.discrete, None]  # held
+                return xs, zs
             except RuntimeError as exc:
                 first = exc
     raise IntegratorFailed(f"the native integrator ({native.engine}) failed {what}: "

@@ -9,6 +9,7 @@ import numpy as np
 
 from . import integrate, newton
 from .errors import ModelError, interrupted
+from .faults import told_as_model_errors
 from .results import Results
 from .sweeps import Members, expand
 
@@ -100,7 +101,8 @@ def run(model, given: dict | None = None, progress=None, backend: str | None = N
     output times, `members` its sweeps (an analysis's own family)."""
     given = dict(given or {})
     began = clock.perf_counter()
-    with np.errstate(all="ignore"):  # NaN and overflow are reported as errors, not as warnings
+    # NaN and overflow are reported as errors, not as warnings
+    with np.errstate(all="ignore"), told_as_model_errors(model):
         results = _run(model, given, began, progress, backend, settings, times, members)
     results.docs = getattr(model, "DOCS", {})
     return results
@@ -160,6 +162,8 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
         except ModelError as exc:
             if interrupted():
                 raise KeyboardInterrupt from None
+            if exc.final:
+                raise
             # the Python backend runs it instead: it checks at every evaluation, not at the
             # samples only, and so says exactly where and when a run fails (or, where SUNDIALS
             # gave up on a model that the Python backend's integrators get through, succeeds)
@@ -521,13 +525,14 @@ def _explain_nonfinite(model, evaluate, t, x):
 def start_values(model, values: dict) -> dict[str, float]:
     """Every variable at the start of a single run of a dynamics module: the states as its
     start problem solves them, and what the plan computes from them."""
-    p = model.parameters({n: v for n, v in values.items() if n in model.SETTABLE})
-    s = read_settings(model, p)
-    evaluate = model.bind(p)
-    x0 = np.array([[v] for v in model.initial_state(p)], dtype=float).reshape(-1, 1)
-    x0 = start_state(model, lambda t, x, want: evaluate(t, x[:, 0].tolist(), want), x0,
-                     s.start, s.rtol, s.atol)
-    every = evaluate(s.start, x0[:, 0].tolist(), "all")
+    with told_as_model_errors(model):
+        p = model.parameters({n: v for n, v in values.items() if n in model.SETTABLE})
+        s = read_settings(model, p)
+        evaluate = model.bind(p)
+        x0 = np.array([[v] for v in model.initial_state(p)], dtype=float).reshape(-1, 1)
+        x0 = start_state(model, lambda t, x, want: evaluate(t, x[:, 0].tolist(), want), x0,
+                         s.start, s.rtol, s.atol)
+        every = evaluate(s.start, x0[:, 0].tolist(), "all")
     out = {model.NAMES[ident]: float(np.asarray(value)) for ident, value in every.items()
            if ident in model.NAMES}
     out.update({name: float(x0[i, 0]) for i, name in enumerate(model.STATES)})
@@ -539,7 +544,7 @@ def compute(model, values: dict, start: dict | None = None) -> dict[str, float]:
     their init values (or, given `start`, the values of the dynamics' start problem) unless
     the goal names them as inputs and `values` gives them; the time is the `start` of the
     simulate block (or 0)."""
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"), told_as_model_errors(model):
         p = model.parameters({n: v for n, v in values.items() if n in model.SETTABLE})
         inputs = dict(zip(model.STATES, model.initial_state(p)))
         if start is not None:

@@ -205,7 +205,7 @@ def test_chattering_beyond_maxevents(cli, write):
     """)
     r = cli("run", path)
     assert r.code == 1
-    assert "more than 50 events (chattering)" in r.err
+    assert "the model chatters: more than 50 events" in r.err
 
 
 def test_events_true_writes_the_rows_on_both_sides(cli, write, tmp_path):
