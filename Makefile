@@ -18,7 +18,8 @@ demo: $(STAMP)
 	$(BIN)/polesynth run specs/servovalve/fig4_step.spec --out out/fig4_step.csv --plot out/fig4_step.png
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	@# the suite in two processes: the machine has two cores, and the tests are independent
+	$(BIN)/python -m pytest -q -n 2
 
 agree: $(STAMP)
 	$(BIN)/python tests/agreement.py --fmu

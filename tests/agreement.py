@@ -7,14 +7,14 @@ Python backend, the native backend and, with `--fmu`, as an FMU in Model Exchang
 Co-Simulation (FMPy), and each run is compared, member by member, with a reference run: the
 Python backend at rtol 1e-10. A run agrees when
 
-- it has the reference's events (their number; each time within 10 eventtol, or within the
-  time the run's own rtol allows: 10 rtol of the run's span),
+- it has the reference's events (their number; each time within 10 eventtol plus 1e-4 of the
+  run's span: a slow crossing carries the integration's error as a signal does),
 - its discrete variables that count or flag (whole numbers in the reference) equal the
   reference's exactly, at the output times not within that time of an event (a discrete
   variable that holds a sampled continuous value carries the run's error: it is a signal),
 - every recorded signal lies in the tube of ../shared/msl/README.md around the reference
-  (|y - y_ref| <= max(1e-3 max|y_ref|, 2e-3 |y_ref|), at the same output times but those
-  within that time of an event).
+  (|y - y_ref| <= max(1e-3 max|y_ref|, 2e-3 |y_ref|, 10 atol), at the same output times but
+  those within that time of an event).
 
 A backend that refuses a model (the plan's `backend:` line, a fallback the run reports) is a
 refusal, not a disagreement; where the reference fails, every backend must fail too.
@@ -37,6 +37,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 REFERENCE = {"rtol": 1e-10}
 TUBE = (1e-3, 2e-3)  # of the largest magnitude, of the value
+FLOOR = 10  # times the run's atol: the tube of a signal that stays at 0
+# of the run's span: where a slow crossing lies carries the integration's error, as a signal
+# does (a temperature that crosses its threshold at a shallow angle)
+EVENT_TIME = 1e-4
 
 
 @dataclass(frozen=True)
@@ -71,6 +75,7 @@ class Run:
     error: str | None = None
     refused: str | None = None
     discrete: set = field(default_factory=set)
+    tube_used: float = 0.0  # the most of the tube a signal uses, once compared
 
 
 # ---- the cases --------------------------------------------------------------------------------
@@ -152,8 +157,9 @@ def run_backend(case: Case, backend: str, settings: dict | None = None) -> Run:
 
 
 def run_fmu(case: Case, kind: str, fmu: str, like: Run, settings) -> Run:
-    """The FMU in FMPy: ME with its CVode at the run's rtol, CS with the FMU's own solver at
-    the output interval; each member with its parameters as start values."""
+    """The FMU in FMPy: ME with FMPy's CVode at a tenth of the run's rtol (its error control
+    is the importer's, not the model's: FMPy's atol follows rtol), CS with the FMU's own solver
+    at the run's rtol; each member with its parameters as start values."""
     import fmpy
 
     from polesynth.runtime.simulation import members_of
@@ -169,7 +175,8 @@ def run_fmu(case: Case, kind: str, fmu: str, like: Run, settings) -> Run:
             result = fmpy.simulate_fmu(
                 fmu, fmi_type=kind, output=list(like.series), start_values=start,
                 start_time=settings.start, stop_time=float(like.times[-1]),
-                output_interval=interval, relative_tolerance=settings.rtol)
+                output_interval=interval, relative_tolerance=settings.rtol / (
+                    10 if kind == "ModelExchange" else 1))
         except Exception as exc:  # the importer's own words
             return Run(np.zeros(0), {}, None, error=f"{type(exc).__name__}: {exc}")
         for name in like.series:
@@ -180,7 +187,7 @@ def run_fmu(case: Case, kind: str, fmu: str, like: Run, settings) -> Run:
 
 # ---- comparing --------------------------------------------------------------------------------
 
-def compare(reference: Run, run: Run, time_tolerance: float) -> str | None:
+def compare(reference: Run, run: Run, time_tolerance: float, atol: float = 0.0) -> str | None:
     """Why `run` does not agree with `reference`, or None where it does."""
     if reference.error is not None:
         return None if run.error is not None else \
@@ -202,6 +209,7 @@ def compare(reference: Run, run: Run, time_tolerance: float) -> str | None:
                     _first_difference(events, ref_events, time_tolerance)
         for t in ref_events:
             near |= np.abs(reference.times - t) <= time_tolerance + 1e-15 * abs(t)
+    run.tube_used = 0.0
     for name, ref in reference.series.items():
         values = run.series[name]
         keep = ~near
@@ -212,9 +220,11 @@ def compare(reference: Run, run: Run, time_tolerance: float) -> str | None:
                 return (f"discrete `{name}` is {values[i].tolist()} at t = "
                         f"{reference.times[i]:g} s, the reference {ref[i].tolist()}")
             continue
-        tube = np.maximum(TUBE[0] * np.max(np.abs(ref), axis=0), TUBE[1] * np.abs(ref))
+        tube = np.maximum(np.maximum(TUBE[0] * np.max(np.abs(ref), axis=0),
+                                     TUBE[1] * np.abs(ref)), FLOOR * atol)
         used = np.where(keep[:, None], np.abs(values - ref) / np.maximum(tube, 1e-300), 0.0)
         used = np.where(np.isnan(used), np.inf, used)
+        run.tube_used = max(run.tube_used, float(np.max(used, initial=0.0)))
         if np.any(used > 1):
             i, k = np.unravel_index(int(np.argmax(used)), used.shape)
             return (f"`{name}` leaves the tube at t = {reference.times[i]:g} s: "
@@ -246,7 +256,7 @@ def check_case(case: Case, fmu: bool = False) -> list[Outcome]:
         return [Outcome(case, "all", "skipped", f"{type(exc).__name__}: {exc}")]
     span = settings.stop - settings.start
     eventtol = settings.eventtol if settings.eventtol is not None else 1e-12 * span + 1e-14
-    tolerance = 10 * eventtol + 10 * settings.rtol * span
+    tolerance = 10 * eventtol + EVENT_TIME * span
     reference = run_backend(case, "python", {**REFERENCE, "atol": settings.atol * 1e-3})
     outcomes = []
     runs = [("python", lambda: run_backend(case, "python")),
@@ -260,9 +270,9 @@ def check_case(case: Case, fmu: bool = False) -> list[Outcome]:
         if got.refused:
             outcomes.append(Outcome(case, backend, "refuses", got.refused, seconds))
             continue
-        why = compare(reference, got, tolerance)
-        outcomes.append(Outcome(case, backend, "disagrees" if why else "agrees", why or "",
-                                seconds))
+        why = compare(reference, got, tolerance, settings.atol)
+        outcomes.append(Outcome(case, backend, "disagrees" if why else "agrees",
+                                why or f"{got.tube_used:.2f} of the tube", seconds))
     return outcomes
 
 
