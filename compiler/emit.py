@@ -32,6 +32,16 @@ _TEMPLATES = jinja2.Environment(
 _TEMPLATES.filters["py"] = repr
 
 
+def comment_text(text: str) -> str:
+    """A name (a file's, a folder's) as it may stand inside a docstring or a comment of the
+    generated Python or C: control characters, backslashes and quotes escaped, and no `*/`,
+    so that no name can end the comment or the string it stands in."""
+    return repr(str(text))[1:-1].replace('"', "\\x22").replace("*/", "*\\x2f")
+
+
+_TEMPLATES.filters["comment_text"] = comment_text
+
+
 def _words(code: str) -> set[str]:
     """The identifiers that occur in some Python code."""
     return set(re.findall(r"[A-Za-z_]\w*", code))
@@ -51,7 +61,7 @@ def place_of(span) -> str:
 
 
 def comment_of(span) -> str:
-    return f"# {os.path.basename(span.file)}:{span.line}" if span else ""
+    return f"# {comment_text(os.path.basename(span.file))}:{span.line}" if span else ""
 
 
 class _Writer:

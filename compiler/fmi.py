@@ -26,6 +26,7 @@ import numpy as np
 from ..runtime.compiled import c_compiler
 from . import __version__
 from .diagnostics import error
+from .emit import comment_text
 from .opening import is_bench_parameter
 
 _TEMPLATES = os.path.join(os.path.dirname(__file__), "templates")
@@ -232,7 +233,8 @@ class _Graph:
         outputs = self.output_columns(model)
         text = Environment(loader=FileSystemLoader(_TEMPLATES), keep_trailing_newline=True) \
             .get_template("fmi2.c.j2").render(
-                identifier=identifier, component=model.COMPONENT, spec=spec, version=__version__,
+                identifier=identifier, component=model.COMPONENT, spec=comment_text(spec),
+                version=__version__,
                 nx=self.nx, nz=self.nz, np=len(self.independent), nd=len(self.derived),
                 theta_size=len(self.independent) + len(self.derived),
                 nu=len(self.inputs), nr=len(self.record), nm=self.nm, ni=self.ni, ns=ns,
