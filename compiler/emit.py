@@ -468,8 +468,6 @@ class Emitter:
 def _relations(expr: sp.Expr) -> list[sp.Expr]:
     """The relations of a condition whose sign changes are events: lhs - rhs of each (not
     those under `noEvent`)."""
-    from .symbolic import unwatched
-
     return [g for g, _ in _watched(expr)]
 
 
@@ -486,8 +484,9 @@ def _watched(expr: sp.Expr) -> list[tuple[sp.Expr, sp.Expr]]:
 
 
 def equation_crossings(plan: Plan, system: System) -> list[sp.Expr]:
-    """(lhs - rhs, where, the relation) of the relations in the `if` conditions of the equations the run
-    evaluates, where they depend on the states, variables or time (not on parameters only)."""
+    """(lhs - rhs, where, the relation) of the relations in the `if` conditions of the
+    equations the run evaluates, where they depend on the states, variables or time (not on
+    parameters only)."""
     seen, out = set(), []
     params = {symbol(n) for n in system.params}
     for step in plan.steps:

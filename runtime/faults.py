@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import linecache
 import re
+from contextlib import contextmanager
 
 from .errors import ModelError
 
@@ -76,18 +77,13 @@ def model_fault(exc: BaseException, model) -> ModelError | None:
     return ModelError(message, place, time)
 
 
-class told_as_model_errors:
+@contextmanager
+def told_as_model_errors(model):
     """A context in which the arithmetic faults of `model`'s code are raised as ModelErrors."""
-
-    def __init__(self, model):
-        self.model = model
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, kind, exc, tb):
-        if exc is not None and isinstance(exc, (ArithmeticError, ValueError)):
-            fault = model_fault(exc, self.model)
-            if fault is not None:
-                raise fault from None
-        return False
+    try:
+        yield
+    except (ArithmeticError, ValueError) as exc:
+        fault = model_fault(exc, model)
+        if fault is None:
+            raise
+        raise fault from None

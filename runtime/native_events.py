@@ -4,6 +4,8 @@ the integration's own output, and the `when`s fired by the Python backend's even
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from .integrate import FIXED
@@ -26,6 +28,7 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
 
     python = model.bind(p)
     loop = EventLoop(model, lambda t, x, want: python(t, list(x), want), p, s)
+    loop.located = None  # the native loop's own: the event it located last (_Located)
     env = bound_env(python)
     E = [float(np.ravel(env[k])[0]) for k in native.positions]
     identifiers = {name: ident for ident, name in model.NAMES.items()}
@@ -138,12 +141,13 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
         np.concatenate([pp, [t, width]]), f"between t = {t:g} and {grid[-1]:g} s")
     xs, zs = out
     g_before, c_before = (v.ravel() for v in evaluate(native.events, t, x, z, pp))
-    located = getattr(loop, "located", None)
-    if located is not None and located[0] == t and np.array_equal(located[1], x):
+    located = _located_here(loop, t, x)
+    if located is not None:
         # right after a branch's event, the states as they were: each crossing on the side
         # where it was located (the tears solved anew there move one at 0 by round-off only,
         # and a crossing back and forth by round-off would stall the run)
-        g_before = np.where(np.sign(g_before) != np.sign(located[2]), located[2], g_before)
+        g_before = np.where(np.sign(g_before) != np.sign(located.crossings),
+                            located.crossings, g_before)
     g_all = evaluate(native.events_over(len(grid)), np.array(grid)[None, :], xs, zs, pp)[0]
     # a crossing function exactly 0 where the stretch starts (after an event put it there)
     # is on the side it moves to: else every stretch would end at once at a new "crossing"
@@ -156,13 +160,7 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
             za = zs[:, j - 1] if j else z
             t_event, x_event, z_event, first = _locate(native, a, tj, xa, za, pp, g, changed,
                                                        loop.tolerance, crossed, s)
-            # the crossings and the branches where the event was located, with the tears
-            # that located it
-            loop.located = (t_event, np.array(x_event), evaluate(
-                native.events, t_event, x_event, z_event, pp)[0].ravel(), [
-                float(bool(v)) for v in evaluate(native.relations, t_event, x_event, z_event,
-                                                 pp)[0].ravel()] + list(pp[len(pp) - 1 - len(
-                                                     native.discrete):len(pp) - 1]))
+            loop.located = _Located.at(native, t_event, x_event, z_event, pp)
             # the conditions before the event: as at the start, since no watched relation
             # changed in between
             return _fire(loop, t_event, x_event, first, c_before, edge, params, keep,
@@ -183,14 +181,36 @@ def _fire(loop, t, x, first, before, edge, params, keep, tears_at, modes_at):
     if not again:
         loop.branch_switched(t, x, first)
     x_new = loop.fire_logged(t, x, [bool(c) for c in before])
-    located = getattr(loop, "located", None)
-    if located is not None and located[0] == t and np.array_equal(located[1], x_new):
-        modes = located[3]  # the branches as the located point has them
-    else:
-        modes = modes_at(t, x_new)
+    located = _located_here(loop, t, x_new)
+    # the branches as the located point has them, where the firing left the states there
+    modes = located.modes if located is not None else modes_at(t, x_new)
     z_new = tears_at(t, x_new)
     keep(t, x_new, z_new, params(modes, edge))
     return t, x_new, z_new, modes
+
+
+@dataclass(frozen=True)
+class _Located:
+    """Where the native loop located an event: the crossings and the branches there, with the
+    tears that located it (what is held between events: the branches, then the discretes)."""
+    t: float
+    x: np.ndarray
+    crossings: np.ndarray
+    modes: list
+
+    @classmethod
+    def at(cls, native, t, x, z, pp):
+        crossings = evaluate(native.events, t, x, z, pp)[0].ravel()
+        branches = evaluate(native.relations, t, x, z, pp)[0].ravel()
+        return cls(t, np.array(x), crossings, [float(bool(v)) for v in branches]
+                   + [float(x[i]) for i in native.discrete])
+
+
+def _located_here(loop, t, x) -> _Located | None:
+    """The event last located, where the run is at it still (at its time, in its states)."""
+    located = loop.located
+    return located if located is not None and located.t == t and \
+        np.array_equal(located.x, x) else None
 
 
 def _fixed_until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_at,

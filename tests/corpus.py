@@ -28,7 +28,7 @@ def model(seed: int) -> str:
     lines = [f"param w = {_n(w)}; param zeta = {_n(zeta)}; param A = {_n(amplitude)};",
              "var x1, x2;", "der(x1) = x2;"]
     force, record = [], ["x1", "x2"]
-    inits = [f"init x1 = A;"]
+    inits = ["init x1 = A;"]
     features = [f for f in ("branch", "counter", "hysteresis", "reinit", "sample", "loop",
                             "index2", "discrete_gain") if rng.random() < 0.45]
     if not features:
