@@ -25,6 +25,7 @@ refusal, not a disagreement; where the reference fails, every backend must fail 
 from __future__ import annotations
 
 import argparse
+import functools
 import re
 import sys
 import tempfile
@@ -132,6 +133,7 @@ def all_cases(corpus: int) -> list[Case]:
 
 # ---- running ----------------------------------------------------------------------------------
 
+@functools.lru_cache(maxsize=8)
 def _module(case: Case):
     from polesynth.compiler.build import compile_model
 
