@@ -209,6 +209,10 @@ class _Graph:
         F = ca.vertcat(ode, g)
         self.functions.append(fn("f_steady", [F, ca.jacobian(F, ca.vertcat(x, z))]))
         self.z_start, self.z_scale, self.x_scale = _typical(model, trace.tear_names)
+        # each state's scale as Modelica's `nominal`: importers take atol = rtol*nominal, and
+        # the smallest nominal gives the spec's own atol at its rtol
+        least = settings.atol / settings.rtol
+        self.nominals = [max(float(v), least) if np.isfinite(v) else 1.0 for v in self.x_scale]
         self.guid = "{" + str(uuid.uuid4()) + "}"  # this export's: the binary's and the XML's
         # affine in the tears, with the `if`s' branches held (as between events): one step
         self.linear = not trace.tears or not ca.depends_on(Jz, z)
@@ -236,6 +240,7 @@ class _Graph:
                 identifier=identifier, component=model.COMPONENT, spec=comment_text(spec),
                 version=__version__,
                 nx=self.nx, nz=self.nz, np=len(self.independent), nd=len(self.derived),
+                discrete=list(getattr(model, "DISCRETE", [])), nominals=_c_list(self.nominals),
                 theta_size=len(self.independent) + len(self.derived),
                 nu=len(self.inputs), nr=len(self.record), nm=self.nm, ni=self.ni, ns=ns,
                 nf=ns + self.nz, na=self.nx + self.nz,
@@ -340,7 +345,7 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
     outputs = set(model.OUTPUTS)
     for k, name in enumerate(model.STATES):
         variable(name, np_ + nd + nu + k, "output" if name in outputs else "local",
-                 "continuous", unit(name), "calculated")
+                 "continuous", unit(name) + f' nominal="{graph.nominals[k]!r}"', "calculated")
     for k, name in enumerate(model.STATES):
         der = f"der({name})"
         variable(der, np_ + nd + nu + nx + k, "output" if der in outputs else "local",
