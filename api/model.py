@@ -8,10 +8,16 @@ import html
 import json
 from dataclasses import dataclass
 
-from polesynth.compiler.build import compile_model
-from polesynth.cli.commands import check_sets
+import numpy as np
+
+from polesynth.compiler.build import compile_bench, compile_model
 from polesynth.compiler.diagnostics import error
+from polesynth.inputs import check_at, check_sets, read_data
 from polesynth.runtime.engine.results import Results
+from polesynth.runtime.experiments import analysis, studies
+from polesynth.runtime.experiments.analysis import linearize, steady_sweep
+from polesynth.runtime.experiments.fitting import Parameter as Fitted
+from polesynth.runtime.experiments.fitting import fit
 from polesynth.runtime.simulation import compute as evaluate_goal
 from polesynth.runtime.simulation import run as simulate
 
@@ -48,7 +54,7 @@ class Model:
         documentation."""
         module = self.module
         defaults = module.parameters({n: 0.0 for n in module.REQUIRED})
-        docs = getattr(module, "DOCS", {})
+        docs = module.DOCS
         return {name: Parameter(None if name in module.REQUIRED else _number(defaults[name]),
                                 module.UNITS.get(name), docs.get(name, ""))
                 for name in module.SETTABLE}
@@ -67,8 +73,6 @@ class Model:
         `workers` processes or that of `scheduler`, else here; into the results folder `out`
         (streaming summary, resumable), else gathered. A runtime.experiments.studies.Study: `.results` when
         gathered, else `.summary`."""
-        from polesynth.runtime.experiments import studies
-
         given = _given(values, {})
         check_sets(self.module, given)
         return studies.run_study(self.module, given, chunk or studies.CHUNK, workers, scheduler,
@@ -98,8 +102,6 @@ class Model:
     def bench(self, inputs=(), outputs=None):
         """The test bench's module of the analyses: the component driven through `inputs`
         (and whatever it leaves undetermined), recording `outputs`."""
-        from polesynth.compiler.build import compile_bench
-
         return compile_bench(self.path, self.component, list(inputs),
                              list(outputs) if outputs is not None else None).module
 
@@ -107,9 +109,6 @@ class Model:
                   time: float | None = None):
         """A, B, C, D at the steady state with `at` (parameters and inputs), or at `time` of
         a run of the model as written."""
-        from polesynth.cli.analyses import check_at
-        from polesynth.runtime.experiments.analysis import linearize
-
         bench = self.bench(inputs, outputs)
         return linearize(bench, check_at(bench, dict(at or {})), time)
 
@@ -118,11 +117,6 @@ class Model:
         """The frequency response of `output` to `input` at `frequencies` (Hz; default: a
         decade beyond the modes on either side), from the linear model, or by simulation with
         a sine of `amplitude`."""
-        import numpy as np
-
-        from polesynth.cli.analyses import check_at
-        from polesynth.runtime.experiments import analysis
-
         bench = self.bench([input], [output])
         at = check_at(bench, dict(at or {}))
         lin = analysis.linearize(bench, at)
@@ -137,9 +131,6 @@ class Model:
     def steady(self, name: str, values, record=None, at: dict | None = None):
         """The steady states over `values` of `name` (a parameter or an input), by
         continuation: (values, {recorded name: array})."""
-        from polesynth.cli.analyses import check_at
-        from polesynth.runtime.experiments.analysis import steady_sweep
-
         bench = self.bench([], record)
         if name not in bench.SETTABLE and name not in bench.INPUTS:
             bench = self.bench([name], record)
@@ -151,12 +142,6 @@ class Model:
         """Least squares of the recorded variables against `data` (a CSV's path, or a dict
         with "time" and columns named as a run writes them). `parameters`: name -> start, or
         (start, low, high)."""
-        import numpy as np
-
-        from polesynth.cli.analyses import read_data
-        from polesynth.runtime.experiments.fitting import Parameter as Fitted
-        from polesynth.runtime.experiments.fitting import fit
-
         if isinstance(data, dict):
             times = np.asarray(data["time"], dtype=float)
             columns = {k: np.asarray(v, dtype=float) for k, v in data.items() if k != "time"}
@@ -189,14 +174,15 @@ class Model:
 
 
 def _number(value):
-    import numpy as np
-
     return float(np.ravel(value)[0]) if np.ndim(value) else float(value)
 
 
 def _plan_output(path: str, component: str | None, form: str) -> str:
+    # deferred: the compiler's passes (sympy) take 0.3 s to import, which a model run from
+    # the cache does not need
     from polesynth.compiler.front.resolve import load_program
-    from polesynth.compiler.pipeline import DYNAMICS, compiling, plan_problem, reduced_system
+    from polesynth.compiler import compiling
+    from polesynth.compiler.pipeline import DYNAMICS, plan_problem, reduced_system
     from polesynth.compiler.plan import plan_text as plan_format
 
     with compiling():

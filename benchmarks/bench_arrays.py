@@ -14,9 +14,10 @@ from common import table, timed_cli
 
 def stages(path: Path):
     """Seconds of parse+resolve, flatten (unrolling included), plan, generate, load."""
-    from polesynth.compiler.build import compile_source, load_module
-    from polesynth.compiler.pipeline import DYNAMICS, compiling
-    from polesynth.compiler.emit.emit import emit_module, record_list
+    from polesynth.runtime import model_api
+    from polesynth.compiler import compiling
+    from polesynth.compiler.pipeline import DYNAMICS
+    from polesynth.compiler.emit.emit import emit_module
     from polesynth.compiler.flat.flatten import flatten
     from polesynth.compiler.plan.planner import plan_dynamics
     from polesynth.compiler.front.resolve import load_program
@@ -28,12 +29,13 @@ def stages(path: Path):
         t1 = time.perf_counter()
         system = flatten(program, ctype)
         t2 = time.perf_counter()
-        record = record_list(system, system.simulate)
+        record = system.recorded()
         plan = plan_dynamics(system, record)
         t3 = time.perf_counter()
         source = emit_module(system, plan, record, system.simulate, None, DYNAMICS.inputs)
         t4 = time.perf_counter()
-    load_module(compile_source(source, str(path) + ".py"), "bench_model", str(path) + ".py")
+    name = str(path) + ".py"
+    model_api.load(model_api.compile_source(source, name), "bench_model", name, source)
     t5 = time.perf_counter()
     return t1 - t0, t2 - t1, t3 - t2, t4 - t3, t5 - t4
 

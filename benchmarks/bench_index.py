@@ -15,8 +15,7 @@ from common import table, timed_cli
 
 
 def stages(path: Path):
-    from polesynth.compiler.pipeline import compiling
-    from polesynth.compiler.emit.emit import record_list
+    from polesynth.compiler import compiling
     from polesynth.compiler.flat.flatten import flatten
     from polesynth.compiler.plan.planner import plan_dynamics
     from polesynth.compiler.front.resolve import load_program
@@ -28,7 +27,7 @@ def stages(path: Path):
         t0 = time.perf_counter()
         reduced = reduce_index(system)
         t1 = time.perf_counter()
-        plan_dynamics(reduced, record_list(reduced, reduced.simulate))
+        plan_dynamics(reduced, reduced.recorded())
         t2 = time.perf_counter()
     return t1 - t0, t2 - t1, len(reduced.reduction.differentiated), len(reduced.states)
 

@@ -15,7 +15,8 @@ from common import table, timed_cli
 
 def stages(path: Path, goal: str):
     """Seconds of parse+resolve, flatten, plan (in this process), and the whole command."""
-    from polesynth.compiler.pipeline import choose_problem, compiling
+    from polesynth.compiler import compiling
+    from polesynth.compiler.pipeline import choose_problem
     from polesynth.compiler.flat.flatten import flatten
     from polesynth.compiler.plan.planner import plan_goal
     from polesynth.compiler.front.resolve import load_program

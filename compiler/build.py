@@ -11,18 +11,15 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import json
-import linecache
 import marshal
 import os
-import re
 import sys
 import types
 from dataclasses import dataclass
 
-from ..runtime import cache
-from . import __version__
+from ..runtime import cache, model_api
+from . import __version__, compiling
 from .diagnostics import Diagnostic, Span, error
-from .pipeline import DYNAMICS, choose_problem, compiling, generate, generate_bench
 from .front.resolve import load_program
 
 _FINGERPRINT: list[str] = []
@@ -50,39 +47,9 @@ def _key(file: str, component: str | None, problem: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
-def load_module(code: list[types.CodeType], name: str, filename: str, source: str
-                ) -> types.ModuleType:
-    """The module run from its code; its source is what tracebacks and a fault's place read
-    (not the file, which may be gone or start with the cache's seal) and what a study sends to
-    its workers."""
-    module = types.ModuleType(name)
-    module.__file__ = filename
-    module.__polesynth_source__ = source
-    linecache.cache[filename] = (len(source), None, source.splitlines(True), filename)
-    for part in code:
-        exec(part, module.__dict__)
-    module.__polesynth_code__ = code  # the native backend traces the same code
-    return module
-
-
-_TOP_LEVEL = re.compile(r"^(?:def |[A-Za-z_]\w* = )", re.MULTILINE)
-
-
 def compile_source(source: str, filename: str) -> list[types.CodeType]:
-    """The module compiled statement group by statement group, each at its own lines: CPython's
-    compiler needs memory many times a source's size, and a model of 100,000 components
-    compiled whole takes twice as long, most of it in fetching fresh memory."""
-    starts = [m.start() for m in _TOP_LEVEL.finditer(source)] + [len(source)]
     with compiling():
-        try:
-            parts, line = [], 0
-            for a, b in zip([0] + starts, starts):
-                text = source[a:b]
-                parts.append(compile("\n" * line + text, filename, "exec"))  # at its own lines
-                line += text.count("\n")
-            return parts
-        except SyntaxError:  # a group was cut in the middle of a statement
-            return [compile(source, filename, "exec")]
+        return model_api.compile_source(source, filename)
 
 
 @dataclass
@@ -104,7 +71,7 @@ def compile_model(file: str, component: str | None, mode: str, goal: str | None 
     source, warnings, files = _source_of(file, component, mode, goal)
     path = os.path.join(directory or cache.cache_directory(), f"{key}.py")
     code = compile_source(source, path)
-    module = load_module(code, f"polesynth_model_{key}", path, source)
+    module = model_api.load(code, f"polesynth_model_{key}", path, source)
     if directory:
         _store(directory, key, source, code, files, warnings)
     return Compiled(module, warnings, False)
@@ -120,6 +87,9 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None):
     """(generated source, warnings, the spec files it was built from). The compiler's own data
     is freed when this returns: CPython compiles a large module at half the speed while millions
     of other objects are alive."""
+    # deferred: a model from the cache needs none of the passes, and sympy alone takes 0.3 s
+    from . import pipeline
+
     with compiling():
         program, reporter = load_program(file)
         ctype = program.component(component)
@@ -130,10 +100,11 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None):
                         ctype.decl.span)
         if mode == "bench":  # goal: [inputs, outputs or None], as JSON
             inputs, outputs = json.loads(goal)
-            source, plan, _ = generate_bench(program, ctype, inputs, outputs)
+            source, plan, _ = pipeline.generate_bench(program, ctype, inputs, outputs)
         else:
-            problem = choose_problem(program, ctype, goal) if mode == "compute" else DYNAMICS
-            source, plan, _ = generate(program, ctype, problem)
+            problem = pipeline.choose_problem(program, ctype, goal) if mode == "compute" \
+                else pipeline.DYNAMICS
+            source, plan, _ = pipeline.generate(program, ctype, problem)
     return source, reporter.warnings() + plan.warnings, list(program.files.files)
 
 
@@ -162,7 +133,7 @@ def _from_cache(directory: str, key: str) -> Compiled | None:
         for w in meta.get("warnings", [])
     ]
     try:
-        module = load_module(code, f"polesynth_model_{key}", source_path, source)
+        module = model_api.load(code, f"polesynth_model_{key}", source_path, source)
     except Exception:
         return None
     return Compiled(module, warnings, True)

@@ -25,6 +25,11 @@ class Span:
     def __str__(self) -> str:
         return f"{self.file}:{self.line}:{self.column}"
 
+    @classmethod
+    def at(cls, place) -> "Span | None":
+        """The span of a place as a generated module writes it, (file, line, column)."""
+        return cls(place[0], place[1], place[2]) if place else None
+
 
 @dataclass(frozen=True)
 class Diagnostic:

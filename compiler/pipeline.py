@@ -1,43 +1,30 @@
 """The passes in order, the one place that calls them: the resolved program is flattened and its
 index reduced (reduced_system), a problem planned (plan_problem), and the plan emitted as a
-model module (generate, generate_bench). The symbolic passes (sympy) are imported where they
-are used: a run from the cache needs none of them, and importing sympy alone takes longer than
-loading a cached model."""
+model module (generate, generate_bench). build.py imports this module only where it builds: a
+run from the cache needs none of the passes, and importing sympy alone takes longer than loading
+a cached model."""
 
 from __future__ import annotations
 
-import contextlib
-import gc
-
 from .diagnostics import error
+from .emit.emit import emit_module
+from .flat.elaborate import root_variant
+from .flat.flatten import flatten
 from .front.resolve import ComponentType, Program
 from .plan.goals import DYNAMICS, Problem, goal_problem, parse_goal
-
-
-@contextlib.contextmanager
-def compiling():
-    """The compiler allocates millions of objects and frees few cycles: the cycle collector's
-    repeated scans of them made planning grow faster than the system. It runs again after."""
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()
+from .plan.opening import open_inputs, source_variable
+from .plan.planner import plan_dynamics, plan_goal
+from .plan.start import start_equations, start_problem
+from .structure.index_reduction import reduce_index
 
 
 def plan_problem(system, problem: Problem, record: list[str] | None = None, wanted=()):
     """The plan of a goal, or of the dynamics with `record` (default: the `simulate` block's)
     and the variables `wanted` at every evaluation besides."""
-    from .emit.emit import record_list
-    from .plan.planner import plan_dynamics, plan_goal
-    from .plan.start import start_equations
-
     if problem.is_goal:
         return plan_goal(system, problem.inputs, problem.outputs, problem.text, problem.span)
     if record is None:
-        record = record_list(system, system.simulate)
+        record = system.recorded()
     wanted = set(wanted) | {n for eq in start_equations(system) for n in eq.variables}
     for w in system.whens:  # what the `when`s read must be computed at every event check
         for expr in [w.cond] + [v for kind, _, v, _ in w.actions if kind != "terminate"]:
@@ -48,13 +35,10 @@ def plan_problem(system, problem: Problem, record: list[str] | None = None, want
 
 def generate(program: Program, ctype: ComponentType, problem: Problem):
     """(source of the module, plan, system)."""
-    from .emit.emit import emit_module, record_list
-    from .plan.start import start_equations, start_problem
-
     # goals too are planned after index reduction: a goal sees the states its dynamics keep
     system = reduced_system(program, ctype)
     plan = plan_problem(system, problem)
-    record = record_list(system, system.simulate) if not problem.is_goal else []
+    record = system.recorded() if not problem.is_goal else []
     start = None if problem.is_goal else start_problem(system, plan, start_equations(system))
     # a goal's states start where the dynamics' start problem puts them
     start_from_dynamics = problem.is_goal and bool(start_equations(system))
@@ -68,12 +52,6 @@ def generate_bench(program: Program, ctype: ComponentType, inputs: list[str],
                    outputs: list[str] | None):
     """(source of the test bench's module, plan, system): the component driven through its
     inputs (see opening), recording the outputs, the inputs and the states."""
-    from .emit.emit import emit_module
-    from .flat.flatten import flatten
-    from .plan.opening import open_inputs, source_variable
-    from .plan.start import start_equations, start_problem
-    from .structure.index_reduction import reduce_index
-
     opened = open_inputs(flatten(program, ctype), inputs, outputs)
     system = reduce_index(opened.system)
     sources = [source_variable(n) for n in opened.sources]
@@ -87,16 +65,24 @@ def generate_bench(program: Program, ctype: ComponentType, inputs: list[str],
 def reduced_system(program: Program, ctype: ComponentType, import_hosts: bool = True):
     """The flat system of a component with its index reduced: what every plan is made from.
     `import_hosts=False` for the commands that must not run a host module (check, plan)."""
-    from .flat.flatten import flatten
-    from .structure.index_reduction import reduce_index
-
     return reduce_index(flatten(program, ctype, import_hosts=import_hosts))
+
+
+def checked_system(program: Program, ctype: ComponentType):
+    """The flat system of a component, checked as far as `check` goes: sizes, indices and
+    connections need the component unrolled, and where it simulates, its start problem the plan
+    of the dynamics. Runs no host module."""
+    system = flatten(program, ctype, import_hosts=False)
+    if ctype.simulate is not None:
+        reduced = reduce_index(system)
+        start = start_equations(reduced)
+        if start:
+            start_problem(reduced, plan_problem(reduced, DYNAMICS), start)
+    return system
 
 
 def choose_problem(program: Program, ctype: ComponentType, goal: str | None) -> Problem:
     """The goal given on the command line, else the component's only `goal`."""
-    from .flat.elaborate import root_variant
-
     if goal is not None:
         return parse_goal(program, ctype, goal)
     if len(ctype.goals) == 1:

@@ -43,5 +43,9 @@ def note_interrupt() -> None:
     _INTERRUPTED[0] = True
 
 
+def clear_interrupt() -> None:
+    _INTERRUPTED[0] = False
+
+
 def interrupted() -> bool:
     return _INTERRUPTED[0]

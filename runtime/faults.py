@@ -11,6 +11,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
+from . import model_api
 from .errors import ModelError
 
 KINDS = {ZeroDivisionError: "division by zero", OverflowError: "a number too large for a float"}
@@ -49,15 +50,15 @@ def model_fault(exc: BaseException, model) -> ModelError | None:
     line = linecache.getline(frame.f_code.co_filename, inner.tb_lineno).split("#")[0]
     time = next((f.tb_frame.f_locals["t"] for f in reversed(frames)
                  if isinstance(f.tb_frame.f_locals.get("t"), (int, float))), None)
-    names = {**getattr(model, "NAMES", {}), **getattr(model, "PARAMETER_NAMES", {})}
-    parameters = set(getattr(model, "PARAMETER_NAMES", {}))
+    names = {**model.NAMES, **model.PARAMETER_NAMES}
+    parameters = set(model.PARAMETER_NAMES)
     place, where = None, ""
     assigned = _ASSIGNED.match(line)
-    if assigned and assigned.group(1) in getattr(model, "PLACES", {}):
+    if assigned and assigned.group(1) in model.PLACES:
         place = model.PLACES[assigned.group(1)]
         where = f" in the equation of `{names.get(assigned.group(1), assigned.group(1))}`"
     block = re.fullmatch(r"block_(\d+)(_floats)?", frame.f_code.co_name)
-    info = getattr(model, f"BLOCK_{block.group(1)}", None) if block else None
+    info = model_api.block_info(model, int(block.group(1))) if block else None
     if info is not None:
         place = place or (info.places[0] if info.places else None)
         where = where or f" in loop block {info.number}"

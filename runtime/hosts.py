@@ -8,6 +8,7 @@ import importlib
 import importlib.util
 import os
 import sys
+from importlib.machinery import PathFinder
 
 from .cache import file_digest
 
@@ -48,8 +49,6 @@ def load_module(module: str, directory: str):
 def find_module(module: str, directory: str) -> None:
     """Check that a host module exists, without running any of its code (as `check` and `plan`
     must not): HostError if it does not."""
-    from importlib.machinery import PathFinder
-
     if os.path.isfile(os.path.join(directory, *module.split(".")) + ".py"):
         return
     search = None

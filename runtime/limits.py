@@ -16,6 +16,12 @@ DEFAULTS = {
     "TABLE_BYTES": 256 << 20,     # the size of a `table` file
 }
 
+# The iteration at an event's instant, the same on every backend (the Python backend's and the
+# native backend's event loop, the FMU's C): the rounds of `when`s firing one another, and the
+# rounds of settling the watched relations of the `if`s, before the run stops saying so
+EVENT_ROUNDS = 100
+MODE_ROUNDS = 10
+
 
 def limit(name: str) -> int:
     """The limit `name`: its default, or the value of POLESYNTH_MAX_<NAME> where that is a

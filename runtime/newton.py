@@ -1,22 +1,41 @@
-"""A batched, damped Newton iteration for the loop blocks of generated models."""
+"""A batched, damped Newton iteration for the loop blocks of generated models, and the limits
+of every backend's form of it (Form)."""
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from .errors import ModelError
 
-MAX_ITERATIONS = 60
-# the FMU's C iteration (compiler/fmi/fmi2.c.j2) damps by Deuflhard's monotonicity test, with
-# more and shorter steps: at 60 the servo drive's trial points failed in FMPy's CVode
-FMU_MAX_ITERATIONS = 100
+
+@dataclass(frozen=True)
+class Form:
+    """One form of Newton's method on a loop block's tears: how many iterations it takes at
+    most, and the round-off below which an iteration that no longer gains a factor of 10 has
+    converged. Each backend's iteration reads its limits here, so that no two disagree by a
+    limit written twice."""
+    iterations: int
+    round_off: float = 1e-8
+
+
+# on numpy (this module): damped by the residual's norm, a homotopy where that fails
+PYTHON = Form(60)
+# the native backend's, compiled into CasADi: full steps, `iterations` of them folded into one
+# function; where they do not converge, PYTHON's solve is the one used (runtime/native)
+COMPILED = Form(12)
+# the FMU's C (compiler/fmi/fmi2.c.j2): damped by Deuflhard's monotonicity test, more and
+# shorter steps (at 60 the servo drive's trial points failed in FMPy's CVode)
+FMU = Form(100)
+
+MAX_ITERATIONS = PYTHON.iterations
+ROUND_OFF = PYTHON.round_off
 STEP_TOLERANCE = 1e-15
 # The error is relative (see _error). The iteration goes on to round-off: an integrator's error
 # control sees the solution's noise in the derivatives, and a loose tolerance makes it crawl.
 RESIDUAL_TOLERANCE = 1e-14
-ROUND_OFF = 1e-8  # below this, an iteration that no longer gains a factor of 10 has converged
 
 statistics = {"solves": 0, "iterations": 0}
 

@@ -3,17 +3,22 @@
 from __future__ import annotations
 
 import time as clock
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from . import model_api, newton
 from .engine import integrate
-from . import newton
+from .engine.events import EventLoop, integrate as with_events
+from .engine.results import Results, results_of, stacked
+from .engine.sweeps import Members, expand
 from .errors import ModelError, interrupted
 from .faults import told_as_model_errors
 from .limits import beyond, how_many, limit
-from .engine.results import Results
-from .engine.sweeps import Members, expand
+from .native import functions as native
+from .native import run as native_run
+from .native.events import simulate_events
+from .native.run import IntegratorFailed
 
 DEFAULTS = {"start": 0.0, "method": "lsoda", "rtol": 1e-6, "atol": 1e-9, "init": "rest",
             "seed": 0, "backend": "native"}
@@ -41,7 +46,7 @@ def read_settings(model, p, overrides: dict | None = None) -> Settings:
     """The `simulate` settings with parameter values p; `overrides` replace some (an
     analysis's own times)."""
     raw = {**DEFAULTS, **model.settings(p), **(overrides or {})}
-    places = getattr(model, "SETTING_PLACES", {})
+    places = model.SETTING_PLACES
 
     def fail(message, name):
         raise ModelError(message, places.get(name))
@@ -118,13 +123,12 @@ def run(model, given: dict | None = None, progress=None, backend: str | None = N
     # NaN and overflow are reported as errors, not as warnings
     with np.errstate(all="ignore"), told_as_model_errors(model):
         results = _run(model, given, began, progress, backend, settings, times, members)
-    results.docs = getattr(model, "DOCS", {})
     return results
 
 
 def _check_points(model, p) -> None:
     """The points of an `interp` that are parameters must not decrease (for every member)."""
-    for place, points in getattr(model, "INTERP_POINTS", []):
+    for place, points in model.INTERP_POINTS:
         values = [np.ravel(p[a]) if isinstance(a, str) else np.array([a]) for a in points]
         for k in range(1, len(values)):
             if np.any(values[k] < values[k - 1]):
@@ -138,18 +142,11 @@ def _native(model, s: Settings, p: dict):
     """(the native model or None, why not where the native backend was asked for)."""
     if s.backend != "native":
         return None, None
-    from .native import backend as native
 
     reason = native.static_reason(model)
     if reason is not None:
         return None, reason
-    found = getattr(model, "_native_model", None)  # traced once a process
-    if found is None:
-        try:
-            found = native.Native(model, _member(p, 0))
-        except native.NotNative as exc:
-            found = str(exc)
-        model._native_model = found
+    found = native.traced(model, _member(p, 0))
     return (None, found) if isinstance(found, str) else (found, None)
 
 
@@ -159,8 +156,6 @@ SCALAR_BATCH = 8
 
 
 def _run(model, given, began, progress, backend, overrides=None, times=None, members=None):
-    from dataclasses import replace
-
     members = members_of(model, given) if members is None else members
     p = model.parameters({**given, **members.values})
     _check_points(model, p)
@@ -175,17 +170,14 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
                       for c in np.ravel(item)})
     native, fallback = _native(model, s, p)
     if native is not None:
-        from .native.backend import IntegratorFailed
-
         try:
-            if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
+            if model_api.has_events(model):
                 return _native_events(model, native, p, s, times, corners, progress, members,
                                       began)
             series = _simulate(model, p, s, times, corners, progress, batch, scalar=batch == 1,
                                native=native)
-            return Results(model.COMPONENT, times, series, members, model.UNITS,
-                           clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
-                           backend=native.engine_of(s.method))
+            return results_of(model, times, series, members, began, s.method,
+                              backend=native.engine_of(s.method))
         except ModelError as exc:
             if interrupted():
                 raise KeyboardInterrupt from None
@@ -196,7 +188,7 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
             # gave up on a model that the Python backend's integrators get through, succeeds)
             fallback = exc.message if isinstance(exc, IntegratorFailed) else \
                 f"the native run stopped ({exc.message})"
-    if getattr(model, "WHENS", None) or getattr(model, "CROSSINGS", None):
+    if model_api.has_events(model):
         # events: every member on its own
         runs, logs = [], []
         for k in range(batch):
@@ -209,11 +201,10 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
                 raise _for_member(exc, members, k) if batch > 1 else exc from None
             runs.append(series)
             logs.append(log)
-        series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
-        return Results(model.COMPONENT, times, series, members, model.UNITS,
-                       clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
-                       [log for log, _ in logs], [rows for _, rows in logs] if s.events else None,
-                       fallback=fallback)
+        return results_of(model, times, stacked(model, runs), members, began, s.method,
+                          events=[log for log, _ in logs],
+                          event_rows=[rows for _, rows in logs] if s.events else None,
+                          fallback=fallback)
     if batch <= SCALAR_BATCH:
         runs = []
         for k in range(batch):
@@ -222,21 +213,17 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
                                       scalar=True))
             except ModelError as exc:
                 raise _for_member(exc, members, k) from None
-        series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
+        series = stacked(model, runs)
     else:
         try:
             series = _simulate(model, p, s, times, corners, progress, batch, scalar=False)
         except ModelError as exc:
             raise (exc if exc.member is None else _for_member(exc, members, exc.member)) from None
-    return Results(model.COMPONENT, times, series, members, model.UNITS,
-                   clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""),
-                   fallback=fallback)
+    return results_of(model, times, series, members, began, s.method, fallback=fallback)
 
 
 def _native_events(model, native, p, s, times, corners, progress, members, began):
     """Every member on its own with its events, on the native backend."""
-    from .native.events import simulate_events
-
     runs, logs, rows = [], [], []
     for k in range(members.size):
         pk = _member(p, k)
@@ -255,10 +242,9 @@ def _native_events(model, native, p, s, times, corners, progress, members, began
         logs.append(log)
         if s.events:
             rows.append(_event_rows(model, evaluate, pairs))
-    series = {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
-    return Results(model.COMPONENT, times, series, members, model.UNITS,
-                   clock.perf_counter() - began, s.method, getattr(model, "TITLE", ""), logs,
-                   rows if s.events else None, backend=native.engine_of(s.method))
+    return results_of(model, times, stacked(model, runs), members, began, s.method,
+                      events=logs, event_rows=rows if s.events else None,
+                      backend=native.engine_of(s.method))
 
 
 def _for_member(exc: ModelError, members: Members, k: int) -> ModelError:
@@ -296,18 +282,16 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
         return out
 
     jacobian = ((lambda t, x: evaluate(t, as_input(x), "jacobian"))
-                if getattr(model, "HAS_JACOBIAN", False) else None)
+                if model.HAS_JACOBIAN else None)
 
-    if getattr(model, "START_EQUATIONS", None):
+    if model.START_EQUATIONS:
         x0 = start_state(model, lambda t, x, want: evaluate(t, as_input(x), want), x0, s.start,
                          s.rtol, s.atol)
     if s.init == "steady":
         x0 = _steady_start(model, rhs, x0, s, jacobian)
     if native is not None:
-        from .native import backend as backend
-
-        values, states = backend.simulate(native, model, evaluate, p, s, times, corners, x0,
-                                          batch, progress)
+        values, states = native_run.simulate(native, model, evaluate, p, s, times, corners,
+                                             x0, batch, progress)
         return _store_all(model, evaluate, times, values, states, s.rtol, s.atol)
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress, jacobian)
@@ -322,20 +306,18 @@ def _steady_start(model, rhs, x0, s: Settings, jacobian):
     try:
         return steady_state(rhs, x0, s.start, model.STATES, s.atol, jacobian)
     except ModelError as exc:  # at the `init = steady` setting, unless it is the model's own
-        place = exc.place or getattr(model, "SETTING_PLACES", {}).get("init")
+        place = exc.place or model.SETTING_PLACES.get("init")
         raise ModelError(exc.message, place, exc.time, exc.member) from None
 
 
 def _simulate_events(model, p, s: Settings, times, corners, progress):
     """One member with its events: (the recorded series, its event log)."""
-    from .engine.events import EventLoop, integrate as with_events
-
     evaluate = model.bind(p)
     x0 = member_start(model, evaluate, p, s)
     n = len(model.STATES)
     rhs = _member_rhs(model, evaluate)
     loop = EventLoop(model, lambda t, x, want: evaluate(t, x, want), p, s)
-    if getattr(model, "HAS_JACOBIAN", False):
+    if model.HAS_JACOBIAN:
         loop.jacobian = lambda t, y: integrate.jacobian_matrix(
             evaluate(t, list(y), "jacobian"), n, 1)[:, :, 0]
     states, end = with_events(loop, rhs, x0[:, 0], times, corners, s.method, s.step, s.rtol,
@@ -370,12 +352,12 @@ def member_start(model, evaluate, p, s: Settings):
     """The states (n, 1) where one member's run starts: the `init` values, the start problem
     solved, and with `init = steady` the steady state from there."""
     x0 = np.array([[v] for v in model.initial_state(p)], dtype=float).reshape(-1, 1)
-    if getattr(model, "START_EQUATIONS", None):
+    if model.START_EQUATIONS:
         x0 = start_state(model, lambda t, x, want: evaluate(t, list(np.ravel(x)), want), x0,
                          s.start, s.rtol, s.atol)
     if s.init == "steady":
         jacobian = (lambda t, x: evaluate(t, list(np.ravel(x)), "jacobian")) \
-            if getattr(model, "HAS_JACOBIAN", False) else None
+            if model.HAS_JACOBIAN else None
         x0 = _steady_start(model, _member_rhs(model, evaluate), x0, s, jacobian)
     return x0
 
@@ -400,7 +382,7 @@ def _store_all(model, evaluate, times, values, states, rtol, atol):
     """The recorded series from every sample's values at once (values, samples, members), once
     the states are numbers and the equations left over by the plan hold; a sample where one of
     these fails is looked at as the Python backend looks at it, to say what and where."""
-    leftovers = getattr(model, "LEFTOVERS", [])
+    leftovers = model.LEFTOVERS
     n = len(model.RECORD)
     bad = ~np.isfinite(states).all(axis=(1, 2)) | ~np.isfinite(values[:n]).all(axis=(0, 2))
     rest = values[n:]
@@ -427,7 +409,7 @@ def _store(model, evaluate, series, k, t, values, x, rtol, atol):
     if not np.all(np.isfinite(x)):
         _diverged(model, x, t)
     rest = values[len(model.RECORD):]
-    for (text, place), residual, scale in zip(getattr(model, "LEFTOVERS", []), rest[::2],
+    for (text, place), residual, scale in zip(model.LEFTOVERS, rest[::2],
                                               rest[1::2]):
         off = np.abs(np.asarray(residual, dtype=float))
         if np.any(~(off <= atol + rtol * np.abs(np.asarray(scale, dtype=float)))):

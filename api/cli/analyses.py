@@ -4,6 +4,7 @@ runtime/fitting's; this module chooses the bench, checks the names and formats."
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import re
@@ -11,39 +12,26 @@ import sys
 
 import numpy as np
 
-from ..runtime.errors import ModelError
 from ..compiler.build import compile_bench
+from ..compiler.build import compile_model
+from ..compiler.diagnostics import error
+from ..compiler.fmi.export import export as write_fmu
+from ..inputs import check_at, check_sets, read_data, user_parameters
+from ..runtime.engine.plots import bode
+from ..runtime.engine.plots import characteristic
+from ..runtime.engine.plots import fitted
+from ..runtime.errors import ModelError
+from ..runtime.experiments import analysis
+from ..runtime.experiments.analysis import linearize as linear_model
+from ..runtime.experiments.fitting import Parameter
+from ..runtime.experiments.fitting import fit as least_squares
 from .commands import model_error, parse_sets, report_warnings
-from ..compiler.diagnostics import did_you_mean, error
-from ..compiler.plan.opening import is_bench_parameter
-
 
 
 def _bench(args, inputs, outputs=None):
     compiled = compile_bench(args.file, args.component, inputs, outputs)
     report_warnings(compiled.warnings, args.strict)
     return compiled.module
-
-
-def _user_parameters(model) -> list[str]:
-    return [n for n in model.SETTABLE if not is_bench_parameter(n)]
-
-
-def check_at(model, at: dict, flag: str = "--at") -> dict:
-    """`--at NAME=VALUE`: NAME a parameter or an input of the bench."""
-    names = _user_parameters(model) + list(model.INPUTS)
-    for name in at:
-        if name in model.CONSTANTS:
-            raise error(f"{flag} {name}: `{name}` is a constant, fixed when compiling; only "
-                        "parameters and inputs take values here")
-        if name not in names:
-            raise error(f"{flag} {name}: no parameter or input named `{name}` in "
-                        f"`{model.COMPONENT}`" + did_you_mean(name, names))
-    missing = [n for n in model.REQUIRED if n not in at]
-    if missing:
-        raise error(f"parameter `{missing[0]}` has no default and no value; give it one with "
-                    f"{flag} {missing[0]}=VALUE")
-    return at
 
 
 def _number(text: str, what: str) -> float:
@@ -72,8 +60,6 @@ def _time_note(model) -> None:
 
 
 def linearize(args) -> int:
-    from ..runtime.experiments.analysis import linearize as linear_model
-
     if args.out and not args.out.endswith(".npz"):
         raise error(f"--out {args.out}: the linear model is written as NumPy (.npz)")
     if args.time is not None and args.steady:
@@ -173,8 +159,6 @@ def _matrix(matrix, rows, columns) -> list[str]:
 
 
 def freqresp(args) -> int:
-    from ..runtime.experiments import analysis
-
     if args.out and not args.out.endswith(".csv"):
         raise error(f"--out {args.out}: the response is written as CSV (.csv)")
     if args.plot and not args.plot.endswith((".png", ".svg")):
@@ -222,16 +206,12 @@ def freqresp(args) -> int:
         _write_response(response, args.out)
         print(f"wrote {args.out}")
     if args.plot:
-        from ..runtime.engine.plots import bode
-
         bode([response], args.plot, f"{model.COMPONENT}: {args.output} / {args.input}")
         print(f"wrote {args.plot}")
     return 0
 
 
 def _write_response(response, path: str) -> None:
-    import csv
-
     with open(path, "w", newline="") as f:
         out = csv.writer(f)
         out.writerow(["frequency", "magnitude_db", "phase_deg"])
@@ -267,8 +247,6 @@ def parse_sweep(text: str) -> tuple[str, np.ndarray]:
 
 
 def steady(args) -> int:
-    from ..runtime.experiments import analysis
-
     if args.out and not args.out.endswith(".csv"):
         raise error(f"--out {args.out}: the steady states are written as CSV (.csv)")
     if args.plot and not args.plot.endswith((".png", ".svg")):
@@ -276,7 +254,7 @@ def steady(args) -> int:
     name, points = parse_sweep(args.sweep)
     record = [r.strip() for item in args.record for r in item.split(",") if r.strip()] or None
     model = _bench(args, [], record)
-    if name not in _user_parameters(model) and name not in model.INPUTS:
+    if name not in user_parameters(model) and name not in model.INPUTS:
         model = _bench(args, [name], record)
     at = check_at(model, parse_sets(args.at))
     if name in at:
@@ -300,8 +278,6 @@ def steady(args) -> int:
     for row in rows:
         print("".join(c.rjust(w) for c, w in zip(row, widths)))
     if args.out:
-        import csv
-
         with open(args.out, "w", newline="") as f:
             out = csv.writer(f)
             out.writerow(columns)
@@ -310,8 +286,6 @@ def steady(args) -> int:
                               [table[r][k] for r in record]])
         print(f"wrote {args.out}")
     if args.plot:
-        from ..runtime.engine.plots import characteristic
-
         characteristic(values, table, name, units, args.plot, model.COMPONENT)
         print(f"wrote {args.plot}")
     return 0
@@ -322,8 +296,6 @@ def steady(args) -> int:
 
 def parse_param(text: str):
     """`NAME`, `NAME=start` or `NAME=start:lo:hi`."""
-    from ..runtime.experiments.fitting import Parameter
-
     name, sep, rest = text.partition("=")
     name = name.strip()
     if not name:
@@ -344,53 +316,7 @@ def parse_param(text: str):
     return Parameter(name, start, low, high)
 
 
-def read_data(path: str):
-    """(times, {column: values}) of a CSV with a `time` column; empty cells are missing."""
-    import csv
-
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
-    except OSError as exc:
-        raise error(f"--data {path}: cannot read it: {exc.strerror}") from None
-    if not rows or "time" not in [h.strip() for h in rows[0]]:
-        raise error(f"--data {path}: the first line names the columns, and one of them is "
-                    "`time`")
-    header = [h.strip() for h in rows[0]]
-    table = []
-    for number, row in enumerate(rows[1:], start=2):
-        if not any(cell.strip() for cell in row):
-            continue
-        if len(row) != len(header):
-            raise error(f"--data {path}:{number}: {len(row)} cells where the header has "
-                        f"{len(header)}")
-        try:
-            table.append([float(c) if c.strip() else math.nan for c in row])
-        except ValueError:
-            bad = next(c for c in row if c.strip() and not _is_number(c))
-            raise error(f"--data {path}:{number}: `{bad}` is not a number") from None
-    if not table:
-        raise error(f"--data {path}: no rows of data")
-    values = np.array(table)
-    t = values[:, header.index("time")]
-    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
-        raise error(f"--data {path}: the times must be numbers that increase from row to row")
-    return t, {h: values[:, i] for i, h in enumerate(header) if h != "time"}
-
-
-def _is_number(text: str) -> bool:
-    try:
-        float(text)
-        return True
-    except ValueError:
-        return False
-
-
 def fit(args) -> int:
-    from ..runtime.experiments.fitting import fit as least_squares
-    from ..compiler.build import compile_model
-    from .commands import check_sets
-
     if args.plot and not args.plot.endswith((".png", ".svg")):
         raise error(f"--plot {args.plot}: the plot file ends in .png or .svg")
     compiled = compile_model(args.file, args.component, "run")
@@ -435,8 +361,6 @@ def fit(args) -> int:
     if ignored:
         print("not recorded, so not fitted: " + ", ".join(ignored), file=sys.stderr)
     if args.plot:
-        from ..runtime.engine.plots import fitted
-
         fitted(result, args.plot, model.COMPONENT, units)
         print(f"wrote {args.plot}")
     return 0
@@ -446,8 +370,6 @@ def fit(args) -> int:
 
 
 def export(args) -> int:
-    from ..compiler.fmi.export import export as write_fmu
-
     if not args.output.endswith(".fmu"):
         raise error(f"-o {args.output}: an FMU's file ends in .fmu")
     kinds = ("me", "cs") if args.kind == "both" else (args.kind,)

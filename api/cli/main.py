@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import signal
 import sys
@@ -10,6 +11,7 @@ import threading
 
 from ..compiler import __version__
 from ..compiler.diagnostics import SpecError, render
+from ..runtime.errors import clear_interrupt, interrupted, note_interrupt
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -119,11 +121,10 @@ def _parser() -> argparse.ArgumentParser:
 
 
 ANALYSES = ("linearize", "freqresp", "steady", "fit", "export")
+PLANNING = ("check", "plan", "compile")
 
 
 def _on_interrupt(signum, frame):
-    from ..runtime.errors import note_interrupt
-
     note_interrupt()
     raise KeyboardInterrupt
 
@@ -131,9 +132,7 @@ def _on_interrupt(signum, frame):
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     sys.setrecursionlimit(max(sys.getrecursionlimit(), 20000))
-    from ..runtime import errors
-
-    errors._INTERRUPTED[0] = False
+    clear_interrupt()
     watching = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGINT, _on_interrupt) if watching else None
     try:
@@ -143,16 +142,16 @@ def main(argv: list[str] | None = None) -> int:
             signal.signal(signal.SIGINT, previous)
 
 
+def _commands_of(command: str):
+    """The module of a command, imported when it runs: `polesynth --help` and a run from the
+    cache do not import the compiler's passes, an analysis's scipy or the FMU exporter."""
+    name = "analyses" if command in ANALYSES else "planning" if command in PLANNING else "commands"
+    return importlib.import_module(f".{name}", __package__)
+
+
 def _command(args) -> int:
-    from . import commands
-    from ..runtime.errors import interrupted
-
     try:
-        if args.command in ANALYSES:
-            from . import analyses as analyze
-
-            return getattr(analyze, args.command)(args)
-        return getattr(commands, args.command)(args)
+        return getattr(_commands_of(args.command), args.command)(args)
     except KeyboardInterrupt:
         print("polesynth: interrupted", file=sys.stderr)
         return 130

@@ -9,6 +9,7 @@ import re
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
+from ...runtime import vocabulary
 from ..diagnostics import error
 from ..flat.symbolic import Source
 
@@ -17,12 +18,7 @@ _RESERVED = set(keyword.kwlist) | set(dir(builtins)) | {
     "np", "rt", "p", "t", "x", "given", "system", "values", "inputs", "math",
 }
 
-_NUMPY_FUNCTIONS = {
-    "sin": "np.sin", "cos": "np.cos", "tan": "np.tan", "asin": "np.arcsin", "acos": "np.arccos",
-    "atan": "np.arctan", "sinh": "np.sinh", "cosh": "np.cosh", "tanh": "np.tanh",
-    "asinh": "np.arcsinh", "atanh": "np.arctanh", "exp": "np.exp", "log": "np.log",
-    "Abs": "np.abs", "sign": "np.sign", "atan2": "np.arctan2",
-}
+_NUMPY_FUNCTIONS = vocabulary.numpy_spellings()  # sympy name -> np.<name>
 
 
 class Names:

@@ -260,8 +260,9 @@ def _balanced(op: str, terms: list, span: Span):
     return terms[0]
 
 
-class _Unroller:
-    """Fills one variant: declarations per element, statements with concrete paths."""
+class _Paths:
+    """One variant's paths and expressions made concrete: indices evaluated and checked,
+    `for` indices as numbers, reductions expanded, whole arrays as their elements."""
 
     def __init__(self, elaborator: Elaborator, variant: Variant):
         self.e = elaborator
@@ -270,6 +271,104 @@ class _Unroller:
 
     def const(self, name: str) -> float | None:
         return self.v.consts.get(name) if name in self.ctype.consts else None
+
+    def whole(self, path: ast.Path) -> list[ast.Path]:
+        """A path to a whole array (of the component or of an instance) as its elements."""
+        variant = self.v
+        for part in path.parts[:-1]:
+            element = variant.instances.get(part)
+            if element is None:
+                return [path]
+            variant = element.variant
+        last = path.parts[-1]
+        if last not in variant.arrays or last in variant.instances:
+            return [path]
+        head = path.parts[:-1]
+        return [ast.Path(head + (name,), path.span) for name in variant.elements(last)]
+
+    # ---- expressions --------------------------------------------------------------------
+
+    def paths(self, paths, env) -> tuple[ast.Path, ...]:
+        return tuple(self.path(p, env) for p in paths)
+
+    def path(self, path: ast.Path, env: dict[str, int]) -> ast.Path:
+        """The path with its indices evaluated and checked: parts like `s[3]`."""
+        if not path.indices:
+            return path
+        parts = []
+        owner_variant = self.v
+        for k, part in enumerate(path.parts):
+            index = path.index(k)
+            if index is None:
+                parts.append(part)
+            else:
+                i = self.e.integer(index, self.const, env, "an index")
+                size = owner_variant.arrays.get(part) if owner_variant is not None else None
+                shown = ".".join(path.parts[: k] + (part,))
+                if size is not None and not 1 <= i <= size:
+                    self.e.error(f"index {i} is out of range: `{shown}` has indices 1 to {size}"
+                                 + _at(env), index.span)
+                    raise _Stop
+                parts.append(f"{part}[{i}]")
+            element = owner_variant.instances.get(parts[-1]) if owner_variant else None
+            owner_variant = element.variant if element is not None else None
+        return ast.Path(tuple(parts), path.span)
+
+    def expr(self, e, env: dict[str, int], element: tuple[int, int] | None = None):
+        """The expression with concrete paths, `for` indices as numbers, reductions expanded.
+        With `element = (n, k)`, a whole array of n elements stands for its k-th."""
+        if isinstance(e, ast.Path):
+            if len(e.parts) == 1 and not e.is_indexed and e.parts[0] in env:
+                return ast.Number(float(env[e.parts[0]]), str(env[e.parts[0]]), e.span)
+            if element is not None and not e.is_indexed and len(e.parts) == 1 \
+                    and self.v.arrays.get(e.parts[0]) == element[0] \
+                    and e.parts[0] not in self.v.instances:
+                return ast.Path((f"{e.parts[0]}[{element[1]}]",), e.span)
+            return self.path(e, env)
+        if isinstance(e, ast.Reduction):
+            lo = self.e.integer(e.lo, self.const, env, "a reduction bound")
+            hi = self.e.integer(e.hi, self.const, env, "a reduction bound")
+            terms = [self.expr(e.body, {**env, e.index: i}, element)
+                     for i in self.e.unroll(lo, hi, e.span, "this reduction")]
+            if not terms:
+                if e.op in ("min", "max"):
+                    self.e.error(f"`{e.op}` over an empty range ({lo}:{hi}) has no value"
+                                 + _at(env), e.span)
+                    raise _Stop
+                return ast.Number(0.0 if e.op == "sum" else 1.0, "0" if e.op == "sum" else "1",
+                                  e.span)
+            if e.op in ("min", "max"):
+                return terms[0] if len(terms) == 1 else ast.Call(e.op, tuple(terms), e.span)
+            return _balanced("+" if e.op == "sum" else "*", terms, e.span)
+        if isinstance(e, ast.Binary):
+            return replace(e, left=self.expr(e.left, env, element),
+                           right=self.expr(e.right, env, element))
+        if isinstance(e, ast.Unary):
+            return replace(e, operand=self.expr(e.operand, env, element))
+        if isinstance(e, ast.IfExpr):
+            return replace(e, cond=self.expr(e.cond, env, element),
+                           then=self.expr(e.then, env, element),
+                           else_=self.expr(e.else_, env, element))
+        if isinstance(e, ast.Call) and e.func == "interp":
+            # the points may be whole array parameters: their elements, as a literal
+            args = [self.expr(e.args[0], env, element)] + [
+                ast.ArrayLit(tuple(ast.Path((n,), a.span) for n in self.v.elements(a.parts[0])),
+                             a.span)
+                if isinstance(a, ast.Path) and not a.is_indexed and len(a.parts) == 1
+                and a.parts[0] in self.v.arrays else self.expr(a, env, element)
+                for a in e.args[1:]]
+            return replace(e, args=tuple(args))
+        if isinstance(e, ast.Call):
+            return replace(e, args=tuple(self.expr(a, env, element) for a in e.args))
+        if isinstance(e, ast.Der):
+            return replace(e, arg=self.expr(e.arg, env, element))
+        if isinstance(e, ast.ArrayLit):
+            return replace(e, items=tuple(self.expr(i, env, element) for i in e.items))
+        return e
+
+
+class _Unroller(_Paths):
+    """Fills one variant: declarations per element, statements with concrete paths."""
 
     # ---- declarations -------------------------------------------------------------------
 
@@ -472,100 +571,6 @@ class _Unroller:
         sweeps = [replace(sw, target=self.path(sw.target, {}),
                           args=tuple(self.expr(a, {}) for a in sw.args)) for sw in sim.sweeps]
         return replace(sim, settings=tuple(settings), sweeps=tuple(sweeps))
-
-    def whole(self, path: ast.Path) -> list[ast.Path]:
-        """A path to a whole array (of the component or of an instance) as its elements."""
-        variant = self.v
-        for part in path.parts[:-1]:
-            element = variant.instances.get(part)
-            if element is None:
-                return [path]
-            variant = element.variant
-        last = path.parts[-1]
-        if last not in variant.arrays or last in variant.instances:
-            return [path]
-        head = path.parts[:-1]
-        return [ast.Path(head + (name,), path.span) for name in variant.elements(last)]
-
-    # ---- expressions --------------------------------------------------------------------
-
-    def paths(self, paths, env) -> tuple[ast.Path, ...]:
-        return tuple(self.path(p, env) for p in paths)
-
-    def path(self, path: ast.Path, env: dict[str, int]) -> ast.Path:
-        """The path with its indices evaluated and checked: parts like `s[3]`."""
-        if not path.indices:
-            return path
-        parts = []
-        owner_variant = self.v
-        for k, part in enumerate(path.parts):
-            index = path.index(k)
-            if index is None:
-                parts.append(part)
-            else:
-                i = self.e.integer(index, self.const, env, "an index")
-                size = owner_variant.arrays.get(part) if owner_variant is not None else None
-                shown = ".".join(path.parts[: k] + (part,))
-                if size is not None and not 1 <= i <= size:
-                    self.e.error(f"index {i} is out of range: `{shown}` has indices 1 to {size}"
-                                 + _at(env), index.span)
-                    raise _Stop
-                parts.append(f"{part}[{i}]")
-            element = owner_variant.instances.get(parts[-1]) if owner_variant else None
-            owner_variant = element.variant if element is not None else None
-        return ast.Path(tuple(parts), path.span)
-
-    def expr(self, e, env: dict[str, int], element: tuple[int, int] | None = None):
-        """The expression with concrete paths, `for` indices as numbers, reductions expanded.
-        With `element = (n, k)`, a whole array of n elements stands for its k-th."""
-        if isinstance(e, ast.Path):
-            if len(e.parts) == 1 and not e.is_indexed and e.parts[0] in env:
-                return ast.Number(float(env[e.parts[0]]), str(env[e.parts[0]]), e.span)
-            if element is not None and not e.is_indexed and len(e.parts) == 1 \
-                    and self.v.arrays.get(e.parts[0]) == element[0] \
-                    and e.parts[0] not in self.v.instances:
-                return ast.Path((f"{e.parts[0]}[{element[1]}]",), e.span)
-            return self.path(e, env)
-        if isinstance(e, ast.Reduction):
-            lo = self.e.integer(e.lo, self.const, env, "a reduction bound")
-            hi = self.e.integer(e.hi, self.const, env, "a reduction bound")
-            terms = [self.expr(e.body, {**env, e.index: i}, element)
-                     for i in self.e.unroll(lo, hi, e.span, "this reduction")]
-            if not terms:
-                if e.op in ("min", "max"):
-                    self.e.error(f"`{e.op}` over an empty range ({lo}:{hi}) has no value"
-                                 + _at(env), e.span)
-                    raise _Stop
-                return ast.Number(0.0 if e.op == "sum" else 1.0, "0" if e.op == "sum" else "1",
-                                  e.span)
-            if e.op in ("min", "max"):
-                return terms[0] if len(terms) == 1 else ast.Call(e.op, tuple(terms), e.span)
-            return _balanced("+" if e.op == "sum" else "*", terms, e.span)
-        if isinstance(e, ast.Binary):
-            return replace(e, left=self.expr(e.left, env, element),
-                           right=self.expr(e.right, env, element))
-        if isinstance(e, ast.Unary):
-            return replace(e, operand=self.expr(e.operand, env, element))
-        if isinstance(e, ast.IfExpr):
-            return replace(e, cond=self.expr(e.cond, env, element),
-                           then=self.expr(e.then, env, element),
-                           else_=self.expr(e.else_, env, element))
-        if isinstance(e, ast.Call) and e.func == "interp":
-            # the points may be whole array parameters: their elements, as a literal
-            args = [self.expr(e.args[0], env, element)] + [
-                ast.ArrayLit(tuple(ast.Path((n,), a.span) for n in self.v.elements(a.parts[0])),
-                             a.span)
-                if isinstance(a, ast.Path) and not a.is_indexed and len(a.parts) == 1
-                and a.parts[0] in self.v.arrays else self.expr(a, env, element)
-                for a in e.args[1:]]
-            return replace(e, args=tuple(args))
-        if isinstance(e, ast.Call):
-            return replace(e, args=tuple(self.expr(a, env, element) for a in e.args))
-        if isinstance(e, ast.Der):
-            return replace(e, arg=self.expr(e.arg, env, element))
-        if isinstance(e, ast.ArrayLit):
-            return replace(e, items=tuple(self.expr(i, env, element) for i in e.items))
-        return e
 
 
 def _shape(eq: ast.Equation) -> tuple[tuple, tuple[str, ...]]:

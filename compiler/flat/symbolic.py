@@ -6,14 +6,18 @@ it is done once per type and every instance reuses it by renaming.
 
 from __future__ import annotations
 
+import csv
 import math
+import os
 import re
+import stat
 
 import sympy as sp
 
-from ..front import syntax as ast
+from ...runtime import vocabulary
 from ...runtime.limits import beyond, how_many, limit
-from ..diagnostics import Span, error
+from ..diagnostics import Span, did_you_mean, error
+from ..front import syntax as ast
 
 
 
@@ -146,12 +150,8 @@ class sine(Source):
 SOURCES = {"step": step, "ramp": ramp, "trapezoid": trapezoid, "sine": sine, "pulse": pulse,
            "sawtooth": sawtooth, "interp": interp}
 
-_FUNCTIONS = {
-    "sin": sp.sin, "cos": sp.cos, "tan": sp.tan, "asin": sp.asin, "acos": sp.acos,
-    "atan": sp.atan, "sinh": sp.sinh, "cosh": sp.cosh, "tanh": sp.tanh, "exp": sp.exp,
-    "log": sp.log, "sqrt": sp.sqrt, "abs": sp.Abs, "sign": sp.sign, "atan2": sp.atan2,
-    "min": sp.Min, "max": sp.Max,
-}
+_FUNCTIONS = {name: getattr(sp, b.sympy) for name, b in vocabulary.FUNCTIONS.items()
+              if b.language and b.sympy}
 
 
 class ToSympy:
@@ -318,10 +318,6 @@ def read_table(directory: str, call: ast.Call) -> tuple[list, list]:
     spec with a header row, the time in its first column, not decreasing (a time written twice
     is a jump), every cell a finite decimal number. SpecError at the call for a missing file or
     column, at the file's line for a malformed row."""
-    import csv
-    import os
-    import stat
-
     file, column = call.args[1].value, call.args[2].value
     path = os.path.join(directory, file)
     at_call = call.args[1].span
@@ -363,8 +359,6 @@ def read_table(directory: str, call: ast.Call) -> tuple[list, list]:
         if name in header[:k]:
             raise at_line(1, f"the column `{name}` is written twice in the header", k)
     if column not in header[1:]:
-        from ..diagnostics import did_you_mean
-
         raise error(f"table file `{file}` has no column `{column}`; its columns are "
                     + (", ".join(f"`{h}`" for h in header[1:]) or "none but the time")
                     + did_you_mean(column, header[1:]), call.args[2].span)

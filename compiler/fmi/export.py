@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import datetime
 import os
+import platform
 import shutil
 import subprocess
 import tempfile
@@ -22,13 +23,19 @@ import zipfile
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
+from jinja2 import Environment, FileSystemLoader
 
-from ...runtime import newton
+from ...runtime import limits, model_api, newton
+from ...runtime.native import trace as trace_module
 from ...runtime.native.machine_code import c_compiler
+from ...runtime.simulation import member_start, read_settings, run
 from .. import __version__
+from ..build import compile_bench
 from ..diagnostics import error
 from ..emit.emit import comment_text
-from ..plan.opening import is_bench_parameter
+from ..front.resolve import load_program
+from .. import compiling
+from ..pipeline import reduced_system
 
 _TEMPLATES = os.path.dirname(__file__)
 
@@ -39,8 +46,6 @@ class Exported:
 
 
 def export(file: str, component: str | None, path: str, kinds=("me", "cs")) -> Exported:
-    from ..build import compile_bench
-
     _refuse_hosts(file, component)
     model = compile_bench(file, component, [], None).module
     graph = _Graph(model)
@@ -65,13 +70,9 @@ def export(file: str, component: str | None, path: str, kinds=("me", "cs")) -> E
 
 
 def _refuse_hosts(file: str, component: str | None) -> None:
-    from ..pipeline import compiling
-    from ..flat.flatten import flatten
-    from ..front.resolve import load_program
-
-    with compiling():
+    with compiling():  # before the bench is compiled: that would import the host modules
         program, _ = load_program(file)
-        system = flatten(program, program.component(component), import_hosts=False)
+        system = reduced_system(program, program.component(component), import_hosts=False)
     for relation in system.relations:
         raise error(f"this relation calls the host function `{relation.template.module}."
                     f"{relation.template.func}`, which an FMU cannot carry (it is Python): an "
@@ -86,15 +87,10 @@ class _Graph:
     inputs and the modes; the functions of the FMU, all of (t, x, z, theta, u, modes)."""
 
     def __init__(self, model):
-        from ...runtime.native import backend as native
-        from ...runtime.simulation import read_settings
-
-        ca = self.ca = native._casadi()
-        if not getattr(model, "__polesynth_code__", None):
-            raise error("the model's generated code is not at hand; compile it again")
-        trace = native._Trace(ca)
-        namespace = native.traced_namespace(model, trace)
-        own = [n for n in model.SETTABLE if not is_bench_parameter(n)]
+        ca = self.ca = trace_module.load_casadi()
+        trace = trace_module.Trace(ca)
+        namespace = trace_module.traced_namespace(model, trace)
+        own = [n for n in model.SETTABLE if not model_api.is_bench_parameter(n)]
         self.inputs = list(model.INPUTS)
         missing = list(model.REQUIRED)
         if missing:
@@ -130,13 +126,13 @@ class _Graph:
             p = namespace["parameters"](given)
             x0 = namespace["initial_state"](p)
             bound = namespace["bind"](p)
-            env = native.bound_env(bound)
+            env = trace_module.bound_env(bound)
             derivatives, records = namespace["evaluate"](env, t, ca.vertsplit(x), "record")
             crossings, conditions, actions = [], [], []
-            if getattr(model, "CROSSINGS", None) or getattr(model, "WHENS", None):
+            if model_api.has_events(model):
                 trace.again = True
                 crossings, conditions = namespace["evaluate"](env, t, ca.vertsplit(x), "events")
-            if getattr(model, "WHENS", None):
+            if model.WHENS:
                 actions = namespace["evaluate"](env, t, ca.vertsplit(x), "actions")
             samples = namespace["samples"](p)
             start = None
@@ -144,7 +140,7 @@ class _Graph:
                 trace.again = True
                 residuals, _, _ = namespace["evaluate"](env, t, ca.vertsplit(x), "start")
                 start = [residuals[k] for k in model.START_ROWS]
-        except native.NotNative as exc:
+        except trace_module.NotNative as exc:
             raise error(f"the model cannot be exported: {exc}") from None
         except Exception as exc:
             raise error(f"the model's code does not trace into C ({type(exc).__name__}: "
@@ -189,7 +185,7 @@ class _Graph:
         ]
         # what each value of f_act does: (its `when`, the state it sets, or -1: terminate)
         self.actions = [(k, target if kind != "terminate" else -1)
-                        for k, (_, _, _, acts) in enumerate(getattr(model, "WHENS", []))
+                        for k, (_, _, _, acts) in enumerate(model.WHENS)
                         for kind, target, _ in acts]
         self.nw = len(conditions)
         # the `sample(t0, dt)` instants: t0 and dt of each, and which `when` each drives
@@ -198,7 +194,7 @@ class _Graph:
                                                if samples else ca.SX(0, 1)]))
         self.nsamples = len(samples)
         self.when_sample = [-1 if sample is None else sample
-                            for _, _, sample, _ in getattr(model, "WHENS", [])]
+                            for _, _, sample, _ in model.WHENS]
         self.start_free = list(model.START_FREE) if start is not None else []
         if start is not None:
             free = ca.vertcat(*[x[k] for k in self.start_free])
@@ -220,8 +216,6 @@ class _Graph:
         self.record = list(model.RECORD)
 
     def generate_c(self, folder: str, identifier: str, spec: str, model) -> None:
-        from jinja2 import Environment, FileSystemLoader
-
         ca = self.ca
         generator = ca.CodeGenerator("model.c", {"with_header": True})
         for f in self.functions:
@@ -239,9 +233,10 @@ class _Graph:
         text = Environment(loader=FileSystemLoader(_TEMPLATES), keep_trailing_newline=True) \
             .get_template("fmi2.c.j2").render(
                 identifier=identifier, component=model.COMPONENT, spec=comment_text(spec),
-                version=__version__, newton=newton,
+                version=__version__, newton=newton, event_rounds=limits.EVENT_ROUNDS,
+                mode_rounds=limits.MODE_ROUNDS,
                 nx=self.nx, nz=self.nz, np=len(self.independent), nd=len(self.derived),
-                discrete=list(getattr(model, "DISCRETE", [])), nominals=_c_list(self.nominals),
+                discrete=list(model.DISCRETE), nominals=_c_list(self.nominals),
                 theta_size=len(self.independent) + len(self.derived),
                 nu=len(self.inputs), nr=len(self.record), nm=self.nm, ni=self.ni, ns=ns,
                 nf=ns + self.nz, na=self.nx + self.nz,
@@ -285,8 +280,6 @@ def _typical(model, names: list[str]):
     """(the tears where a run with the default parameters starts, the largest magnitude of
     each tear and of each state over that run): the FMU's first guess of the tears, and the
     scales below which Newton's steps are noise (Modelica's `nominal`)."""
-    from ...runtime.simulation import member_start, read_settings, run
-
     p = model.parameters({})
     s = read_settings(model, p, {"stop": defaults_stop(model, p)})
     evaluate = model.bind(p)
@@ -314,7 +307,7 @@ def _typical(model, names: list[str]):
 
 
 def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
-    docs = getattr(model, "DOCS", {})
+    docs = model.DOCS
     units = model.UNITS
     rows, index = [], {}
 
@@ -361,7 +354,7 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
     used_units = sorted({units[n] for n in index if n in units})
     p = model.parameters({})
     s = graph.settings
-    title = getattr(model, "TITLE", "")
+    title = model.TITLE
     parts = ['<?xml version="1.0" encoding="UTF-8"?>',
              f'<fmiModelDescription fmiVersion="2.0" modelName={quoteattr(model.COMPONENT)} '
              f'guid="{graph.guid}" description={quoteattr(title)} '
@@ -401,8 +394,6 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
 
 
 def _platform() -> str:
-    import platform
-
     system = {"Linux": "linux", "Darwin": "darwin", "Windows": "win"}.get(platform.system(),
                                                                          "linux")
     bits = "64" if platform.architecture()[0] == "64bit" else "32"

@@ -1,36 +1,23 @@
-"""The built-in functions, sources and constants of the language, with their arities."""
+"""The built-in functions, sources and constants of the language, with their arities, and the
+language's other fixed vocabularies (methods, settings)."""
 
 from __future__ import annotations
 
-import math
+from ...runtime import vocabulary
 
-# name -> (least, most) number of arguments; None for no upper bound
+# name -> (least, most) number of arguments; None for no upper bound (runtime/vocabulary.py
+# has each function's spelling on every backend)
 FUNCTIONS: dict[str, tuple[int, int | None]] = {
-    **{name: (1, 1) for name in (
-        "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
-        "exp", "log", "log10", "sqrt", "abs", "sign",
-    )},
-    "atan2": (2, 2),
-    "min": (2, None),
-    "max": (2, None),
-    "noEvent": (1, 1),
-}
+    name: (b.least, b.most) for name, b in vocabulary.FUNCTIONS.items() if b.language}
 
-SOURCES: dict[str, tuple[int, int]] = {
-    "step": (2, 2),        # step(t, t0)
-    "ramp": (3, 3),        # ramp(t, t0, t1)
-    "trapezoid": (5, 6),   # trapezoid(t, t0, rise, hold, fall[, period])
-    "sine": (3, 3),        # sine(t, f, phase)
-    "pulse": (4, 4),       # pulse(t, width, period, t0)
-    "sawtooth": (3, 3),    # sawtooth(t, period, t0)
-}
+SOURCES: dict[str, tuple[int, int]] = dict(vocabulary.SOURCES)
 
 # Functions of arrays and files: interp(x, xs, ys), table(t, "file.csv", "column")
-TABLES: dict[str, tuple[int, int]] = {"interp": (3, 3), "table": (3, 3)}
+TABLES: dict[str, tuple[int, int]] = dict(vocabulary.TABLES)
 
 REDUCTIONS = ("sum", "prod", "min", "max")
 
-CONSTANTS: dict[str, float] = {"pi": math.pi, "e": math.e}
+CONSTANTS: dict[str, float] = {name: value for name, (value, _, _) in vocabulary.CONSTANTS.items()}
 
 SWEEP_KINDS: dict[str, int] = {"linspace": 3, "normal": 3, "uniform": 3}
 

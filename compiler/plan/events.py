@@ -21,7 +21,7 @@ def relations_of(expr: sp.Expr) -> list[sp.Expr]:
 def watched(expr: sp.Expr) -> list[tuple[sp.Expr, sp.Expr]]:
     """(lhs - rhs, the relation) of each relation of relations_of(), in its order."""
     out = {}
-    for rel in expr.atoms(sp.Rel):
+    for rel in sorted(expr.atoms(sp.Rel), key=sp.default_sort_key):
         if isinstance(rel, (sp.StrictLessThan, sp.LessThan, sp.StrictGreaterThan,
                             sp.GreaterThan)) and not rel.lhs.has(unwatched):
             out.setdefault(rel.lhs - rel.rhs, rel)
@@ -40,7 +40,7 @@ def equation_crossings(plan: Plan, system: System) -> list[sp.Expr]:
         for eq in _equations(step):
             if not eq.template.residual.has(sp.Piecewise):
                 continue
-            for piece in eq.residual().atoms(sp.Piecewise):
+            for piece in sorted(eq.residual().atoms(sp.Piecewise), key=sp.default_sort_key):
                 for _, cond in piece.args:
                     if cond in (sp.true, sp.false):
                         continue
@@ -70,7 +70,7 @@ def interp_points(plan: Plan) -> list[tuple]:
         for eq in _equations(step):
             if not eq.template.residual.has(interp):
                 continue
-            for call in eq.residual().atoms(interp):
+            for call in sorted(eq.residual().atoms(interp), key=sp.default_sort_key):
                 xs = call.args[1]
                 if not xs.free_symbols or (xs, eq.span) in seen:
                     continue

@@ -22,23 +22,15 @@ from dataclasses import dataclass, replace
 
 import sympy as sp
 
-from ..diagnostics import did_you_mean, error
-from ..flat.flatten import EquationTemplate, FlatEquation, FlatParam, FlatVar, System
-from ..structure.matching import maximum_matching
-from .steps import Assign, Block, outputs_of
+from ...runtime import model_api
+from ..diagnostics import Span, did_you_mean, error
+from ..flat.flatten import FlatEquation, FlatParam, FlatVar, System
 from ..flat.symbolic import TIME, symbol
-
-BENCH = ("op", "follow", "amplitude", "frequency")
-
-
-def bench_parameter(kind: str, name: str) -> str:
-    """The name of one of the bench's parameters of input `name`: `op(sv.U)`."""
-    return f"{kind}({name})"
-
-
-def is_bench_parameter(name: str) -> bool:
-    """One of the parameters the bench adds (`op(U)`), not the component's own."""
-    return name.partition("(")[0] in BENCH and name.endswith(")")
+from ..flat.templates import EquationTemplate
+from ..structure.index_reduction import reduce_index
+from ..structure.matching import maximum_matching
+from .planner import step_inputs, synthesize
+from .steps import Assign, Block, outputs_of
 
 
 def source_variable(name: str) -> str:
@@ -54,7 +46,6 @@ def _bench_template(with_source: bool) -> EquationTemplate:
         drive += symbol("follow") * symbol("source")
         names = ["amplitude", "follow", "frequency", "op", "source", "u"]
         variables = ("source", "u")
-    from ..diagnostics import Span
 
     return EquationTemplate(u - drive, variables, tuple(names), Span("", 0, 0))
 
@@ -74,15 +65,12 @@ def open_inputs(flat: System, requested: list[str], outputs: list[str] | None) -
     """The system a bench drives through the inputs: `requested` (in order), then whatever
     the component leaves undetermined besides. `outputs` default to the recorded variables, or
     else the component's own variables that are not inputs."""
-    from ..emit.emit import record_list
-    from .planner import synthesize
-    from ..structure.index_reduction import reduce_index
 
     reduced = reduce_index(flat)
     for name in requested:
         _check_input(reduced, name)
     if outputs is None and reduced.simulate is not None:
-        outputs = [n for n in record_list(reduced, reduced.simulate)
+        outputs = [n for n in reduced.recorded()
                    if n not in requested and n in reduced.index]
     for name in outputs or []:
         _check_output(reduced, name)
@@ -162,8 +150,6 @@ def _source_of(system: System, plan, name: str) -> FlatEquation:
 
 
 def _reads(step, system: System) -> set[str]:
-    from .planner import step_inputs
-
     return {system.variables[v].name for v in step_inputs(step, system)}
 
 
@@ -270,17 +256,17 @@ def _bench(flat: System, inputs: list[str], sources: dict[str, FlatEquation]) ->
                 "amplitude": f"the amplitude of the bench's sine on {name}",
                 "frequency": f"the frequency of the bench's sine on {name}"}
         units = {"op": var.unit, "follow": None, "amplitude": var.unit, "frequency": "Hz"}
-        for kind in BENCH:
+        for kind in model_api.BENCH_PARAMETERS:
             if kind == "follow" and name not in sources:
                 continue
-            q = bench_parameter(kind, name)
+            q = model_api.bench_parameter(kind, name)
             params[q] = FlatParam(q, "param", defaults[kind], units[kind], docs[kind], var.span)
         with_source = name in sources
         template = _TEMPLATES[with_source]
-        local = {"u": name, "op": bench_parameter("op", name),
-                 "amplitude": bench_parameter("amplitude", name),
-                 "frequency": bench_parameter("frequency", name),
-                 "follow": bench_parameter("follow", name), "source": source_variable(name)}
+        local = {"u": name, "op": model_api.bench_parameter("op", name),
+                 "amplitude": model_api.bench_parameter("amplitude", name),
+                 "frequency": model_api.bench_parameter("frequency", name),
+                 "follow": model_api.bench_parameter("follow", name), "source": source_variable(name)}
         names = tuple(local[s] for s in template.symbols)
         ids = tuple(index[local[v]] for v in template.variables)
         equations.append(FlatEquation(template, names, ids, var.span, f"the bench's drive of {name}"))

@@ -5,10 +5,13 @@ from __future__ import annotations
 import json
 import os
 
+from ...runtime.model_api import native_refusal
+from ..diagnostics import SpecError, error
 from ..front.builtins import FIXED_STEP_METHODS
 from ..flat.flatten import System
 from ..flat.spec_text import equation_text, expr_text, residual_text
 from .events import equation_crossings
+from .planner import prune, step_inputs, synthesize
 from .steps import Assign, Block, Call, Check, Plan, outputs_of
 
 
@@ -100,15 +103,13 @@ def _steps(steps, lines, prefix, system: System) -> None:
 
 def _backend_line(plan: Plan, system: System) -> str:
     """Where a run of the plan goes: the native backend, or the Python backend and why."""
-    from ...runtime.native.backend import reason
-
     settings = {st.name: st.value for st in system.simulate.settings} if system.simulate else {}
     chosen = settings.get("backend")
     if chosen is not None and chosen.dotted == "python":
         return "backend: python, as the simulate block says"
     method = settings["method"].dotted if "method" in settings else "lsoda"
     tears = sum(len(s.tears) for s in plan.steps if isinstance(s, Block) and not s.static)
-    why = reason(any(isinstance(s, Call) for s in plan.steps),
+    why = native_refusal(any(isinstance(s, Call) for s in plan.steps),
                  len([n for n in plan.inputs if n not in system.discrete]),
                  len(plan.computed()))
     if why is not None:
@@ -228,8 +229,6 @@ def _dot_label(number: int, step) -> tuple[str, ...]:
 def to_dot(plan: Plan, system: System) -> str:
     """Variables as ellipses, steps as boxes (what they compute, their place as a tooltip),
     edges along the data flow."""
-    from .planner import step_inputs
-
     lines = [f"digraph {_dot_string(system.root.name)} {{", "  rankdir=LR;",
              "  node [fontname=\"Helvetica\", fontsize=10];"]
     seen = set()
@@ -257,3 +256,33 @@ def to_dot(plan: Plan, system: System) -> str:
             lines.append(f"  {node} -> {var(name)};")
     lines.append("}")
     return "\n".join(lines) + "\n"
+
+
+def explanation(system: System, plan: Plan, name: str) -> str:
+    """How the plan computes `name`: the steps it takes, in order (`plan --explain`)."""
+    if name in plan.inputs:
+        return f"`{name}` is given (an input of the problem)"
+    steps = prune(list(plan.steps), [system.index[name]], system)
+    if not steps:
+        raise error(f"`{name}` is not computed by this plan; try --why-not {name}")
+    lines = [f"how `{name}` is computed: {len(steps)} step{'s' if len(steps) != 1 else ''}"]
+    _steps(steps, lines, "", system)
+    return "\n".join(lines)
+
+
+def why_not(system: System, plan: Plan, inputs, name: str) -> str:
+    """Why the plan does not compute `name` (`plan --why-not`): what is missing for it."""
+    if name in plan.computed():
+        return f"`{name}` is computed by this plan: see --explain {name}"
+    if name in plan.inputs:
+        return f"`{name}` is given (an input of the problem)"
+    known = list(system.states) + list(inputs)  # the dynamics have no inputs
+    try:
+        synthesize(system, f"-> {name}", known, [name], [], None)
+    except SpecError as exc:
+        lines = [f"`{name}` is not computed: " + exc.diagnostics[0].message]
+        lines += [f"  {message}" + (f" ({span})" if span else "")
+                  for message, span in exc.diagnostics[0].notes]
+        return "\n".join(lines)
+    return (f"`{name}` could be computed, but no target of the problem needs it, so the plan "
+            "leaves it out")

@@ -59,21 +59,13 @@ class _Incidence:
         return template.awkward(local)
 
 
-def incidence(system: System) -> _Incidence:
-    cached = getattr(system, "_incidence", None)
-    if cached is None:
-        cached = _Incidence(system)
-        system._incidence = cached
-    return cached
-
-
 class _Synthesis:
     """One planning run: known variables in, steps out (not yet pruned)."""
 
     def __init__(self, system: System, known: set[int], excluded_relations=frozenset(),
-                 block_counter=None):
+                 block_counter=None, inc: _Incidence | None = None):
         self.system = system
-        self.inc = incidence(system)
+        self.inc = inc if inc is not None else _Incidence(system)
         self.known = bytearray(len(system.variables))
         for v in known:
             self.known[v] = 1
@@ -183,7 +175,8 @@ class _Synthesis:
         index = self.system.index
         known = {v for v in range(len(self.known)) if self.known[v]}
         known |= {index[n] for n in inputs if n in index}
-        sub = _Synthesis(self.system, known, self.excluded_relations | {r}, self.block_counter)
+        sub = _Synthesis(self.system, known, self.excluded_relations | {r}, self.block_counter,
+                         self.inc)
         sub.run()
         target_ids = [index[n] for n in targets]
         if not all(sub.known[v] for v in target_ids):
@@ -483,7 +476,7 @@ def _unreachable(system: System, run: _Synthesis, known: set[int], targets, miss
 
 def _underdetermined(system: System, run: _Synthesis, missing):
     """The unused equations connected to the missing targets through unknown variables."""
-    inc = incidence(system)
+    inc = run.inc
     seen_v, seen_e = set(missing), set()
     stack = list(missing)
     while stack:
@@ -504,7 +497,7 @@ def _underdetermined(system: System, run: _Synthesis, missing):
 
 def minimal_extra_inputs(system: System, known: set[int], targets, run: _Synthesis):
     """A set of extra inputs that makes every target computable, none of which can be dropped."""
-    inc = incidence(system)
+    inc = run.inc
     target_set = set(targets)
     # Candidates: the unknown variables connected to the targets, nearest first.
     order, seen = [], set(v for v in targets if not run.known[v])
@@ -528,7 +521,7 @@ def minimal_extra_inputs(system: System, known: set[int], targets, run: _Synthes
         candidates = candidates[:400]
 
     def reachable(extra) -> bool:
-        trial = _Synthesis(system, known | set(extra))
+        trial = _Synthesis(system, known | set(extra), inc=inc)
         trial.run()
         return all(trial.known[v] for v in targets)
 

@@ -8,7 +8,8 @@ from functools import cached_property
 import sympy as sp
 
 from ..diagnostics import Diagnostic, Span
-from ..flat.flatten import Assertion, FlatEquation, FlatRelation
+from ..flat.flatten import FlatEquation, FlatRelation
+from ..flat.templates import Assertion
 
 
 @dataclass(frozen=True, slots=True)

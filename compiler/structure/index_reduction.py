@@ -22,6 +22,7 @@ from dataclasses import dataclass, replace
 from ..diagnostics import Diagnostic, SpecError
 from ..flat.flatten import FlatEquation, FlatVar, System
 from ..flat.symbolic import der_name
+from .matching import augment, maximum_matching
 
 MAX_DIFFERENTIATIONS = 8
 
@@ -46,54 +47,6 @@ def reduce_index(system: System) -> System:
         return replace(system, overdetermined=tuple(getattr(graph, "overdetermined", ())))
     dummies = graph.dummy_derivatives()
     return graph.reduced(dummies)
-
-
-def augment(root: int, neighbours, assign: dict[int, int]):
-    """A shortest alternating path from equation `root` to a free variable, flipped into the
-    matching `assign` (variable -> equation): None; or, where there is none, the equations and
-    variables it visited in vain. Breadth first: on a chain the nearest free variable is near,
-    where a depth-first search walks the chain's whole matched part first."""
-    visited_vars: set[int] = set()
-    visited_eqs = [root]
-    came: dict[int, int] = {}  # equation -> the variable it is matched to, by which reached
-    parent: dict[int, int] = {}  # variable -> the equation that reached it
-    frontier = [root]
-    while frontier:
-        following = []
-        for e in frontier:
-            for v in neighbours(e):
-                if v in visited_vars:
-                    continue
-                visited_vars.add(v)
-                parent[v] = e
-                if v not in assign:  # flip the path back to the root
-                    while True:
-                        previous = came.get(e)
-                        assign[v] = e
-                        if previous is None:
-                            return None
-                        v, e = previous, parent[previous]
-                nxt = assign[v]
-                came[nxt] = v
-                visited_eqs.append(nxt)
-                following.append(nxt)
-        frontier = following
-    return visited_eqs, visited_vars
-
-
-def matching(equations, neighbours) -> dict[int, int]:
-    """equation -> variable of a maximum matching: greedy, then shortest augmenting paths."""
-    assign: dict[int, int] = {}
-    for e in equations:
-        for v in neighbours(e):
-            if v not in assign:
-                assign[v] = e
-                break
-    matched = set(assign.values())
-    for e in equations:
-        if e not in matched:
-            augment(e, neighbours, assign)
-    return {e: v for v, e in assign.items()}
 
 
 class _Graph:
@@ -187,7 +140,7 @@ class _Graph:
                 return [base[self.relation_eqs[-1 - e][1]]]
             return sorted({base[v] for v in self.eq_vars[e]})
 
-        matched = matching(eqs, classes)
+        matched = maximum_matching(eqs, classes)
         if len(matched) == len(eqs):
             return []
         owner = {v: e for e, v in matched.items()}
@@ -286,7 +239,7 @@ class _Graph:
                       if self.diff_to_var[v] != -1 and self.var_to_diff[v] == -1}
         while level_eqs:
             rank = {v: k for k, v in enumerate(sorted(level_vars, key=preference))}
-            chosen = matching(
+            chosen = maximum_matching(
                 level_eqs, lambda e: sorted((v for v in self.eq_vars[e] if v in rank),
                                             key=rank.__getitem__))
             if len(chosen) < len(level_eqs):

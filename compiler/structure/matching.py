@@ -1,47 +1,56 @@
 """Maximum bipartite matching of equations to unknowns, on integer graphs, without recursion
-(a chain-long loop has augmenting paths as long as the chain)."""
+(a chain-long loop has augmenting paths as long as the chain): the one matching of the planner,
+the start problem, the analyses' benches and index reduction (Pantelides' algorithm, which reads
+what a search visited in vain)."""
 
 from __future__ import annotations
 
 
 def maximum_matching(equations, neighbours) -> dict[int, int]:
-    """equation -> variable for a maximum matching. `neighbours(e)` lists e's candidate
-    variables; the result depends only on the order of both, so it is deterministic."""
-    var_of: dict[int, int] = {}
-    eq_of: dict[int, int] = {}
+    """equation -> variable for a maximum matching: greedy, then shortest augmenting paths.
+    `neighbours(e)` lists e's candidate variables; the result depends only on the order of
+    both, so it is deterministic."""
+    assign: dict[int, int] = {}  # variable -> equation
     for e in equations:  # greedy start: most equations match at once
         for v in neighbours(e):
-            if v not in eq_of:
-                var_of[e], eq_of[v] = v, e
+            if v not in assign:
+                assign[v] = e
                 break
+    matched = set(assign.values())
     for e in equations:
-        if e not in var_of:
-            _augment(e, neighbours, var_of, eq_of)
-    return var_of
+        if e not in matched:
+            augment(e, neighbours, assign)
+    return {e: v for v, e in assign.items()}
 
 
-def _augment(root, neighbours, var_of, eq_of) -> bool:
-    """Search an alternating path from the unmatched equation `root` to a free variable."""
-    visited: set[int] = set()
-    # each frame: (equation, iterator over its variables); `through` records the path
-    stack = [(root, iter(neighbours(root)))]
-    through: list[int] = []  # the variable by which each frame after the first was entered
-    while stack:
-        e, candidates = stack[-1]
-        for v in candidates:
-            if v in visited:
-                continue
-            visited.add(v)
-            if v not in eq_of:  # a free variable: flip the path
-                path_vars = through + [v]
-                for (eq, _), var in zip(stack, path_vars):
-                    var_of[eq], eq_of[var] = var, eq
-                return True
-            through.append(v)
-            stack.append((eq_of[v], iter(neighbours(eq_of[v]))))
-            break
-        else:
-            stack.pop()
-            if through:
-                through.pop()
-    return False
+def augment(root: int, neighbours, assign: dict[int, int]):
+    """A shortest alternating path from equation `root` to a free variable, flipped into the
+    matching `assign` (variable -> equation): None; or, where there is none, the equations and
+    variables it visited in vain. Breadth first: on a chain the nearest free variable is near,
+    where a depth-first search walks the chain's whole matched part first."""
+    visited_vars: set[int] = set()
+    visited_eqs = [root]
+    came: dict[int, int] = {}  # equation -> the variable it is matched to, by which reached
+    parent: dict[int, int] = {}  # variable -> the equation that reached it
+    frontier = [root]
+    while frontier:
+        following = []
+        for e in frontier:
+            for v in neighbours(e):
+                if v in visited_vars:
+                    continue
+                visited_vars.add(v)
+                parent[v] = e
+                if v not in assign:  # flip the path back to the root
+                    while True:
+                        previous = came.get(e)
+                        assign[v] = e
+                        if previous is None:
+                            return None
+                        v, e = previous, parent[previous]
+                nxt = assign[v]
+                came[nxt] = v
+                visited_eqs.append(nxt)
+                following.append(nxt)
+        frontier = following
+    return visited_eqs, visited_vars

@@ -28,11 +28,11 @@ import math
 
 import numpy as np
 
-from . import integrate as integrators
-from ..limits import beyond, how_many, limit
+from .. import support
 from ..errors import EventError, ModelError
+from ..limits import EVENT_ROUNDS, beyond, how_many, limit
+from . import integrate as integrators
 
-MAX_ROUNDS = 100
 MAX_EVENTS = 100_000  # in a run, unless `maxevents` says otherwise
 # chattering: this many events in a row within CHATTER_SPAN of the run's span (the events of a
 # condition that is switched back by what it switches, each a round-off apart)
@@ -143,8 +143,6 @@ class EventLoop:
         """The run's start at t (the first time event after it at `until`): the branches as they
         hold from t on, and the `sample`s of t fired (no other `when` fires at the start). The
         state after it."""
-        from .. import support
-
         right = self.after(t, until)
         support.capture_modes(lambda: self.evaluate(right, list(x), "derivatives"))
         if not sampled:
@@ -206,8 +204,6 @@ class EventLoop:
         """Apply the `when`s that turn true at t (and those of the sample instants `sampled`),
         with event iteration; the new state. The branches and the conditions after the event
         are evaluated at `at` (just after a time event), the bodies at t."""
-        from .. import support
-
         at = t if at is None else at
         x = np.array(x, dtype=float)
         # the branches of the `if`s as they are from this instant on: a `when` that reads one
@@ -218,9 +214,9 @@ class EventLoop:
         rounds = 0
         while firing:
             rounds += 1
-            if rounds > MAX_ROUNDS:
+            if rounds > EVENT_ROUNDS:
                 names = ", ".join(f"`{self.whens[k][0]}`" for k in sorted(set(firing)))
-                raise EventError(f"the event iteration does not settle in {MAX_ROUNDS} rounds: "
+                raise EventError(f"the event iteration does not settle in {EVENT_ROUNDS} rounds: "
                                  f"{names} keep firing", self.whens[firing[0]][1], t)
             values = self.evaluate(t, list(x), "actions")
             assigned: dict[int, int] = {}
@@ -253,8 +249,6 @@ class EventLoop:
 def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol, progress):
     """The states at `times` (len(times), n) of one member, with its events; a run that
     terminates fills the rest of the times with its last state, and returns where it ended."""
-    from .. import support
-
     try:
         return _integrate(loop, rhs, x0, times, corners, method, step, rtol, atol, progress)
     finally:
@@ -381,7 +375,7 @@ def _steps(f, t, x, edge, method, h, rtol, atol, jacobian=None):
             x = state_at(t)
             yield t, x, state_at
         return
-    import scipy.integrate
+    import scipy.integrate  # deferred: 0.5 s to import, and only a run needs it
 
     options = {"max_step": h} if h else {}
     if jacobian is not None and method != "rk45":

@@ -101,7 +101,7 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, j
     shrink = 1.0 / np.sqrt(batch)
     options = {"rtol": rtol * shrink, "atol": atol * shrink}
     if method in ("BDF", "Radau") and batch > 1:
-        from scipy.sparse import block_diag
+        from scipy.sparse import block_diag  # deferred: only a batch's Jacobian needs scipy
 
         options["jac_sparsity"] = block_diag([np.ones((n, n))] * batch)
     elif method == "LSODA" and batch > 1:
@@ -167,7 +167,7 @@ def jacobian_matrix(entries, n: int, members: int) -> np.ndarray:
 def _jacobian_for(jacobian, method, n, batch):
     """d der/dy of the whole batch in the form each solver takes: dense for one member; for
     several, block-diagonal sparse (BDF, Radau) or packed banded (LSODA, bands n - 1)."""
-    from scipy.sparse import bsr_matrix
+    from scipy.sparse import bsr_matrix  # deferred: only a batch's Jacobian needs scipy
 
     def dense_blocks(t, y):
         statistics["jacobians"] += 1
@@ -197,7 +197,7 @@ def _segment(fun, method, a, b, y, times, rows, out, max_step, resolution, optio
     where the model held, with steps of at most an eighth of the way to the failure, checking
     the model at every accepted state, until it passes the failure (then long steps again) or
     has pinned it down to `resolution`: then the model's own error stops the run at its time."""
-    import scipy.integrate
+    import scipy.integrate  # deferred: 0.5 s to import, and only a run needs it
 
     solver_class = getattr(scipy.integrate, method)
     batch_shape = out.shape[1:]

@@ -7,6 +7,8 @@ import os
 import textwrap
 from typing import TYPE_CHECKING
 
+import numpy as np
+
 if TYPE_CHECKING:  # results.py imports this module to draw
     from .results import Results
 
@@ -14,10 +16,10 @@ MAX_CURVES = 200  # a Monte-Carlo study beyond this is drawn as a band
 
 
 def _pyplot():
-    import matplotlib
+    import matplotlib  # deferred: 0.6 s to import, and only a plot needs it
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    import matplotlib.pyplot as plt  # once the backend is chosen
 
     return plt
 
@@ -36,8 +38,6 @@ def plot(results: Results, path: str) -> None:
 
 def figure(results: Results):
     """The figure of a run: one panel per recorded variable, one curve per member."""
-    import numpy as np
-
     plt = _pyplot()
 
     names = list(results.series)

@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
+import base64
 import csv
+import difflib
+import html
+import importlib
+import io
 import os
 import tempfile
+import time as clock
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .plots import figure, plot
 from .sweeps import Members
 
 
@@ -20,6 +27,21 @@ def event_times(log) -> list[float]:
         if not out or out[-1] != t:
             out.append(t)
     return out
+
+
+def results_of(model, times, series, members: Members, began: float, method: str, *,
+               events=None, event_rows=None, backend: str = "python", fallback=None) -> "Results":
+    """The one place a run's Results are made: what the model says of itself (its component,
+    units, title, documentation) with what the run found; `began` is the run's perf_counter at
+    its start."""
+    return Results(model.COMPONENT, times, series, members, model.UNITS,
+                   clock.perf_counter() - began, method, model.TITLE, events, event_rows,
+                   backend, fallback, model.DOCS)
+
+
+def stacked(model, runs: list[dict]) -> dict[str, np.ndarray]:
+    """The recorded series of members run one by one, as the columns of one family."""
+    return {name: np.column_stack([r[name] for r in runs]) for name in model.RECORD}
 
 
 @dataclass
@@ -47,8 +69,6 @@ class Results:
 
     def __getitem__(self, name: str) -> np.ndarray:
         if name not in self.series:
-            import difflib
-
             close = difflib.get_close_matches(str(name), list(self.series), n=1)
             raise KeyError(f"`{name}` is not recorded in this run"
                            + (f"; did you mean `{close[0]}`?" if close else "")
@@ -177,8 +197,6 @@ class Results:
     def plot(self, path: str | None = None):
         """The plot of `polesynth run --plot`: written to `path`, or returned as a matplotlib
         figure (in a notebook, shown)."""
-        from .plots import figure, plot
-
         if path is not None:
             plot(self, path)
             return None
@@ -186,18 +204,12 @@ class Results:
 
     def _repr_html_(self) -> str:
         """In Jupyter: the summary as a table, and the plot."""
-        import base64
-        import html
-        import io
-
-        from .plots import figure
-
         rows = "".join(f"<tr><td>{html.escape(line.strip())}</td></tr>"
                        for line in self.report().splitlines()[1:])
         fig = figure(self)
         buffer = io.BytesIO()
         fig.savefig(buffer, format="png", dpi=80)
-        import matplotlib.pyplot as plt
+        import matplotlib.pyplot as plt  # deferred: only a notebook's picture needs it
 
         plt.close(fig)
         image = base64.b64encode(buffer.getvalue()).decode()
@@ -242,8 +254,6 @@ class Results:
 
 
 def _need(module: str):
-    import importlib
-
     try:
         return importlib.import_module(module)
     except ImportError:

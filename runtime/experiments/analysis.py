@@ -12,13 +12,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..engine.sweeps import Members
+from ..model_api import bench_parameter
 from ..errors import ModelError
 from ..faults import model_faults
 from ..simulation import member_start, read_settings, run, steady_state
-
-
-def bench(kind: str, name: str) -> str:
-    return f"{kind}({name})"
 
 
 def bench_values(model, at: dict) -> dict:
@@ -26,7 +24,7 @@ def bench_values(model, at: dict) -> dict:
     the swept parameters at their defaults: an analysis runs one member."""
     out = {}
     for name, value in at.items():
-        out[bench("op", name) if name in model.INPUTS else name] = value
+        out[bench_parameter("op", name) if name in model.INPUTS else name] = value
     defaults = model.parameters(out)
     for name, *_ in model.sweeps(defaults):
         out.setdefault(name, float(np.ravel(defaults[name])[0]))
@@ -67,8 +65,8 @@ def operating_point(model, at: dict, time: float | None = None, x=None) -> Opera
     values = bench_values(model, at)
     p = model.parameters(values)
     if time is not None:
-        values.update({bench("follow", n): 1.0 for n in model.SOURCES})
-        values.update({bench("op", n): 0.0 for n in model.SOURCES})
+        values.update({bench_parameter("follow", n): 1.0 for n in model.SOURCES})
+        values.update({bench_parameter("op", n): 0.0 for n in model.SOURCES})
         s = _settings(model, model.parameters(values))
         if not time > s.start:
             raise ModelError(f"--time {time:g}: the run starts at {s.start:g} s; linearize at a "
@@ -78,10 +76,10 @@ def operating_point(model, at: dict, time: float | None = None, x=None) -> Opera
         return Operating(values, time, x, False)
     s = _settings(model, p, init="steady")
     evaluate = model.bind(p)
-    missing = [n for n in model.SOURCES if bench("op", n) not in values]
+    missing = [n for n in model.SOURCES if bench_parameter("op", n) not in values]
     if missing:  # the sources' values at the start
         x0 = np.array(model.initial_state(p), dtype=float)
-        values.update({bench("op", n): _variable(model, evaluate, s.start, x0, f"source({n})")
+        values.update({bench_parameter("op", n): _variable(model, evaluate, s.start, x0, f"source({n})")
                        for n in missing})
         p = model.parameters(values)
         evaluate = model.bind(p)
@@ -209,7 +207,7 @@ def _differences(model, point: Operating, p) -> np.ndarray:
     u = point.inputs(model)
     for j, name in enumerate(model.INPUTS):
         h = 1e-6 * max(abs(u[j]), 1e-6)
-        key = bench("op", name)
+        key = bench_parameter("op", name)
         base = float(point.values.get(key, p[key]))
         shifted = [model.parameters({**point.values, key: base + sign * h}) for sign in (1, -1)]
         full[:, n + j] = (values(point.x, shifted[0]) - values(point.x, shifted[1])) / (2 * h)
@@ -294,15 +292,13 @@ def simulated_response(model, at: dict, input: str, output: str, frequencies,
     fundamentals of output and input over the last four periods, by least squares. The
     frequencies run as families, those within an octave whose runs last within a factor of two
     of each other together: one run, each member on its own steps (in threads, natively)."""
-    from ..engine.sweeps import Members
-
     point = operating_point(model, at)
     decaying = [-v.real for v in lin.eigenvalues if v.real < 0]
     settle = 8 / min(decaying) if decaying else 0.0
     frequencies = np.asarray(frequencies, dtype=float)
     lasting = np.array([(max(2, math.ceil(settle * f)) + PERIODS_ANALYSED) / f
                         for f in frequencies])
-    key = bench("frequency", input)
+    key = bench_parameter("frequency", input)
     values = np.empty(len(frequencies), complex)
     order = list(np.argsort(-lasting))  # the longest runs first
     while order:
@@ -315,7 +311,7 @@ def simulated_response(model, at: dict, input: str, output: str, frequencies,
         times = np.append(np.arange(point.t, stop, step), stop)
         family = Members({key: frequencies[group]},
                          [f"{key}={f:.6g}" for f in frequencies[group]], False)
-        given = {**point.values, bench("amplitude", input): amplitude}
+        given = {**point.values, bench_parameter("amplitude", input): amplitude}
         given.pop(key, None)
         try:
             results = run(model, given, settings={"start": point.t, "stop": stop,
@@ -350,7 +346,7 @@ def _fundamental(t, y, f) -> complex:
 def _large_signal_gain(model, at, point: Operating, input, output, amplitude) -> float | None:
     """The static gain over the sine's swing: the steady states at the operating value plus
     and minus the amplitude (None where one of them does not exist)."""
-    op = model.parameters(point.values)[bench("op", input)]
+    op = model.parameters(point.values)[bench_parameter("op", input)]
     ends = []
     for sign in (1, -1):
         try:

@@ -47,7 +47,7 @@ def fit(model, times: np.ndarray, data: dict[str, np.ndarray], parameters: list[
         fixed: dict, backend: str | None = None) -> Fit:
     """Fit `parameters` so that the recorded columns match `data` (column -> values at
     `times`), the other parameters at `fixed` or their defaults."""
-    from scipy.optimize import least_squares
+    from scipy.optimize import least_squares  # deferred: 0.5 s to import
 
     names = [p.name for p in parameters]
     p0 = model.parameters(fixed)

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import hashlib
 import json
-import linecache
 import os
 import shutil
 import tempfile
@@ -23,11 +22,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import model_api
+from ..engine.results import Results, results_of
+from ..engine.sweeps import Members
 from ..errors import ModelError
 from ..hosts import module_digest
-from ..engine.results import Results
-from ..simulation import members_of, run
-from ..engine.sweeps import Members
+from ..native.functions import threads
+from ..simulation import members_of, read_settings, run
 
 CHUNK = 250  # members a chunk, unless told
 RESERVOIR = 4096  # members whose trajectories the percentiles come from, chosen at random
@@ -58,14 +59,8 @@ def module_from_source(source: str, name: str) -> types.ModuleType:
     """The generated module of `source`, compiled once a process."""
     digest = hashlib.sha256(source.encode()).hexdigest()[:24]
     if digest not in _MODULES:
-        module = types.ModuleType(f"polesynth_model_{digest}")
-        module.__file__ = name
-        module.__polesynth_source__ = source
-        linecache.cache[name] = (len(source), None, source.splitlines(True), name)
-        code = compile(source, name, "exec")
-        exec(code, module.__dict__)
-        module.__polesynth_code__ = [code]  # the native backend traces the same code
-        _MODULES[digest] = module
+        _MODULES[digest] = model_api.load(model_api.compile_source(source, name),
+                                          f"polesynth_model_{digest}", name, source)
     return _MODULES[digest]
 
 
@@ -261,7 +256,7 @@ def run_study(model, given: dict, chunk: int = CHUNK, workers: int | None = None
     names = list(model.RECORD)
     store = None
     if folder is not None:
-        hosts = [module_digest(m, d) for m, d in getattr(model, "HOSTS", [])]
+        hosts = [module_digest(m, d) for m, d in model.HOSTS]
         key = hashlib.sha256(json.dumps([source, hosts, sorted(given.items()), members.size,
                                          chunk, backend, trajectories]).encode()).hexdigest()[:24]
         store = Folder(folder, {"key": key, "spec": spec, "component": model.COMPONENT,
@@ -311,10 +306,8 @@ def run_study(model, given: dict, chunk: int = CHUNK, workers: int | None = None
         raise
     results = None
     if store is None:
-        results = Results(model.COMPONENT, times, series, members, model.UNITS,
-                          clock.perf_counter() - began, read_method(model, given),
-                          getattr(model, "TITLE", ""), backend=state["engine"],
-                          fallback=state["fallback"], docs=getattr(model, "DOCS", {}))
+        results = results_of(model, times, series, members, began, read_method(model, given),
+                             backend=state["engine"], fallback=state["fallback"])
     else:
         store.write_summary(_summary_arrays(summary, times, members))
     return Study(results, summary, times, members, state["engine"], state["fallback"],
@@ -322,13 +315,11 @@ def run_study(model, given: dict, chunk: int = CHUNK, workers: int | None = None
 
 
 def read_method(model, given) -> str:
-    from ..simulation import read_settings
-
     return read_settings(model, model.parameters(given)).method
 
 
 def _source(model) -> str:
-    return model.__polesynth_source__
+    return model_api.source_of(model)
 
 
 def _here(model, source, given, tasks, monte_carlo, backend, workers, scheduler, arrived,
@@ -344,7 +335,7 @@ def _here(model, source, given, tasks, monte_carlo, backend, workers, scheduler,
 def _on_dask(model, source, given, tasks, monte_carlo, backend, workers, scheduler, arrived,
              progress):
     try:
-        from dask.distributed import Client, LocalCluster, as_completed
+        from dask.distributed import Client, LocalCluster, as_completed  # an optional extra
     except ImportError:
         raise ModelError("studies on Dask need dask and distributed: pip install "
                          "'polesynth[dask]'") from None
@@ -354,7 +345,6 @@ def _on_dask(model, source, given, tasks, monte_carlo, backend, workers, schedul
             client = Client(scheduler, timeout="20s")
         else:
             # each worker process its share of the cores, not every core for its threads
-            from ..native.backend import threads
 
             share = max(1, threads() // workers)
             cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,

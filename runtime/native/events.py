@@ -8,13 +8,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import support
+from ..engine.events import EventLoop, crossed, last_side
 from ..engine.integrate import FIXED
-from .backend import (MAX_STEPS, STEPS, IntegratorFailed, Native, bound_env, check_assertions,
-                     evaluate, quiet, repair, sundials_reason, tears_solved)
+from ..limits import MODE_ROUNDS
+from . import integrators
+from .functions import STEPS, Native, evaluate
+from .integrators import MAX_STEPS
+from .run import IntegratorFailed, check_assertions, quiet, repair, sundials_reason, tears_solved
+from .trace import bound_env
 
 LOCATE_POINTS = 32  # the grid of a round of locating an event
 MAX_STALLS = 20  # events in a row without the time moving on
-SETTLE = 10  # rounds of settling the branches where an event was located
 RETRY_STEPS = 2_000  # the steps to a sample of a stretch toward where one failed
 
 
@@ -25,9 +30,6 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
     time-scaled integration over a grid, and the `when`s fire as on the Python backend (its
     event loop, with the Python model). (the recorded values (values, samples), the states
     (samples, n), the event log, the states on both sides of each event, where the run ended)."""
-    from .. import support
-    from ..engine.events import EventLoop, crossed, last_side
-
     python = model.bind(p)
     loop = EventLoop(model, lambda t, x, want: python(t, list(x), want), p, s)
     loop.located = None  # the native loop's own: the event it located last (_Located)
@@ -141,8 +143,9 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
         # toward where the integrator failed, a failure costs fewer steps
         steps = MAX_STEPS if loop.failed is None else RETRY_STEPS
         try:
-            xs, zs = _integrate(native, lambda retry: native.scaled(count, s, width * _xdot(
-                native, t, x, z, pp), steps) if retry else native.scaled(count, s, None, steps),
+            xs, zs = _integrate(native, lambda retry: integrators.scaled(
+                native, count, s, width * _xdot(native, t, x, z, pp), steps) if retry
+                else integrators.scaled(native, count, s, None, steps),
                 t, x, z, np.concatenate([pp, [t, width]]),
                 f"between t = {t:g} and {grid[-1]:g} s")
             break
@@ -227,7 +230,7 @@ class _Located:
     def at(cls, native, t, x, z, pp):
         first = len(pp) - 1 - len(native.discrete) - len(native.mode_keys)
         rows = slice(first, first + len(native.mode_keys))
-        for _ in range(SETTLE):
+        for _ in range(MODE_ROUNDS):  # settling the branches where an event was located
             branches = [float(bool(v)) for v in evaluate(native.relations, t, x, z, pp)[0].ravel()]
             if branches == list(pp[rows]):
                 break
@@ -270,8 +273,8 @@ def _fixed_until_event(native, loop, t, x, z, modes, edge, times, params, keep, 
     P = params(modes, 0.0)[:-1]
     count = len(ends)
     dts = ends - starts
-    xs, zs, off = evaluate(native.steps(s.method, 1, count), starts[None, :], dts[None, :],
-                           np.nextafter(starts + dts, starts)[None, :], x, z, P)
+    xs, zs, off = evaluate(integrators.steps(native, s.method, 1, count), starts[None, :],
+                           dts[None, :], np.nextafter(starts + dts, starts)[None, :], x, z, P)
     if np.any(off > 0):
         t_bad = float(starts[int(np.argmax(off.ravel() > 0))])
         raise IntegratorFailed(f"the native `{s.method}` step from t = {t_bad:g} s left the loop "
@@ -315,7 +318,7 @@ def _partial_steps(native, method, starts, ends, x, z, P):
     dts = ends - starts
     pp = np.vstack([np.repeat(P[:, None], len(ends), axis=1),
                     np.nextafter(starts + dts, starts)[None, :]])
-    xs, zs, _ = evaluate(native.partial_steps(method, len(ends)), starts[None, :],
+    xs, zs, _ = evaluate(integrators.partial_steps(native, method, len(ends)), starts[None, :],
                          dts[None, :], x, z, pp)
     return xs, zs
 
@@ -402,12 +405,13 @@ def _xdot(native, t, x, z, pp):
 def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
     """The earliest crossing of `changed` in (a, b], on rounds of the time-scaled integration
     from the last point before it. (its time, the states and tears there, which crossing)."""
-    locate = native.scaled(LOCATE_POINTS, s)
+    locate = integrators.scaled(native, LOCATE_POINTS, s)
 
     def points(a, ts, at):
         width = ts[-1] - a
-        xs, zs = _integrate(native, lambda retry: native.scaled(LOCATE_POINTS, s, width * _xdot(
-            native, a, *at, pp)) if retry else locate, a, *at, np.concatenate([pp, [a, width]]),
+        xs, zs = _integrate(native, lambda retry: integrators.scaled(
+            native, LOCATE_POINTS, s, width * _xdot(native, a, *at, pp)) if retry else locate,
+            a, *at, np.concatenate([pp, [a, width]]),
             f"locating an event between t = {a:g} and {ts[-1]:g} s")
         return xs, zs, evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
 
