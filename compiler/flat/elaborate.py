@@ -349,7 +349,7 @@ class _Paths:
             return replace(e, cond=self.expr(e.cond, env, element),
                            then=self.expr(e.then, env, element),
                            else_=self.expr(e.else_, env, element))
-        if isinstance(e, ast.Call) and e.func == "interp":
+        if isinstance(e, ast.Call) and e.func == "interp" and e.func not in self.ctype.functions:
             # the points may be whole array parameters: their elements, as a literal
             args = [self.expr(e.args[0], env, element)] + [
                 ast.ArrayLit(tuple(ast.Path((n,), a.span) for n in self.v.elements(a.parts[0])),

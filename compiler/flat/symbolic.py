@@ -195,7 +195,7 @@ class ToSympy:
                                 (self(e.else_, bound), True))
         if isinstance(e, ast.ArrayLit):
             return sp.Tuple(*[self(a, bound) for a in e.items])
-        if isinstance(e, ast.Call) and e.func == "table":
+        if isinstance(e, ast.Call) and e.func == "table" and e.func not in self.functions:
             times, values = read_table(self.directory, e)
             return interp(self(e.args[0], bound), sp.Tuple(*times), sp.Tuple(*values))
         if isinstance(e, ast.Call):

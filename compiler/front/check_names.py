@@ -164,7 +164,8 @@ class ExpressionChecker:
                 self.reporter.error("`sample(t0, dt)` is true at its instants only: it stands "
                                     "only as the whole condition of a `when`", node.span)
                 continue
-            if isinstance(node, ast.Call) and node.func in builtins.TABLES:
+            if isinstance(node, ast.Call) and node.func in builtins.TABLES \
+                    and node.func not in self.ctype.functions:
                 self._table_call(node, allowed, where, names)
                 continue
             if isinstance(node, ast.Time):

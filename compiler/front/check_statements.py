@@ -98,7 +98,7 @@ class StatementChecker:
         if loop.index in self.ctx.indices:
             self.reporter.error(f"`{loop.index}` is already the index of an enclosing `for`; "
                                 "choose another name", loop.index_span)
-        elif self.ctype.member(loop.index) is not None or loop.index in builtins.CONSTANTS:
+        elif self.ctype.member(loop.index) is not None:
             self.reporter.error(f"the index `{loop.index}` hides a name of `{self.ctype.short}`;"
                                 " choose another name", loop.index_span)
         outer = self.ctx.indices

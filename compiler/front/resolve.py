@@ -9,7 +9,6 @@ import those names from here.
 
 from __future__ import annotations
 
-from . import builtins
 from . import syntax as ast
 from ..diagnostics import Reporter, Span, did_you_mean
 from .check_names import CheckContext, DeclarationChecker, ExpressionChecker
@@ -234,9 +233,6 @@ def _add_own(ctype: ComponentType, comp: ast.Component, reporter: Reporter) -> N
                 reporter.error(f"`{name}` is declared twice in `{comp.name}`", stmt.span,
                                notes=[("first declared here", own[name])])
                 continue
-            if name in builtins.CONSTANTS:
-                reporter.error(f"`{name}` is a built-in constant; choose another name", stmt.span)
-                continue
             if name in inherited:
                 if isinstance(stmt, ast.Param) and name in ctype.params:
                     own[name] = stmt.span
@@ -251,9 +247,6 @@ def _add_own(ctype: ComponentType, comp: ast.Component, reporter: Reporter) -> N
             own[name] = stmt.span
             table[name] = stmt
         elif isinstance(stmt, ast.FnDecl):
-            if stmt.name in builtins.FUNCTIONS or stmt.name in builtins.SOURCES:
-                reporter.error(f"`{stmt.name}` is a built-in function; choose another name",
-                               stmt.span)
             ctype.functions[stmt.name] = stmt
         elif type(stmt) in _STATEMENT_LISTS:
             getattr(ctype, _STATEMENT_LISTS[type(stmt)]).append(stmt)
