@@ -54,3 +54,47 @@ def test_a_goal_reads_a_parameter_named_like_a_constant(cli, write):
     r = cli("compute", path, "--set", "x=3")
     assert r.code == 0, r.err
     assert values(r.out)["y"] == pytest.approx(6)
+
+
+TERMINATES = """
+component Fall {
+    param g = 9.81;
+    var h, v;
+    init h = 1;
+    der(h) = v;
+    der(v) = -g;
+    when h <= 0 { terminate("hit the ground"); }
+    simulate { stop = 3; output = 0.01; record = (h); }
+}
+"""
+
+
+@pytest.mark.parametrize("backend", ["native", "python"])
+def test_terminate_says_when_and_why_in_the_summary_the_api_and_the_npz(cli, write, backend):
+    import numpy as np
+
+    from polesynth import load
+
+    path = write("fall.spec", TERMINATES)
+    at = (2 / 9.81) ** 0.5  # h = 1 - g t^2/2 reaches 0
+    r = cli("run", path, "--backend", backend, "--out", path.with_suffix(".npz"))
+    assert r.code == 0, r.err
+    line = next(x for x in r.out.splitlines() if x.startswith("terminated at t = "))
+    time, message = line[len("terminated at t = "):].split(" s: ")
+    assert float(time) == pytest.approx(at, rel=1e-5) and message == "hit the ground"
+    assert line == f"terminated at t = {float(time):.6g} s: hit the ground"
+    data = np.load(path.with_suffix(".npz"))
+    assert float(data["terminated_time"]) == pytest.approx(at, rel=1e-5)
+    assert str(data["terminated_message"]) == "hit the ground"
+    results = load(path).run(backend=backend)
+    assert results.terminated[1] == "hit the ground"
+    assert results.terminated[0] == pytest.approx(at, rel=1e-5)
+
+
+def test_a_run_that_does_not_terminate_says_nothing_of_it(cli, write):
+    from polesynth import load
+
+    path = write("free.spec", TERMINATES.replace("stop = 3", "stop = 0.2"))
+    r = cli("run", path)
+    assert r.code == 0 and "terminated" not in r.out
+    assert load(path).run().terminated is None

@@ -29,6 +29,10 @@ def event_times(log) -> list[float]:
     return out
 
 
+# how the event log writes the end of a run by `terminate("message")`
+TERMINATE = "terminate: "
+
+
 def results_of(model, times, series, members: Members, began: float, method: str, *,
                events=None, event_rows=None, backend: str = "python", fallback=None) -> "Results":
     """The one place a run's Results are made: what the model says of itself (its component,
@@ -61,6 +65,15 @@ class Results:
     backend: str = "python"  # or the native engine that ran it: "IDAS", "CVODES"
     fallback: str | None = None  # why the native backend did not apply, where it was asked for
     docs: dict = field(default_factory=dict)  # name -> its documentation in the spec
+
+    @property
+    def terminated(self):
+        """Where `terminate` ended the run: (time, message), or None; of a family, that of each
+        member, in order."""
+        ends = [next(((t, what[len(TERMINATE):]) for t, what, _ in reversed(log)
+                      if what.startswith(TERMINATE)), None) for log in self.events or []]
+        ends += [None] * (self.members.size - len(ends))
+        return ends[0] if self.members.size == 1 else ends
 
     def column_names(self, name: str) -> list[str]:
         if self.members.size == 1 and not self.members.labels[0]:
@@ -151,6 +164,13 @@ class Results:
             arrays["events_member"] = np.array([r[0] for r in rows], dtype=int)
             arrays["events_time"] = np.array([r[1] for r in rows], dtype=float)
             arrays["events_what"] = np.array([r[2] for r in rows], dtype=str)
+        ends = [self.terminated] if self.members.size == 1 else self.terminated
+        if any(end is not None for end in ends):  # a single run's as scalars, a family's by member
+            times = [end[0] if end else np.nan for end in ends]
+            messages = [end[1] if end else "" for end in ends]
+            one = self.members.size == 1
+            arrays["terminated_time"] = np.array(times[0] if one else times, dtype=float)
+            arrays["terminated_message"] = np.array(messages[0] if one else messages, dtype=str)
         for name, values in self.series.items():
             arrays[name] = values
         for name, values in self.members.values.items():
@@ -240,6 +260,11 @@ class Results:
         engine = f" (native: {self.backend})" if self.backend != "python" else ""
         lines.append(f"{self.component}: {what}, t = {self.times[0]:g} .. {self.times[-1]:g} s, "
                      f"{self.method}{engine}{events}, {self.seconds:.2f} s")
+        ends = [self.terminated] if size == 1 else self.terminated
+        for label, end in zip(self.members.labels, ends):
+            if end is not None:
+                lines.append(f"terminated at t = {end[0]:.6g} s: {end[1]}"
+                             + (f" (for {label})" if size > 1 else ""))
         if self.members.monte_carlo:
             for name, s in self.summary().items():
                 unit = f" {self.units[name]}" if name in self.units else ""
