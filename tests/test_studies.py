@@ -128,6 +128,7 @@ def test_an_interrupted_study_resumes_without_rerunning_its_chunks(spec, single,
     assert_summary_is(summary_of(folder), single)
     other = polesynth("run", spec, "--out", folder, "--chunk", "60", "--resume")
     assert other.returncode == 1 and "holds a different study" in other.stderr
+    assert "(the chunk size: 50 there, 60 here)" in other.stderr
 
 
 def test_chunks_of_another_study_are_never_mixed_in(spec, single, tmp_path):

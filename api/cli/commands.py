@@ -7,14 +7,14 @@ import json
 import math
 import os
 import sys
-import tempfile
 
 from ..compiler.build import compile_model
-from ..compiler.diagnostics import Diagnostic, Span, SpecError, error, render
+from ..compiler.diagnostics import Diagnostic, Span, SpecError, did_you_mean, error, render
 from ..compiler.front.resolve import ComponentType, Program, load_program
 from ..compiler import compiling
 from ..inputs import check_sets
 from ..runtime.engine.plots import plot
+from ..runtime.engine.results import publish, temporary_beside
 from ..runtime.errors import ModelError
 from ..runtime.experiments import studies
 from ..runtime.simulation import compute as evaluate_goal
@@ -98,12 +98,13 @@ def run(args) -> int:
     model = compiled.module
     values = parse_sets(args.set)
     check_sets(model, values)
+    panels = _plot_variables(args, model)
     if folder or args.workers or args.scheduler:
         return _study(args, model, values, folder)
     try:
         with Progress(model.COMPONENT) as progress:
             results = simulate(model, values, progress, args.backend)
-        _write_outputs(args, results)
+        _write_outputs(args, results, panels)
     except ModelError as exc:
         raise model_error(exc) from None
     if results.fallback is not None:
@@ -115,37 +116,48 @@ def run(args) -> int:
     return 0
 
 
-def _write_outputs(args, results) -> None:
+def _plot_variables(args, model) -> list[str] | None:
+    """--plot-vars: recorded names, checked before the run."""
+    if args.plot_vars is None:
+        return None
+    if not args.plot:
+        raise error("--plot-vars chooses the panels of a plot: give --plot FILE too")
+    names = [n.strip() for n in args.plot_vars.split(",") if n.strip()]
+    if not names:
+        raise error("--plot-vars: name at least one recorded variable (a,b)")
+    for name in names:
+        if name not in model.RECORD:
+            raise error(f"--plot-vars {name}: `{name}` is not recorded by this run"
+                        + did_you_mean(name, model.RECORD)
+                        + " (the `record` of the `simulate` block chooses what is)")
+    return names
+
+
+def _write_outputs(args, results, panels=None) -> None:
     """The results (--out) and the plot (--plot), both or neither: each is written into a
     temporary file beside its place and moved there once both are written, so that a run
     whose plot cannot be written leaves no results file that looks like its output."""
     wanted = [(flag, path, write) for flag, path, write in
               (("--out", args.out, results.write), ("--plot", args.plot,
-                                                      lambda p: plot(results, p))) if path]
+                                                      lambda p: plot(results, p, panels))) if path]
     written: list[tuple[str, str]] = []
     try:
         for flag, path, write in wanted:
             try:
                 if os.path.isdir(path):
                     raise IsADirectoryError(errno.EISDIR, "it is a folder")
-                directory = os.path.dirname(os.path.abspath(path))
                 try:
-                    os.makedirs(directory, exist_ok=True)
+                    tmp = temporary_beside(path)
                 except FileExistsError:
+                    directory = os.path.dirname(os.path.abspath(path))
                     raise NotADirectoryError(errno.ENOTDIR, f"`{directory}` is no folder") \
                         from None
-                fd, tmp = tempfile.mkstemp(dir=directory, prefix=".polesynth-",
-                                           suffix=os.path.splitext(path)[1])
-                os.close(fd)
                 written.append((tmp, path))
                 write(tmp)
             except OSError as exc:
                 raise error(f"{flag} {path}: cannot write it: {exc.strerror or exc}") from None
-        umask = os.umask(0)
-        os.umask(umask)
         for tmp, path in written:
-            os.chmod(tmp, 0o666 & ~umask)  # an ordinary file, not mkstemp's private one
-            os.replace(tmp, path)
+            publish(tmp, path)
         written.clear()
     finally:
         for tmp, _ in written:

@@ -53,6 +53,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--out", metavar="FILE", help="write results as CSV (.csv) or NumPy (.npz); "
                      "any other name is a study's results folder, written chunk by chunk")
     run.add_argument("--plot", metavar="FILE", help="write a plot as PNG (.png) or SVG (.svg)")
+    run.add_argument("--plot-vars", metavar="A,B", help="the plot's panels: these recorded "
+                     "variables, in this order (default: every recorded variable)")
     run.add_argument("--backend", choices=("native", "python"),
                      help="native (compiled, the default where it applies) or python; "
                           "overrides the simulate block's `backend`")

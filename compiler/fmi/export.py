@@ -28,6 +28,7 @@ from jinja2 import Environment, FileSystemLoader
 from ...runtime import limits, model_api, newton
 from ...runtime.native import trace as trace_module
 from ...runtime.native.machine_code import c_compiler
+from ...runtime.engine.results import write_atomically
 from ...runtime.simulation import member_start, read_settings, run
 from .. import __version__
 from ..build import compile_bench
@@ -420,17 +421,11 @@ def _build(sources: str, work: str, identifier: str) -> tuple[str | None, str | 
 
 
 def _zip(folder: str, path: str) -> None:
-    directory = os.path.dirname(os.path.abspath(path))
-    os.makedirs(directory, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".polesynth-", suffix=".fmu")
-    os.close(fd)
-    try:
+    def into(tmp):
         with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED) as z:
             for root, _, files in os.walk(folder):
                 for name in sorted(files):
                     full = os.path.join(root, name)
                     z.write(full, os.path.relpath(full, folder))
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+
+    write_atomically(path, into)

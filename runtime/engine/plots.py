@@ -32,16 +32,29 @@ def _save(fig, path: str) -> None:
     _pyplot().close(fig)
 
 
-def plot(results: Results, path: str) -> None:
-    _save(figure(results), path)
+# the time axis's unit by the run's length: (below this many seconds, the unit, its seconds)
+TIME_UNITS = ((1.0, "ms", 1e-3), (300.0, "s", 1.0), (3 * 3600.0, "min", 60.0),
+              (float("inf"), "h", 3600.0))
 
 
-def figure(results: Results):
-    """The figure of a run: one panel per recorded variable, one curve per member."""
+def time_unit(span: float) -> tuple[str, float]:
+    """The unit a time axis of `span` seconds reads best in, and its length in seconds."""
+    return next((unit, seconds) for below, unit, seconds in TIME_UNITS if span < below)
+
+
+def plot(results: Results, path: str, names: list[str] | None = None) -> None:
+    _save(figure(results, names), path)
+
+
+def figure(results: Results, names: list[str] | None = None):
+    """The figure of a run: one panel per recorded variable (those of `names`, in that order,
+    where given), one curve per member; the time in ms, s, min or h by the run's length."""
     plt = _pyplot()
 
-    names = list(results.series)
+    names = list(results.series) if names is None else list(names)
     times, series = results.with_event_rows()
+    unit_of_time, seconds = time_unit(float(times[-1] - times[0]) if len(times) else 0.0)
+    times = times / seconds
     fig, axes = plt.subplots(len(names), 1, sharex=True, figsize=(8, 2.4 * len(names) + 0.6),
                              squeeze=False)
     labels = results.members.labels
@@ -57,10 +70,11 @@ def figure(results: Results):
         unit = results.units.get(name)
         ax.set_ylabel(f"{name} [{unit}]" if unit else name)
         ax.grid(True, alpha=0.3)
+        ax.ticklabel_format(axis="y", useOffset=False)  # a flat curve reads as its value
         if values.shape[1] > 1 and values.shape[1] <= 12 or results.members.monte_carlo and \
                 values.shape[1] > MAX_CURVES:
             ax.legend(fontsize="small", loc="best")
-    axes[-1, 0].set_xlabel("time [s]")
+    axes[-1, 0].set_xlabel(f"time [{unit_of_time}]")
     title = f"{results.component}: {results.title}" if results.title else results.component
     fig.suptitle(textwrap.fill(title, 90), fontsize="medium")
     fig.tight_layout()
@@ -110,14 +124,16 @@ def fitted(result, path: str, title: str, units: dict) -> None:
     for record in result.results.series:
         for k, column in enumerate(result.results.column_names(record)):
             runs[column] = result.results.series[record][:, k]
+    unit_of_time, seconds = time_unit(float(result.results.times[-1] - result.results.times[0]))
     for ax, column in zip(axes[:, 0], columns):
         times, values = result.data[column]
-        ax.plot(times, values, ".", ms=3, label="data")
-        ax.plot(result.results.times, runs[column], lw=1.4, label="fit")
+        ax.plot(times / seconds, values, ".", ms=3, label="data")
+        ax.plot(result.results.times / seconds, runs[column], lw=1.4, label="fit")
         record = column.partition("[")[0]
         ax.set_ylabel(f"{column} [{units[record]}]" if record in units else column)
         ax.grid(True, alpha=0.3)
+        ax.ticklabel_format(axis="y", useOffset=False)
         ax.legend(fontsize="small")
-    axes[-1, 0].set_xlabel("time [s]")
+    axes[-1, 0].set_xlabel(f"time [{unit_of_time}]")
     fig.suptitle(f"{title}: fitted", fontsize="medium")
     _save(fig, path)

@@ -29,6 +29,38 @@ def event_times(log) -> list[float]:
     return out
 
 
+def temporary_beside(path: str) -> str:
+    """A new empty file in the folder of `path` (made where missing), to be written and then
+    published in its place: a file that is never seen half-written."""
+    directory = os.path.dirname(os.path.abspath(path))
+    os.makedirs(directory, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".polesynth-",
+                               suffix=os.path.splitext(path)[1])
+    os.close(fd)
+    return tmp
+
+
+def publish(tmp: str, path: str) -> None:
+    """The written temporary file moved to `path`, with the mode an ordinary file of the user
+    gets (the umask's, not mkstemp's private 0600)."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)
+    os.replace(tmp, path)
+
+
+def write_atomically(path: str, writer) -> None:
+    """writer(a temporary path) writes the file, then it takes the place of `path`; a writer
+    that fails leaves nothing behind."""
+    tmp = temporary_beside(path)
+    try:
+        writer(tmp)
+        publish(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
 # how the event log writes the end of a run by `terminate("message")`
 TERMINATE = "terminate: "
 
@@ -91,25 +123,7 @@ class Results:
     def write(self, path: str) -> None:
         """CSV for `.csv`, NumPy for `.npz`; written to a temporary file first, so that a run
         that fails midway never leaves a file that looks complete."""
-        if path.endswith(".npz"):
-            self._atomic(path, self._write_npz)
-        else:
-            self._atomic(path, self._write_csv)
-
-    def _atomic(self, path, writer):
-        directory = os.path.dirname(os.path.abspath(path))
-        os.makedirs(directory, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=directory, prefix=".polesynth-", suffix=os.path.splitext(path)[1])
-        os.close(fd)
-        try:
-            writer(tmp)
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)  # as an ordinary file, not mkstemp's private one
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.remove(tmp)
+        write_atomically(path, self._write_npz if path.endswith(".npz") else self._write_csv)
 
     def _write_csv(self, path):
         with open(path, "w", newline="") as f:
@@ -214,13 +228,23 @@ class Results:
                           attrs={"component": self.component, "title": self.title,
                                  "method": self.method, "backend": self.backend})
 
-    def plot(self, path: str | None = None):
+    def plot(self, path: str | None = None, variables: list[str] | None = None):
         """The plot of `polesynth run --plot`: written to `path`, or returned as a matplotlib
-        figure (in a notebook, shown)."""
+        figure (in a notebook, shown); `variables` chooses the panels (default: every recorded
+        variable)."""
+        names = None if variables is None else self.recorded_names(variables, "variables")
         if path is not None:
-            plot(self, path)
+            plot(self, path, names)
             return None
-        return figure(self)
+        return figure(self, names)
+
+    def recorded_names(self, names, what: str) -> list[str]:
+        """`names` checked to be recorded (a KeyError that suggests the nearest, else)."""
+        for name in names:
+            self[name]
+        if not names:
+            raise KeyError(f"{what}: name at least one recorded variable")
+        return list(names)
 
     def _repr_html_(self) -> str:
         """In Jupyter: the summary as a table, and the plot."""

@@ -15,7 +15,6 @@ import hashlib
 import json
 import os
 import shutil
-import tempfile
 import time as clock
 import types
 from dataclasses import dataclass
@@ -23,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import model_api
-from ..engine.results import Results, results_of
+from ..engine.results import Results, results_of, write_atomically
 from ..engine.sweeps import Members
 from ..errors import ModelError
 from ..hosts import module_digest
@@ -146,16 +145,40 @@ class Summary:
 
 
 def _atomic(path: str, write) -> None:
-    directory = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=".polesynth-")
-    os.close(fd)
-    try:
+    """write(an open binary file) writes the file at `path`, seen whole or not at all."""
+    def into(tmp):
         with open(tmp, "wb") as f:
             write(f)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+
+    write_atomically(path, into)
+
+
+def _digest(text: str) -> str:
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _differences(found: dict, manifest: dict) -> str:
+    """What differs between the study of a folder's manifest and this one, in words."""
+    theirs, ours = found.get("parts"), manifest["parts"]
+    if not isinstance(theirs, dict):
+        return "another spec, host module, parameters, members or chunks"
+    out = []
+    for name, value in ours.items():
+        there = theirs.get(name)
+        if json.loads(json.dumps(value)) == there:
+            continue
+        if name in ("model", "host modules"):
+            out.append(f"another {name[:-1] if name.endswith('s') else name}"
+                       + (" (the spec or the compiler changed)" if name == "model" else ""))
+        else:
+            out.append(f"the {name}: {_shown(there)} there, {_shown(value)} here")
+    return "; ".join(out) or "another study"
+
+
+def _shown(value) -> str:
+    if isinstance(value, list):
+        return ", ".join(f"{n}={v:g}" for n, v in value) or "none"
+    return "none" if value is None else str(value)
 
 
 class Folder:
@@ -183,9 +206,10 @@ class Folder:
                 raise ModelError(f"--resume: {path} holds no study to continue (no readable "
                                  "manifest.json)")
             if found.get("key") != manifest["key"]:
-                raise ModelError(f"--resume: {path} holds a different study (another spec, "
-                                 "host module, parameters, members or chunks); continue it with "
-                                 "the same command, or start this one in another folder")
+                raise ModelError(f"--resume: {path} holds a different study "
+                                 f"({_differences(found, manifest)}); "
+                                 "continue it with the same command, or start this one in "
+                                 "another folder")
         else:
             leftovers = sorted(n for n in os.listdir(path)
                                if n == "manifest.json" or n.startswith("chunk-")) \
@@ -259,9 +283,14 @@ def run_study(model, given: dict, chunk: int = CHUNK, workers: int | None = None
         hosts = [module_digest(m, d) for m, d in model.HOSTS]
         key = hashlib.sha256(json.dumps([source, hosts, sorted(given.items()), members.size,
                                          chunk, backend, trajectories]).encode()).hexdigest()[:24]
+        # what the key is made of, each part on its own: a refused --resume says which differs
+        parts = {"model": _digest(source), "host modules": _digest(json.dumps(hosts)),
+                 "parameters set": sorted(given.items()), "members": members.size,
+                 "chunk size": chunk, "backend": backend, "trajectories": trajectories}
         store = Folder(folder, {"key": key, "spec": spec, "component": model.COMPONENT,
                                 "given": given, "members": members.size, "chunk": chunk,
-                                "record": names, "trajectories": trajectories}, resume)
+                                "record": names, "trajectories": trajectories,
+                                "parts": parts}, resume)
     done = store.finished(chunks) if store is not None else []
     todo = [c for c in chunks if c not in done]
     summary = series = times = None
