@@ -10,7 +10,10 @@ import math
 import numpy as np
 
 from .compiler.diagnostics import Diagnostic, Span, SpecError, did_you_mean, error
+from .compiler.front.builtins import METHODS
 from .runtime import model_api
+from .runtime.errors import ModelError
+from .runtime.simulation import read_settings
 
 
 def check_sets(module, values: dict, goal_inputs=()):
@@ -30,6 +33,8 @@ def check_sets(module, values: dict, goal_inputs=()):
         if numbers is None or numbers.ndim or not np.isfinite(numbers):
             raise error(f"--set {name}: the value must be a finite number, not {value!r} (a "
                         "family of values is a `sweep` of the `simulate` block)")
+        if name in module.TYPES:
+            _typed_value(name, module.TYPES[name], value)
         if name in module.CONSTANTS:
             raise error(f"--set {name}: `{name}` is a constant, fixed when compiling; only "
                         "parameters can be set (declare it as a `param`)")
@@ -43,6 +48,26 @@ def check_sets(module, values: dict, goal_inputs=()):
         raise SpecError(missing)
 
 
+def _typed_value(name: str, kind: str, value) -> None:
+    """An Integer parameter takes a whole number written without a point (a Python int), a
+    Boolean true, false, 1 or 0."""
+    if kind == "Boolean" and not (isinstance(value, (bool, np.bool_)) or (
+            isinstance(value, (int, np.integer)) and value in (0, 1))):
+        raise error(f"--set {name}: `{name}` is a Boolean; give it true, false, 1 or 0, not "
+                    f"{_shown(value)}")
+    if kind == "Integer" and (isinstance(value, (bool, np.bool_))
+                              or not isinstance(value, (int, np.integer))):
+        raise error(f"--set {name}: `{name}` is an Integer, and {_shown(value)} is "
+                    f"{'a Boolean' if isinstance(value, (bool, np.bool_)) else 'a Real'}; give "
+                    "a whole number without a point")
+
+
+def _shown(value) -> str:
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    return f"`{value}`"
+
+
 def _unset(name: str, declared, instance) -> Diagnostic:
     """A parameter that nothing gives a value, at its declaration (and at the instance that
     could give it one)."""
@@ -54,6 +79,41 @@ def _unset(name: str, declared, instance) -> Diagnostic:
                       f"its name", Span.at(instance)))
     return Diagnostic("error", f"parameter `{name}` has no default and no value; give it one "
                       f"with --set {name}=VALUE", Span.at(declared), tuple(notes))
+
+
+# the `simulate` settings a run takes from the command line (`--stop 10`) or the API
+# (`run(stop=10)`), with their types; `record` and `backend` have their own flags
+RUN_SETTINGS = {"start": float, "stop": float, "output": float, "method": str, "step": float,
+                "rtol": float, "atol": float, "eventtol": float, "maxevents": int}
+
+
+def check_settings(module, settings: dict, flag) -> dict:
+    """A run's settings as a user gives them, checked against the model's own (a `stop`
+    before `start`, a negative `rtol`): `flag(name)` names each in an error (`--rtol -1`).
+    Raises SpecError."""
+    for name, value in settings.items():
+        if name not in RUN_SETTINGS:
+            raise error(f"{flag(name)}: no setting `{name}`; the settings are "
+                        + ", ".join(f"`{n}`" for n in RUN_SETTINGS) + did_you_mean(name, RUN_SETTINGS))
+        kind = RUN_SETTINGS[name]
+        if kind is str and not isinstance(value, str) or kind is not str and (
+                isinstance(value, (bool, str)) or not isinstance(value, (int, float))
+                or kind is int and value != int(value)):
+            raise error(f"{flag(name)}: the setting `{name}` takes "
+                        + {str: "a name", int: "a whole number", float: "a number"}[kind])
+        if kind is float and not math.isfinite(value):
+            raise error(f"{flag(name)}: the value must be a finite number")
+    if "method" in settings and settings["method"] not in METHODS:
+        raise error(f"{flag('method')}: the method is one of " + ", ".join(METHODS)
+                    + did_you_mean(settings["method"], METHODS))
+    if "maxevents" in settings and settings["maxevents"] < 1:
+        raise error(f"{flag('maxevents')}: at least 1")
+    p = module.parameters({n: 0.0 for n in module.REQUIRED})
+    try:
+        read_settings(module, p, settings, {n: flag(n) for n in settings})
+    except ModelError as exc:
+        raise error(exc.message) from None
+    return settings
 
 
 def user_parameters(model) -> list[str]:

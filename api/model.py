@@ -12,7 +12,7 @@ import numpy as np
 
 from polesynth.compiler.build import compile_bench, compile_model
 from polesynth.compiler.diagnostics import error
-from polesynth.inputs import check_at, check_sets, read_data
+from polesynth.inputs import RUN_SETTINGS, check_at, check_sets, check_settings, read_data
 from polesynth.runtime.engine.results import Results
 from polesynth.runtime.experiments import analysis, studies
 from polesynth.runtime.experiments.analysis import linearize, steady_sweep
@@ -60,11 +60,18 @@ class Model:
                 for name in module.SETTABLE}
 
     def run(self, values: dict[str, float] | None = None, backend: str | None = None,
-            **more: float) -> Results:
-        """Simulate as the `simulate` block says; `values` (or keywords) override parameters."""
-        given = _given(values, more)
-        check_sets(self.module, given)
-        return simulate(self.module, given, backend=backend)
+            record: list[str] | None = None, **more: float) -> Results:
+        """Simulate as the `simulate` block says; the keywords that are settings (`stop`,
+        `rtol`, ...: RUN_SETTINGS) override the block's, `record` its list; `values` (or the
+        other keywords) override parameters (a parameter named like a setting: in `values`)."""
+        settings = {n: v for n, v in more.items() if n in RUN_SETTINGS}
+        given = _given(values, {n: v for n, v in more.items() if n not in RUN_SETTINGS})
+        module = self.module if record is None and "stop" not in settings else compile_model(
+            self.path, self.component, "run", record=list(record) if record is not None
+            else None, needs_simulate="stop" not in settings).module
+        check_sets(module, given)
+        check_settings(module, settings, lambda name: f"run({name}={settings[name]!r})")
+        return simulate(module, given, backend=backend, settings=settings)
 
     def study(self, values: dict[str, float] | None = None, out: str | None = None,
               workers: int | None = None, scheduler: str | None = None, resume: bool = False,
@@ -138,10 +145,12 @@ class Model:
         check_at(bench, {name: 0.0})
         return steady_sweep(bench, at, name, values, list(record or bench.OUTPUTS))
 
-    def fit(self, data, parameters: dict, fixed: dict | None = None):
+    def fit(self, data, parameters: dict, fixed: dict | None = None, starts: int = 1):
         """Least squares of the recorded variables against `data` (a CSV's path, or a dict
         with "time" and columns named as a run writes them). `parameters`: name -> start, or
-        (start, low, high)."""
+        (start, low, high); from `starts` start points (the best kept). The result's
+        `.warnings` say where the residuals show that the model misses the data (then
+        `.reliable` is False and the standard errors mean little)."""
         if isinstance(data, dict):
             times = np.asarray(data["time"], dtype=float)
             columns = {k: np.asarray(v, dtype=float) for k, v in data.items() if k != "time"}
@@ -151,7 +160,9 @@ class Model:
                   for n, v in parameters.items()]
         fixed = dict(fixed or {})
         check_sets(self.module, {**fixed, **{p.name: p.start for p in chosen}})
-        return fit(self.module, times, columns, chosen, fixed)
+        if not (isinstance(starts, int) and starts >= 1):
+            raise error(f"starts={starts!r}: at least 1 start point")
+        return fit(self.module, times, columns, chosen, fixed, starts=starts)
 
     # ---- display ----------------------------------------------------------------------------
 

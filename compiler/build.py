@@ -60,15 +60,19 @@ class Compiled:
 
 
 def compile_model(file: str, component: str | None, mode: str, goal: str | None = None,
-                  ) -> Compiled:
+                  record: list[str] | None = None, needs_simulate: bool = True) -> Compiled:
     """The model module of `file` for `mode` ("run": the dynamics; "compute": the goal given,
-    or the component's only goal), from the cache when none of its specs has changed."""
+    or the component's only goal), from the cache when none of its specs has changed;
+    `record` replaces the `simulate` block's list; `needs_simulate=False` where the settings
+    come from elsewhere (a run's `--stop`)."""
+    if record is not None:  # in the key, as the bench's inputs are
+        goal = json.dumps({"record": list(record)})
     directory = cache.usable_directory()
     key = _key(file, component, f"{mode}:{goal}")
     cached = _from_cache(directory, key) if directory else None
     if cached is not None:
         return cached
-    source, warnings, files = _source_of(file, component, mode, goal)
+    source, warnings, files = _source_of(file, component, mode, goal, needs_simulate)
     path = os.path.join(directory or cache.cache_directory(), f"{key}.py")
     code = compile_source(source, path)
     module = model_api.load(code, f"polesynth_model_{key}", path, source)
@@ -83,7 +87,8 @@ def compile_bench(file: str, component: str | None, inputs: list[str],
     return compile_model(file, component, "bench", json.dumps([list(inputs), outputs]))
 
 
-def _source_of(file: str, component: str | None, mode: str, goal: str | None):
+def _source_of(file: str, component: str | None, mode: str, goal: str | None,
+               needs_simulate: bool = True):
     """(generated source, warnings, the spec files it was built from). The compiler's own data
     is freed when this returns: CPython compiles a large module at half the speed while millions
     of other objects are alive."""
@@ -93,7 +98,7 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None):
     with compiling():
         program, reporter = load_program(file)
         ctype = program.component(component)
-        if mode == "run" and ctype.simulate is None:
+        if mode == "run" and ctype.simulate is None and needs_simulate:
             raise error(f"component `{ctype.name}` has no `simulate` block, so there is nothing "
                         "to run; add one (`simulate { stop = ...; }`)"
                         + (" or solve a goal with `polesynth compute`" if ctype.goals else ""),
@@ -104,7 +109,8 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None):
         else:
             problem = pipeline.choose_problem(program, ctype, goal) if mode == "compute" \
                 else pipeline.DYNAMICS
-            source, plan, _ = pipeline.generate(program, ctype, problem)
+            record = json.loads(goal)["record"] if mode == "run" and goal else None
+            source, plan, _ = pipeline.generate(program, ctype, problem, record)
     return source, reporter.warnings() + plan.warnings, list(program.files.files)
 
 

@@ -6,11 +6,12 @@ a cached model."""
 
 from __future__ import annotations
 
-from .diagnostics import error
+from .diagnostics import did_you_mean, error
 from .emit.emit import emit_module
 from .flat.elaborate import root_variant
-from .flat.flatten import flatten
+from .flat.flatten import System, flatten
 from .front.resolve import ComponentType, Program
+from .plan.balance import Balance, balance
 from .plan.goals import DYNAMICS, Problem, goal_problem, parse_goal
 from .plan.opening import open_inputs, source_variable
 from .plan.planner import plan_dynamics, plan_goal
@@ -26,19 +27,22 @@ def plan_problem(system, problem: Problem, record: list[str] | None = None, want
     if record is None:
         record = system.recorded()
     wanted = set(wanted) | {n for eq in start_equations(system) for n in eq.variables}
-    for w in system.whens:  # what the `when`s read must be computed at every event check
-        for expr in [w.cond] + [v for kind, _, v, _ in w.actions if kind != "terminate"]:
-            if expr is not None:
-                wanted |= {s.name for s in expr.free_symbols if s.name in system.index}
+    wanted |= system.event_reads()  # computed at every event check
     return plan_dynamics(system, record, sorted(wanted))
 
 
-def generate(program: Program, ctype: ComponentType, problem: Problem):
-    """(source of the module, plan, system)."""
+def generate(program: Program, ctype: ComponentType, problem: Problem,
+             record: list[str] | None = None):
+    """(source of the module, plan, system); `record` replaces the `simulate` block's list."""
     # goals too are planned after index reduction: a goal sees the states its dynamics keep
     system = reduced_system(program, ctype)
-    plan = plan_problem(system, problem)
-    record = system.recorded() if not problem.is_goal else []
+    if problem.is_goal:
+        record = []
+    elif record is None:
+        record = system.recorded()
+    else:
+        record = recorded_names(system, record)
+    plan = plan_problem(system, problem, record)
     start = None if problem.is_goal else start_problem(system, plan, start_equations(system))
     # a goal's states start where the dynamics' start problem puts them
     start_from_dynamics = problem.is_goal and bool(start_equations(system))
@@ -46,6 +50,23 @@ def generate(program: Program, ctype: ComponentType, problem: Problem):
                          problem.outputs if problem.is_goal else None, problem.inputs, start,
                          start_from_dynamics)
     return source, plan, system
+
+
+def recorded_names(system, names: list[str]) -> list[str]:
+    """Names to record as a user gives them (`--record`): variables, der(x), whole arrays (as
+    their elements); an unknown one is an error that suggests the nearest."""
+    out = []
+    for name in names:
+        if name in system.index:
+            out.append(name)
+            continue
+        elements = [v.name for v in system.variables if v.name.startswith(name + "[")
+                    and v.name[len(name):].count("[") == 1 and v.name.endswith("]")]
+        if not elements:
+            raise error(f"--record {name}: no variable named `{name}` in `{system.root.name}`"
+                        + did_you_mean(name, [v.name for v in system.variables]))
+        out.extend(elements)
+    return list(dict.fromkeys(out))
 
 
 def generate_bench(program: Program, ctype: ComponentType, inputs: list[str],
@@ -79,6 +100,13 @@ def checked_system(program: Program, ctype: ComponentType):
         if start:
             start_problem(reduced, plan_problem(reduced, DYNAMICS), start)
     return system
+
+
+def checked_balance(program: Program, ctype: ComponentType) -> tuple[System, Balance]:
+    """The system of `checked_system` and its balance: the equations and unknowns of the
+    component as written, and which unknowns are open and which equations extra."""
+    system = checked_system(program, ctype)
+    return system, balance(system)
 
 
 def choose_problem(program: Program, ctype: ComponentType, goal: str | None) -> Problem:

@@ -44,7 +44,13 @@ SIMULATION = {
     "START_EQUATIONS": "every start equation, (as written, where)",
     "HAS_JACOBIAN": "whether evaluate(..., 'jacobian') gives d der(x)/dx",
     # its events
-    "WHENS": "the `when`s: (as written, where, sample index or None, actions)",
+    "WHENS": "the `when`s, a row a condition of each branch: (as written, where, sample "
+             "index or None, actions)",
+    "BRANCHES": "each WHENS row's (statement, branch, whether it may fire at the start): of "
+                "one statement's rows, only the first branch that fires does",
+    "DISCRETE_EQUATIONS": "the discrete equations in the order a round evaluates them: "
+                          "(state index, as written, where)",
+    "TYPES": "the Integer and Boolean parameters and discrete variables: name -> type",
     "CROSSINGS": "what each zero-crossing function watches: (as written, where)",
     "TIMED": "the crossings of relations of time and parameters: time events",
     "INTERP_POINTS": "(where, the points) of each `interp` whose points are parameters",
@@ -67,6 +73,9 @@ EVALUATE_MODES = {
     "jacobian": "d der(x)/dx, {(row, column): value} of its nonzeros (where HAS_JACOBIAN)",
     "events": "(the zero-crossing functions, the `when` conditions)",
     "actions": "the values each `when` body assigns, read before the event",
+    "round": "a round of the event iteration: (the discrete equations' values, the `when` "
+             "conditions after them, the values each `when` body assigns)",
+    "initial": "the start instant's round: as `round`, with initial() true",
     "linear": "the outputs and d(der(x), outputs)/d(states, inputs) (a bench, where HAS_LINEAR)",
     "start": "the start equations: residuals, d/dx, scales",
     "all": "every variable, a dict",
@@ -100,7 +109,8 @@ def is_bench_parameter(name: str) -> bool:
 GOAL = {
     "COMPONENT": SIMULATION["COMPONENT"], "TITLE": SIMULATION["TITLE"],
     "SPEC": SIMULATION["SPEC"], "PROBLEM": SIMULATION["PROBLEM"], "DOCS": SIMULATION["DOCS"],
-    "UNITS": SIMULATION["UNITS"], "SETTABLE": SIMULATION["SETTABLE"],
+    "UNITS": SIMULATION["UNITS"], "TYPES": SIMULATION["TYPES"],
+    "SETTABLE": SIMULATION["SETTABLE"],
     "CONSTANTS": SIMULATION["CONSTANTS"], "DERIVED": SIMULATION["DERIVED"],
     "REQUIRED": SIMULATION["REQUIRED"], "PARAMETER_NAMES": SIMULATION["PARAMETER_NAMES"],
     "STATES": SIMULATION["STATES"], "NAMES": SIMULATION["NAMES"],
@@ -130,8 +140,9 @@ def is_bench(model) -> bool:
 
 
 def has_events(model) -> bool:
-    """Whether a run has events to find: `when`s or zero crossings."""
-    return bool(model.WHENS or model.CROSSINGS)
+    """Whether a run has events to find: `when`s, zero crossings or discrete equations (the
+    start instant's event iteration evaluates them)."""
+    return bool(model.WHENS or model.CROSSINGS or model.DISCRETE_EQUATIONS)
 
 
 def calls_hosts(model) -> bool:

@@ -7,10 +7,11 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from . import model_api, newton
+from . import model_api
 from .engine import integrate
 from .engine.events import EventLoop, integrate as with_events
 from .engine.results import Results, results_of, stacked
+from .engine.start import start_state, steady_state
 from .engine.sweeps import Members, expand
 from .errors import ModelError, interrupted
 from .faults import told_as_model_errors
@@ -42,13 +43,17 @@ class Settings:
     backend: str = "native"
 
 
-def read_settings(model, p, overrides: dict | None = None) -> Settings:
+def read_settings(model, p, overrides: dict | None = None, named: dict | None = None
+                  ) -> Settings:
     """The `simulate` settings with parameter values p; `overrides` replace some (an
-    analysis's own times)."""
+    analysis's own times, a user's flags); an error about one of them is told as `named`
+    names it (`--rtol -1`), else at the `simulate` block's setting."""
     raw = {**DEFAULTS, **model.settings(p), **(overrides or {})}
     places = model.SETTING_PLACES
 
     def fail(message, name):
+        if named and name in named:
+            raise ModelError(f"{named[name]}: {message}")
         raise ModelError(message, places.get(name))
 
     def scalar(name) -> float:
@@ -108,7 +113,7 @@ def members_of(model, given: dict) -> Members:
     base = model.parameters(given)
     seed = read_settings(model, base).seed if "stop" in model.settings(base) else 0
     sweeps = [sw for sw in model.sweeps(base) if sw[0] not in given]
-    return expand(sweeps, seed)
+    return expand(sweeps, seed, model.TYPES)
 
 
 def run(model, given: dict | None = None, progress=None, backend: str | None = None,
@@ -423,102 +428,6 @@ def _store(model, evaluate, series, k, t, values, x, rtol, atol):
         series[name][k] = v
         if not np.all(np.isfinite(series[name][k])):
             _explain_nonfinite(model, evaluate, t, x)
-
-
-def steady_state(rhs, x0, t, names, atol, jacobian=None):
-    """Solve der(x) = 0 for the states, from x0, by Newton with the model's Jacobian of the
-    derivatives (else finite differences). A state has settled when its Newton step is below a
-    thousandth of the integrator's `atol`: states that are 0 at rest (velocities) give no
-    relative scale of their own."""
-    n = x0.shape[0]
-    scale = np.maximum(np.abs(x0), 1e-8)
-
-    def differences(x, f0):
-        columns = [[None] * n for _ in range(n)]
-        for j in range(n):
-            h = 1e-7 * np.maximum(np.abs(x[j]), scale[j])
-            shifted = x.copy()
-            shifted[j] = x[j] + h
-            column = (rhs(t, shifted) - f0) / h
-            for i in range(n):
-                columns[i][j] = column[i]
-        return columns
-
-    def system(x):
-        x = np.asarray(x, dtype=float)
-        f0 = rhs(t, x)
-        if jacobian is None:
-            return list(f0), differences(x, f0), None
-        return list(f0), integrate.jacobian_matrix(jacobian(t, x), n, x.shape[1]), None
-
-    try:
-        return newton.solve(system, x0, list(names), "steady state", None, t, 1e-3 * atol)
-    except ModelError as exc:
-        if not exc.message.startswith("loop block steady state"):
-            raise  # the model's own complaint, at its place
-        why = exc.message.replace("loop block steady state ", "")
-        raise ModelError("init = steady: no steady state found: Newton's method "
-                         + ("failed: " if why.startswith("the ") else "") + why,
-                         None, t, exc.member) from None
-
-
-def start_state(model, evaluate, x0, t, rtol, atol):
-    """The states at the start: the free ones (model.START_FREE) solved by Newton for the start
-    equations that determine them (model.START_ROWS), with the model's derivatives of the start
-    equations by the states (else differences); then every start equation checked within the
-    run's tolerances: one that does not hold over-determines the start."""
-    free, rows = list(model.START_FREE), list(model.START_ROWS)
-    x0 = np.array(x0, dtype=float)
-
-    def residuals(x):
-        r, jac, scales = evaluate(t, x, "start")
-        return r, jac, scales
-
-    if free:
-        def system(z):
-            x = x0.copy()
-            x[free] = np.asarray(z, dtype=float).reshape((len(free),) + x0.shape[1:])
-            r, jac, scales = residuals(x)
-            if jac is None:
-                jac = _start_differences(residuals, x, free, rows, r)
-            J = [[jac.get((k, j), 0.0) for j in free] for k in rows]
-            return [r[k] for k in rows], J, [scales[k] for k in rows]
-
-        names = [model.STATES[j] for j in free]
-        try:
-            z = newton.solve(system, x0[free], names, "start", None, t, 1e-3 * atol)
-        except ModelError as exc:
-            if not exc.message.startswith("loop block start"):
-                raise
-            text, place = model.START_EQUATIONS[rows[0]]
-            raise ModelError("the start problem has no solution: Newton's method for "
-                             + exc.message.replace("loop block start ", ""), place, t,
-                             exc.member) from None
-        x0[free] = np.asarray(z).reshape((len(free),) + x0.shape[1:])
-    r, _, scales = residuals(x0)
-    for k, (text, place) in enumerate(model.START_EQUATIONS):
-        if k in rows:
-            continue
-        off = np.abs(np.asarray(r[k], dtype=float))
-        if np.any(off > atol + rtol * np.abs(np.asarray(scales[k], dtype=float))):
-            member = int(np.argmax(off)) if np.ndim(off) else None
-            raise ModelError(
-                f"the start is over-determined and inconsistent: {text} does not hold with the "
-                f"other start values ({float(np.max(off)):.3g} off)",
-                place, t, member)
-    return x0
-
-
-def _start_differences(residuals, x, free, rows, r0):
-    out = {}
-    for j in free:
-        h = 1e-7 * np.maximum(np.abs(x[j]), 1e-3)
-        shifted = x.copy()
-        shifted[j] = x[j] + h
-        r1 = residuals(shifted)[0]
-        for k in rows:
-            out[(k, j)] = (np.asarray(r1[k]) - np.asarray(r0[k])) / h
-    return out
 
 
 def _explain_nonfinite(model, evaluate, t, x):

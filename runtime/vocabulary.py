@@ -49,6 +49,13 @@ FUNCTIONS: dict[str, Builtin] = {
     "min": Builtin(2, None, "Min", "minimum", None, "fmin"),
     "max": Builtin(2, None, "Max", "maximum", None, "fmax"),
     "noEvent": _one(None, None, None, None),  # the relations inside are not watched
+    # Integers (language v3): integer(x) is the largest Integer not above x; div and mod are
+    # Modelica's, written by the symbolic layer with floor, sign and abs, so that every
+    # backend computes them from one spelling: div(a, b) = sign(a/b)*floor(abs(a/b)) (the
+    # quotient truncated toward zero), mod(a, b) = a - floor(a/b)*b
+    "integer": _one("floor", "floor", "math.floor", "floor"),
+    "div": Builtin(2, 2, None, None, None, None),
+    "mod": Builtin(2, 2, None, None, None, None),
     # what the symbolic layer's inverses and the printer write besides
     "asinh": _one("asinh", "arcsinh", "math.asinh", "asinh", language=False),
     "atanh": _one("atanh", "arctanh", "math.atanh", "atanh", language=False),

@@ -108,7 +108,8 @@ def test_a_first_order_lag_crosses_at_its_corner(cli, write, tmp_path):
             tmp_path / "bode.png")
     assert r.code == 0, r.err
     corner = 1 / (2 * math.pi * 0.05)
-    assert crossings(r.out)["-3 dB"] == pytest.approx(corner, rel=2e-3)
+    # located on the model itself, not interpolated on the grid
+    assert crossings(r.out)["-3 dB"] == pytest.approx(corner, rel=2e-6)
     assert "-90 deg: none between" in r.out  # a first-order lag only tends to -90
     assert "static gain: 2 [V/V]" in r.out
     _, data = read_csv(out)
@@ -376,3 +377,84 @@ def test_a_model_without_states_linearizes_to_its_gains(cli):
     assert got["states"] == [] and got["inputs"] == ["u_in", "u_out"]
     assert got["outputs"] == ["i"] and got["A"] == []
     assert np.allclose(got["D"], [[1 / 400, -1 / 400]], rtol=1e-12)
+
+
+def test_a_fit_from_several_starts_leaves_a_local_minimum_and_a_bad_one_is_told(cli, write,
+                                                                                 tmp_path):
+    path = write("damped.spec", DAMPED.replace("c = 1.2", "c = 0.2").replace("stop = 3",
+                                                                               "stop = 6"))
+    r = cli("run", path, "--out", tmp_path / "truth.csv")
+    assert r.code == 0
+    header, data = read_csv(tmp_path / "truth.csv")
+    rng = np.random.default_rng(3)
+    noisy = data[:, 1] + 0.01 * np.std(data[:, 1]) * rng.standard_normal(len(data))
+    with open(tmp_path / "measured.csv", "w", newline="") as f:
+        out = csv.writer(f)
+        out.writerow(["time", "x"])
+        out.writerows(zip(data[:, 0], noisy))
+    stuck = cli("fit", path, "--data", tmp_path / "measured.csv", "--param", "k=4:1:100")
+    assert stuck.code == 0, stuck.err
+    k = float(next(l for l in stuck.out.splitlines() if l.strip().startswith("k =")).split()[2])
+    assert abs(k - 40) > 5  # a local minimum, far from the truth
+    assert "unreliable" in stuck.out and "the residuals are" in stuck.err
+    found = cli("fit", path, "--data", tmp_path / "measured.csv", "--param", "k=4:1:100",
+                "--starts", "8")
+    assert found.code == 0, found.err
+    line = next(l for l in found.out.splitlines() if l.strip().startswith("k ="))
+    value, se = float(line.split()[2]), float(line.split()[4])
+    assert abs(value - 40) < 3 * se and "unreliable" not in found.out and not found.err
+    assert "8 start points" in found.out
+
+
+SPEED_DRIVE = """
+/// A shaft whose speed follows a reference through a P controller; its angle integrates freely.
+component Drive {
+    param J = 0.01 [kg*m^2];
+    param K = 0.5 [N*m*s];
+    var w_ref [rad/s], w [rad/s], phi [rad];
+    der(phi) = w;
+    J*der(w) = K*(w_ref - w);
+}
+"""
+
+
+def test_a_free_integrator_the_output_does_not_see_leaves_a_static_gain(cli, write):
+    path = write("drive.spec", SPEED_DRIVE)
+    r = cli("freqresp", path, "--input", "w_ref", "--output", "w", "--at", "w_ref=10")
+    assert r.code == 0, r.err
+    assert "static gain: 1 [rad/s/rad/s]" in r.out or "static gain: 1 " in r.out
+    corner = 0.5 / 0.01 / (2 * math.pi)  # K/J
+    assert crossings(r.out)["-3 dB"] == pytest.approx(corner, rel=2e-6)
+
+
+def test_a_measured_response_keeps_the_branch_of_the_linear_models_phase(cli, write, tmp_path):
+    path = write("osc.spec", OSCILLATOR.replace("c = 8", "c = 0.8"))
+    out = tmp_path / "measured.csv"
+    r = cli("freqresp", path, "--input", "F", "--output", "x", "--from", "10", "--to", "40",
+            "--points", "4", "--amplitude", "1", "--out", out)
+    assert r.code == 0, r.err
+    _, data = read_csv(out)
+    # above the resonance (3.2 Hz) the phase of a second-order lag tends to -180, never +
+    assert np.all(data[:, 2] < -170) and np.all(data[:, 2] > -181)
+
+
+def test_a_free_angle_is_left_out_of_the_steady_state_and_said(cli, write):
+    path = write("drive.spec", SPEED_DRIVE)
+    r = cli("linearize", path, "--input", "w_ref", "--at", "w_ref=10")
+    assert r.code == 0, r.err
+    assert "note: `phi` left out of the steady state" in r.err
+    assert "w = 10" in r.out  # the speed settles at its reference
+    r = cli("steady", path, "--sweep", "w_ref=linspace(0, 10, 3)")
+    assert r.code == 0, r.err
+
+
+def test_freqresp_at_a_time_of_a_run(cli, write):
+    path = write("lag.spec", LAG.replace("tau*der(y) = K*u - y;",
+                                        "tau*der(y) = K*u - y;\n    init y = 1;\n"
+                                        "    simulate { stop = 1; }"))
+    r = cli("freqresp", path, "--input", "u", "--output", "y", "--time", "0.1")
+    assert r.code == 0, r.err
+    assert crossings(r.out)["-3 dB"] == pytest.approx(1 / (2 * math.pi * 0.05), rel=2e-6)
+    r = cli("freqresp", path, "--input", "u", "--output", "y", "--time", "0.1",
+            "--amplitude", "1")
+    assert r.code == 1 and "leave out one of the two" in r.err

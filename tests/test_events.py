@@ -262,10 +262,11 @@ def test_a_crossing_between_the_ends_of_a_long_step_is_not_missed(cli, write, tm
 
 
 def test_true_and_false_are_no_numbers(cli, write):
+    # language v3: `true` is a Boolean literal, and a Boolean is no number
     r = cli("check", write("t.spec", "component A {\n  var x;\n  x = true;\n}\n"))
     assert r.code == 1
-    assert first(r) == (3, 7, "`true` is the value of a yes/no setting (`events = true;`), not "
-                              "a number")
+    assert first(r) == (3, 7, "a Boolean where a number is expected: `true` is a Boolean; "
+                              "write `(if true then 1 else 0)` for a number")
 
 
 def test_a_relation_of_time_and_parameters_is_a_time_event(cli, write, tmp_path):

@@ -73,3 +73,108 @@ def test_the_files_a_run_writes_follow_the_umask(cli, write, tmp_path):
     assert (tmp_path / "r.csv").stat().st_mode & 0o777 == 0o640
     files = [p for p in (tmp_path / "study").iterdir() if p.is_file()]
     assert files and all(p.stat().st_mode & 0o777 == 0o640 for p in files)
+
+
+def test_a_plot_title_is_never_cut_mid_sentence(write):
+    from polesynth.compiler.emit.emit import plot_title
+
+    doc = ("A DC drive with speed and current control: a PI speed controller; the\n"
+           "current controller limits the armature current. Tuned by symmetric optimum.")
+    assert plot_title(doc) == ("A DC drive with speed and current control: a PI speed "
+                               "controller; the current controller limits the armature current.")
+    path = write("drive.spec", "/// " + doc.replace("\n", "\n/// ") + "\n" + FAST.lstrip())
+    fig = load(path).run().plot()
+    title = fig._suptitle.get_text().replace("\n", " ")
+    assert title.endswith("limits the armature current.")
+
+
+@pytest.mark.parametrize("name", ["run.CSV", "run.Npz"])
+def test_out_takes_the_extension_in_any_case(cli, write, tmp_path, name):
+    import numpy as np
+
+    path = write("fast.spec", FAST)
+    r = cli("run", path, "--out", tmp_path / name)
+    assert r.code == 0, r.err
+    assert (tmp_path / name).is_file()
+    if name.lower().endswith(".npz"):
+        assert "x" in np.load(tmp_path / name).files
+    else:
+        assert (tmp_path / name).read_text().startswith("time,x")
+
+
+@pytest.mark.parametrize("name", ["run.txt", "/dev/null"])
+def test_out_that_is_neither_a_file_type_nor_a_folder_is_an_error(cli, write, name):
+    r = cli("run", write("fast.spec", FAST), "--out", name)
+    assert r.code == 1
+    assert f"--out {name}: " in r.err and "internal error" not in r.err
+
+
+NO_BLOCK = """
+component Lag {
+    param T = 0.5;
+    var x, y;
+    init x = 1;
+    der(x) = -x/T;
+    y = 2*x;
+}
+"""
+
+
+def test_settings_flags_override_the_simulate_block(cli, write, tmp_path):
+    import math
+
+    path = write("fast.spec", FAST)
+    out = tmp_path / "r.csv"
+    r = cli("run", path, "--stop", "0.02", "--output", "0.005", "--rtol", "1e-10", "--atol",
+            "1e-12", "--method", "bdf", "--out", out)
+    assert r.code == 0, r.err
+    assert "t = 0 .. 0.02 s, bdf" in r.out
+    rows = out.read_text().splitlines()[1:]
+    assert [float(row.split(",")[0]) for row in rows] == pytest.approx([0, 0.005, 0.01, 0.015,
+                                                                       0.02])
+    assert float(rows[-1].split(",")[1]) == pytest.approx(math.exp(-2), rel=1e-7)
+
+
+def test_a_run_without_a_simulate_block_takes_its_stop_from_the_flag(cli, write, tmp_path):
+    import math
+
+    path = write("lag.spec", NO_BLOCK)
+    r = cli("run", path)
+    assert r.code == 1 and "has no `simulate` block" in r.err
+    r = cli("run", path, "--stop", "1", "--record", "x,y", "--out", tmp_path / "r.csv")
+    assert r.code == 0, r.err
+    header, *rows = (tmp_path / "r.csv").read_text().splitlines()
+    assert header == "time,x,y"
+    assert float(rows[-1].split(",")[1]) == pytest.approx(math.exp(-2), rel=1e-5)
+
+
+@pytest.mark.parametrize("flags, says", [
+    (["--rtol", "-1"], "--rtol -1: `rtol` and `atol` must be positive"),
+    (["--stop", "-1"], "--stop -1: `stop` (-1) must be after `start` (0)"),
+    (["--method", "rk9"], "--method rk9: the method is one of"),
+    (["--record", "xx"], "--record xx: no variable named `xx` in `Fast`; did you mean `x`?"),
+    (["--maxevents", "0"], "--maxevents 0: at least 1"),
+])
+def test_a_setting_the_run_rejects_is_an_error_that_names_the_flag(cli, write, flags, says):
+    r = cli("run", write("fast.spec", FAST), *flags)
+    assert r.code == 1 and says in r.err, r.err
+
+
+def test_a_setting_of_the_wrong_type_does_not_parse(write):
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "polesynth.cli", "run", str(write("f.spec", FAST)),
+                        "--stop", "abc"], capture_output=True, text=True)
+    assert r.returncode == 2 and "--stop: invalid float value: 'abc'" in r.stderr
+
+
+def test_the_api_takes_the_settings_as_keywords(write):
+    import math
+
+    model = load(write("lag.spec", NO_BLOCK))
+    results = model.run(stop=1, rtol=1e-10, atol=1e-12, record=["y"], T=0.25)
+    assert list(results.series) == ["y"] and results.times[-1] == 1
+    assert results["y"][-1, 0] == pytest.approx(2 * math.exp(-4), rel=1e-7)
+    with pytest.raises(Exception, match=r"run\(rtol=-1\): `rtol` and `atol` must be positive"):
+        model.run(stop=1, rtol=-1)

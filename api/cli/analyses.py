@@ -80,6 +80,7 @@ def linearize(args) -> int:
         lin = linear_model(model, at, time)
     except ModelError as exc:
         raise model_error(exc) from None
+    held_note(lin.held)
     if args.out:
         _write_npz(lin, args.out)
     if args.format == "json":
@@ -105,6 +106,16 @@ def _write_npz(lin, path: str) -> None:
 
 def _with_unit(name: str, units: dict) -> str:
     return f"{name} [{units[name]}]" if name in units else name
+
+
+def held_note(held) -> None:
+    """Say which states the steady state left out (they feed nothing but their own chain)."""
+    if held:
+        names = ", ".join(f"`{n}`" for n in held)
+        print(f"polesynth: note: {names} left out of the steady state: no other state's "
+              f"derivative depends on {'it' if len(held) == 1 else 'them'}, so "
+              f"{'it moves' if len(held) == 1 else 'they move'} on at the operating point "
+              "(held at the start's value)", file=sys.stderr)
 
 
 def linear_text(lin, model) -> str:
@@ -170,11 +181,16 @@ def freqresp(args) -> int:
     amplitude = None if args.amplitude is None else _number(args.amplitude, "--amplitude")
     if amplitude is not None and not amplitude > 0:
         raise error(f"--amplitude {args.amplitude}: the amplitude must be positive")
+    time = None if args.time is None else _number(args.time, "--time")
+    if time is not None and amplitude is not None:
+        raise error(f"--time {args.time}: a response measured by simulation (--amplitude) "
+                    "starts from a steady state; leave out one of the two")
     points = args.points if args.points is not None else (200 if amplitude is None else 30)
     if points < 2:
         raise error(f"--points {points}: at least 2 frequencies")
     try:
-        lin = analysis.linearize(model, at)
+        lin = analysis.linearize(model, at, time)
+        held_note(lin.held)
         default_low, default_high = analysis.default_range(lin)
         low = default_low if low is None else low
         high = default_high if high is None else high
@@ -200,7 +216,7 @@ def freqresp(args) -> int:
         print(f"{what}: {_g(gain)}{ratio} ({_g(20 * math.log10(abs(gain)))} dB)")
     for what, label in (("db", "-3 dB"), ("phase", "-90 deg")):
         found = response.crossing(what)
-        print(f"{label} at {format(found, '.4g')} Hz" if found is not None else
+        print(f"{label} at {format(found, '.6g')} Hz" if found is not None else
               f"{label}: none between {_g(low)} and {_g(high)} Hz")
     if args.out:
         _write_response(response, args.out)
@@ -339,24 +355,32 @@ def fit(args) -> int:
             p.start = float(np.ravel(defaults[p.name])[0])
     times, data = read_data(args.data)
     try:
-        result = least_squares(model, times, data, parameters, fixed, args.backend)
+        result = least_squares(model, times, data, parameters, fixed, args.backend,
+                               args.starts)
     except ModelError as exc:
         raise model_error(exc) from None
     units = model.UNITS
     count = sum(int(np.isfinite(data[c]).sum()) for c in result.columns)
     print(f"fitted `{model.COMPONENT}` to {len(result.columns)} column"
           f"{'s' if len(result.columns) != 1 else ''} of {args.data} ({count} values), "
-          f"{result.runs} runs")
+          f"{result.runs} runs" + (f", {len(result.starts)} start points" if
+                                   len(result.starts) > 1 else ""))
     width = max(len(p.name) for p in parameters)
-    for p, value, se in zip(parameters, result.values, result.errors):
+    best = result.starts[0][0]
+    for p, value, se, first in zip(parameters, result.values, result.errors, best):
         unit = f" {units[p.name]}" if p.name in units else ""
+        what = "standard error" if result.reliable else "standard error: unreliable, see below"
         print(f"  {p.name.ljust(width)} = {_g(value, 6)} +- {_g(se, 2)}{unit}  "
-              f"(standard error; started at {_g(p.start, 6)})")
+              f"({what}; started at {_g(first, 6)})")
     print(f"residual: rms {_g(result.spread, 3)} of the data's spread")
     for c in result.columns:
         record = c.partition("[")[0]
         unit = f" {units[record]}" if record in units else ""
         print(f"  {c}: rms {_g(result.rms[c], 3)}{unit}")
+    for warning in result.warnings:
+        print(f"polesynth: warning: the fit does not explain the data, so its standard errors "
+              f"mean little: {warning}; try --starts N (another minimum), or a model that "
+              "holds what the data show", file=sys.stderr)
     ignored = [c for c in data if c not in result.columns]
     if ignored:
         print("not recorded, so not fitted: " + ", ".join(ignored), file=sys.stderr)

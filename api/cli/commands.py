@@ -12,7 +12,7 @@ from ..compiler.build import compile_model
 from ..compiler.diagnostics import Diagnostic, Span, SpecError, did_you_mean, error, render
 from ..compiler.front.resolve import ComponentType, Program, load_program
 from ..compiler import compiling
-from ..inputs import check_sets
+from ..inputs import RUN_SETTINGS, check_sets, check_settings
 from ..runtime.engine.plots import plot
 from ..runtime.engine.results import publish, temporary_beside
 from ..runtime.errors import ModelError
@@ -47,6 +47,9 @@ def model_error(exc: ModelError) -> SpecError:
 # ---- compute and run ---------------------------------------------------------------------------
 
 
+_BOOLEANS = {"true": True, "false": False}
+
+
 def parse_sets(items) -> dict[str, float]:
     values = {}
     for item in items:
@@ -54,8 +57,9 @@ def parse_sets(items) -> dict[str, float]:
         name = name.strip()
         if not sep or not name:
             raise error(f"--set `{item}`: write it as NAME=VALUE")
-        try:
-            value = float(text)
+        try:  # true and false for a Boolean; a whole number without a point is an Integer
+            value = _BOOLEANS[text.strip()] if text.strip() in _BOOLEANS else \
+                int(text) if text.strip().lstrip("+-").isdigit() else float(text)
         except ValueError:
             raise error(f"--set {name}: `{text}` is not a number") from None
         if math.isnan(value) or math.isinf(value):
@@ -91,19 +95,30 @@ def compute(args) -> int:
 def run(args) -> int:
     if args.plot and not args.plot.endswith((".png", ".svg")):
         raise error(f"--plot {args.plot}: the plot file ends in .png or .svg")
-    folder = args.out if args.out and not args.out.endswith((".csv", ".npz")) else None
+    folder = _results_folder(args.out)
     _check_study_flags(args, folder)
-    compiled = compile_model(args.file, args.component, "run")
+    record = [n.strip() for n in args.record.split(",") if n.strip()] if args.record else None
+    if args.record is not None and not record:
+        raise error("--record: name at least one variable (a,b)")
+    settings = {name: getattr(args, name) for name in RUN_SETTINGS
+                if getattr(args, name) is not None}
+    compiled = compile_model(args.file, args.component, "run", record=record,
+                             needs_simulate="stop" not in settings)
     report_warnings(compiled.warnings, args.strict)
     model = compiled.module
     values = parse_sets(args.set)
     check_sets(model, values)
+    check_settings(model, settings, lambda name: f"--{name} {_shown(getattr(args, name))}")
     panels = _plot_variables(args, model)
     if folder or args.workers or args.scheduler:
+        if settings:
+            raise error(f"--{next(iter(settings))}: a study in chunks runs as its simulate "
+                        "block says; change the block, or run the family here (without --out "
+                        "DIR, --workers or --scheduler)")
         return _study(args, model, values, folder)
     try:
         with Progress(model.COMPONENT) as progress:
-            results = simulate(model, values, progress, args.backend)
+            results = simulate(model, values, progress, args.backend, settings)
         _write_outputs(args, results, panels)
     except ModelError as exc:
         raise model_error(exc) from None
@@ -114,6 +129,25 @@ def run(args) -> int:
         if path:
             print(f"wrote {path}")
     return 0
+
+
+def _shown(value) -> str:
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def _results_folder(out: str | None) -> str | None:
+    """What --out names: a file (.csv, .npz, in any case), else a study's results folder (an
+    existing folder, a name ending in `/`, a name without an extension); else an error."""
+    if out is None:
+        return None
+    extension = os.path.splitext(out)[1].lower()
+    if extension in (".csv", ".npz"):
+        return None
+    if os.path.isdir(out) or out.endswith("/") or not extension:
+        return out
+    raise error(f"--out {out}: `{extension}` is not a results file; write `.csv` or `.npz` for "
+                "a file, or a folder name (ending in `/`, or without an extension) for a "
+                "study's results folder")
 
 
 def _plot_variables(args, model) -> list[str] | None:

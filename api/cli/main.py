@@ -51,13 +51,30 @@ def _parser() -> argparse.ArgumentParser:
     run = command("run", "simulate a component as its simulate block says")
     run.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
     run.add_argument("--out", metavar="FILE", help="write results as CSV (.csv) or NumPy (.npz); "
-                     "any other name is a study's results folder, written chunk by chunk")
+                     "a folder (ending in /, or without an extension) is a study's results "
+                     "folder, written chunk by chunk")
     run.add_argument("--plot", metavar="FILE", help="write a plot as PNG (.png) or SVG (.svg)")
     run.add_argument("--plot-vars", metavar="A,B", help="the plot's panels: these recorded "
                      "variables, in this order (default: every recorded variable)")
     run.add_argument("--backend", choices=("native", "python"),
                      help="native (compiled, the default where it applies) or python; "
                           "overrides the simulate block's `backend`")
+    settings = run.add_argument_group("settings (each overrides the simulate block's)")
+    for name, kind, what in (("start", float, "the start time [s]"),
+                             ("stop", float, "the stop time [s] (then no simulate block is "
+                                             "needed)"),
+                             ("output", float, "the output interval [s]"),
+                             ("method", str, "the integration method: lsoda, bdf, radau, "
+                                             "rk45, rk4, euler"),
+                             ("step", float, "the fixed step, or the largest step [s]"),
+                             ("rtol", float, "the relative tolerance"),
+                             ("atol", float, "the absolute tolerance"),
+                             ("eventtol", float, "how closely events are located [s]"),
+                             ("maxevents", int, "the most events a run may have")):
+        settings.add_argument(f"--{name}", type=kind, metavar=kind.__name__.upper(), help=what)
+    settings.add_argument("--record", metavar="A,B", help="the recorded variables (indexed "
+                          "names, der(x) and whole arrays as in `record`), replacing the "
+                          "simulate block's list")
     study = run.add_argument_group("studies (sweeps and Monte Carlo in chunks, docs/studies.md)")
     study.add_argument("--workers", type=int, metavar="N", help="run the chunks on a local "
                        "Dask cluster of N processes")
@@ -93,6 +110,8 @@ def _parser() -> argparse.ArgumentParser:
     freq.add_argument("--amplitude", metavar="A", help="by simulation with a sine of this "
                       "amplitude (default: from the linear model)")
     freq.add_argument("--at", **at)
+    freq.add_argument("--time", metavar="T", help="around the state at time T of a run of the "
+                      "model as written (default: its steady state)")
     freq.add_argument("--plot", metavar="FILE", help="write the Bode plot (.png or .svg)")
     freq.add_argument("--out", metavar="FILE.csv", help="write frequency,magnitude_db,phase_deg")
 
@@ -113,6 +132,8 @@ def _parser() -> argparse.ArgumentParser:
     fit.add_argument("--set", action="append", default=[], metavar="NAME=VALUE")
     fit.add_argument("--plot", metavar="FILE", help="write data and fit (.png or .svg)")
     fit.add_argument("--backend", choices=("native", "python"))
+    fit.add_argument("--starts", type=int, default=1, metavar="N", help="start from N points "
+                     "(the given one, then points spread within the bounds) and keep the best")
 
     fmu = command("export", "export the component as an FMU (FMI 2.0) for other tools")
     fmu.add_argument("--fmi", required=True, choices=("2.0",), help="the FMI version")

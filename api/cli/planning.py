@@ -4,11 +4,12 @@ import the compiler's passes, which a run from the cache does not need (api/cli/
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 
 from ..compiler.diagnostics import Diagnostic, did_you_mean, error, render
 from ..compiler import compiling
-from ..compiler.pipeline import (DYNAMICS, checked_system, choose_problem, generate, plan_problem,
-                                 reduced_system)
+from ..compiler.pipeline import (DYNAMICS, checked_balance, choose_problem, generate,
+                                 plan_problem, reduced_system)
 from ..compiler.plan import plan_text
 from .commands import front_end, report_warnings
 
@@ -19,7 +20,8 @@ from .commands import front_end, report_warnings
 def check(args) -> int:
     program, ctype = front_end(args)
     with compiling():
-        system = checked_system(program, ctype)
+        system, balance = checked_balance(program, ctype)
+    print(balance.line())
     warnings = [
         Diagnostic(
             "warning",
@@ -30,7 +32,12 @@ def check(args) -> int:
         )
         for p in system.params.values() if p.value is None
     ]
+    report = balance.report()
+    if args.strict and not balance.balanced:  # an error, with whatever else --strict refuses
+        warnings.insert(0, replace(report, severity="warning"))
     report_warnings(warnings, args.strict)
+    if report is not None:
+        print(render(report), file=sys.stderr)
     for name, span in system.unconnected:
         print(render(Diagnostic("note", f"flow pole `{name}` is connected to nothing: its flows "
                                 "are 0", span)), file=sys.stderr)

@@ -69,7 +69,7 @@ class ModelPrinter(PythonCodePrinter):
 
     _print_sin = _print_cos = _print_tan = _print_asin = _print_acos = _print_atan = \
         _print_sinh = _print_cosh = _print_tanh = _print_asinh = _print_atanh = _print_exp = \
-        _print_log = _print_Abs = _print_sign = _print_atan2 = _print_Function
+        _print_log = _print_Abs = _print_sign = _print_atan2 = _print_floor = _print_Function
 
     def _print_Pow(self, e, rational=False):
         base, exponent = e.args

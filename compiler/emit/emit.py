@@ -24,7 +24,7 @@ from ..plan.events import interp_points
 from ..plan.steps import Assign, Block, Call, Plan, outputs_of
 from .derivatives import jacobian_body, linear_body, start_body
 from .emitter import Emitter
-from .event_code import source_corners, time_events, when_code
+from .event_code import round_code, source_corners, time_events, when_code
 from .lines import Lines, comment_of, comment_text, place_of
 from .lower import equation_names, names_read, write_steps
 
@@ -83,6 +83,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         record_codes.append(e.scale_code(eq))
     crossings, conditions, action_values, when_rows, sample_rows, owners, roots = \
         when_code(e, system, plan) if goal_outputs is None else ([], [], [], [], [], [], [])
+    rounds = round_code(e, system) if goal_outputs is None else None
     evaluate_env = [] if goal_outputs is not None else _evaluate_env(
         e, dynamic_steps, record, start.equations if start_code is not None else (),
         bench.outputs if linear_code is not None else ())
@@ -138,6 +139,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         corners=source_corners(plan, system, e) + time_events(roots, e)
         if goal_outputs is None else [],
         units=units,
+        types={n: system.types[n] for n in sorted(system.types)},
         docs=docs,
         names=[(v.name, e.names[v.name]) for v in system.variables],
         places=list(e.places.items()),
@@ -159,6 +161,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         action_values=action_values,
         when_rows=when_rows,
         sample_rows=sample_rows,
+        rounds=rounds,
         owners=owners,
         timed=[k for k, root in enumerate(roots) if root is not None],
         points=interp_points(plan),
@@ -186,6 +189,8 @@ def _evaluate_env(e: Emitter, dynamic_steps, record: list[str], start_equations,
         exprs = [v for kind, _, v, _ in w.actions if kind != "terminate"]
         for expr in exprs + ([w.cond] if w.sample is None else []):
             reads |= {s.name for s in expr.free_symbols}
+    for d in system.discrete_equations:
+        reads |= {s.name for s in d.value.free_symbols}
     computed_once = set(system.params) | {n for step in plan.steps if step.static
                                           for n in outputs_of(step)}
     once = {e.ident(n) for n in computed_once}
@@ -260,11 +265,20 @@ def _leftover_text(eq: FlatEquation) -> str:
 
 
 def plot_title(doc: str, width: int = 64) -> str:
-    """The first line of a documentation comment; a long one up to its last full sentence."""
-    line = doc.strip().splitlines()[0].strip() if doc.strip() else ""
-    if len(line) > width and ". " in line[:width]:
-        line = line[: line[:width].rindex(". ") + 1]
-    return line
+    """A plot's title from a documentation comment: its first paragraph where that is short,
+    else its first sentence, whole (the plot wraps it; a title is never cut mid-sentence)."""
+    lines = []
+    for line in doc.strip().splitlines():
+        if not line.strip():
+            break
+        lines.append(line.strip())
+    paragraph = " ".join(lines)
+    if len(paragraph) <= width:
+        return paragraph
+    if ". " in paragraph[:width]:  # the sentences that fit
+        return paragraph[:paragraph[:width].rindex(". ") + 1]
+    end = paragraph.find(". ")  # else the first, whole
+    return paragraph[:end + 1] if end >= 0 else paragraph
 
 
 def _simulate_code(system: System, simulate: ast.Simulate | None, e: Emitter):
@@ -278,7 +292,8 @@ def _simulate_code(system: System, simulate: ast.Simulate | None, e: Emitter):
         if s.name in ("method", "init", "backend"):
             settings.append((s.name, repr(s.value.dotted), place_of(s.span)))
         elif s.name == "events":
-            settings.append((s.name, repr(s.value.dotted == "true"), place_of(s.span)))
+            on = isinstance(s.value, ast.Bool) and s.value.value
+            settings.append((s.name, repr(on), place_of(s.span)))
         elif s.name == "record":
             continue
         else:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import sympy as sp
 
 from ..flat.flatten import FlatEquation, System
-from ..flat.symbolic import TIME, symbol
+from ..flat.symbolic import INITIAL, TIME, pre_name, symbol
 from ..plan.steps import Assign, Plan
 from .codeprint import ModelPrinter, Names, PlaceholderPrinter
 
@@ -24,7 +24,9 @@ class Emitter:
         self.system = system
         self.plan = plan
         self.keep = set(keep)  # names that must stay variables of their own
-        everything = list(system.params) + [v.name for v in system.variables]
+        # and the names of the event iteration: pre(y) of each discrete variable, initial()
+        everything = list(system.params) + [v.name for v in system.variables] + [
+            pre_name(n) for n in sorted(system.discrete)] + [INITIAL.name]
         self.names = Names(everything)
         self.aliases: dict[str, str] = {}  # spec name -> the identifier its uses read
         self.printer = ModelPrinter(self.names, self.aliases)

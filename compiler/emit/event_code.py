@@ -13,11 +13,11 @@ import sympy as sp
 
 from ..flat.flatten import System
 from ..flat.spec_text import expr_text
-from ..flat.symbolic import TIME, Source, symbol
-from ..plan.events import equation_crossings, relations_of, time_root
+from ..flat.symbolic import INITIAL, TIME, Source, pre_name, symbol
+from ..plan.events import discrete_crossings, equation_crossings, relations_of, time_root
 from ..plan.steps import Assign, Block, Call, Plan
 from .emitter import Emitter
-from .lines import place_of
+from .lines import comment_of, place_of
 
 
 def when_code(e: Emitter, system: System, plan: Plan):
@@ -25,13 +25,18 @@ def when_code(e: Emitter, system: System, plan: Plan):
     rows, the sample rows, the CROSSINGS rows, each crossing's time where it is a time event,
     else None): what the event loop of the runtime needs. The relations of the equations'
     `if`s are crossings too, under a `when` of their own that does nothing: an event where the
-    branch changes."""
+    branch changes; so are those of the discrete equations."""
     states = list(system.states)
     crossings, conditions, values, rows, samples, owners, relations = [], [], [], [], [], [], []
     for g, span, rel in equation_crossings(plan, system):
         relations.append(g)
         crossings.append(e.code(g))
         text = f"a branch of an `if` changes: {expr_text(rel)}"
+        owners.append(f"({text!r}, {place_of(span)})")
+    for g, span, rel, d in discrete_crossings(system):
+        relations.append(g)
+        crossings.append(e.code(g))
+        text = f"a discrete equation's relation changes: {expr_text(rel)}"
         owners.append(f"({text!r}, {place_of(span)})")
     for w in system.whens:
         sample = None
@@ -56,9 +61,35 @@ def when_code(e: Emitter, system: System, plan: Plan):
                 codes.append(e.code(value))
         values.append("[" + ", ".join(codes) + "]")
         text = "when sample(...)" if w.sample is not None else f"when {expr_text(w.cond)}"
+        if w.branch:
+            text = "else" + text
         rows.append(f"({text!r}, {place_of(w.span)}, {sample!r}, [{', '.join(actions)}])")
     roots = [time_root(g, system) for g in relations]
     return crossings, conditions, values, rows, samples, owners, roots
+
+
+def round_code(e: Emitter, system: System) -> dict:
+    """What the event iteration's round needs of the module (model_api's "round"): the
+    discrete equations in dependency order (their lines, each assigning its variable, and the
+    rows of DISCRETE_EQUATIONS), each `when` branch's (statement, branch, whether it may fire
+    at the start), and the `pre` values held."""
+    states = list(system.states)
+    order = system.discrete_equations
+    exprs = [d.value for d in order]
+    for w in system.whens:
+        exprs += [w.cond] + [v for kind, _, v, _ in w.actions if kind != "terminate"]
+    used = {s.name for x in exprs if x is not None for s in x.free_symbols}
+    return {
+        "lines": [f"{e.ident(d.target)} = {e.code(d.value)}  {comment_of(d.span)}"
+                  for d in order],
+        "targets": [e.ident(d.target) for d in order],
+        "rows": [(states.index(d.target), f"{d.target} = {expr_text(d.value)}",
+                  place_of(d.span)) for d in order],
+        "branches": [(w.statement, w.branch, w.at_start) for w in system.whens],
+        "pre": [(e.ident(pre_name(n)), e.ident(n)) for n in sorted(system.discrete)
+                if pre_name(n) in used],
+        "initial": e.ident(INITIAL.name) if INITIAL.name in used else None,
+    }
 
 
 def time_events(roots, e: Emitter) -> list[str]:

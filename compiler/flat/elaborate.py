@@ -2,10 +2,10 @@
 `Variant` whose every name is an element (`p[3]`, `s[2].a`) and whose statements are plain.
 
 A variant is what flattening works on. Its statements are AST nodes again, with *concrete*
-paths: every index evaluated and written into the part (`Path(("s[3]", "a"))`), every `for`
-index used as a value replaced by its number, every reduction expanded. Each unrolled equation
-keeps a key (the equation it came from and the shape of its expansion), so that flattening
-converts one equation of a loop to sympy once, not once per element.
+paths: every index evaluated and written into the part (`Path(("s[3]", "a"))`), every `for` index
+used as a value replaced by its number, every reduction expanded. Each unrolled equation keeps a
+key (the equation it came from and its expansion's shape), so that flattening converts one
+equation of a loop to sympy once, not once per element.
 
 Sizes and indices are checked here, where their values are known: a size below 1, an index out
 of range, an index that is not a whole number, each at its place.
@@ -16,9 +16,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-from ..front import builtins
+from ..front import builtins, syntax as ast
 from ...runtime.limits import beyond, how_many, limit
-from ..front import syntax as ast
 from ..diagnostics import Reporter, Span
 from ..front.resolve import ComponentType, Program
 
@@ -141,7 +140,6 @@ class Elaborator:
                                        else None, {})
             state[name] = 2
             return values[name]
-
         for name in ctype.consts:
             try:
                 value(name)
@@ -362,7 +360,7 @@ class _Paths:
             return replace(e, args=tuple(self.expr(a, env, element) for a in e.args))
         if isinstance(e, ast.Der):
             return replace(e, arg=self.expr(e.arg, env, element))
-        if isinstance(e, ast.ArrayLit):
+        if isinstance(e, (ast.ArrayLit, ast.CondList)):
             return replace(e, items=tuple(self.expr(i, env, element) for i in e.items))
         return e
 
@@ -501,6 +499,11 @@ class _Unroller(_Paths):
 
     # ---- statements ---------------------------------------------------------------------
 
+    def when(self, w: ast.When, env: dict[str, int]) -> ast.When:
+        return replace(w, cond=self.expr(w.cond, env), elsewhen=tuple(
+            self.when(b, env) for b in w.elsewhen), body=tuple(replace(a, value=self.expr(
+                a.value, env), target=a.target and self.path(a.target, env)) for a in w.body))
+
     def statement(self, stmt, env: dict[str, int], initial: bool = False) -> None:
         v = self.v
         try:
@@ -513,9 +516,7 @@ class _Unroller(_Paths):
                 for s in stmt.body:
                     self.statement(s, env, initial=True)
             elif isinstance(stmt, ast.When):
-                v.whens.append(replace(stmt, cond=self.expr(stmt.cond, env), body=tuple(
-                    replace(a, target=self.path(a.target, env) if a.target else None,
-                            value=self.expr(a.value, env)) for a in stmt.body)))
+                v.whens.append(self.when(stmt, env))
             elif isinstance(stmt, ast.Init):
                 target = self.path(stmt.target, env)
                 elements = self.whole(target)
@@ -583,8 +584,8 @@ def _shape(eq: ast.Equation) -> tuple[tuple, tuple[str, ...]]:
         node = stack.pop()
         if isinstance(node, ast.Path):
             out.append(slots.setdefault(node.dotted, len(slots)))
-        elif isinstance(node, ast.Number):
-            out.append(("n", node.text))
+        elif isinstance(node, (ast.Number, ast.Bool)):
+            out.append(("n", node.text) if isinstance(node, ast.Number) else node.value)
         elif isinstance(node, ast.Call):
             out.append(("c", node.func, len(node.args)))
             stack.extend(reversed(node.args))

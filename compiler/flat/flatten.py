@@ -18,8 +18,8 @@ from .connections import ConnectionSet
 from .elaborate import Variant, root_variant as elaborated
 from ..front.resolve import ComponentType, Program
 from .symbolic import der_name, symbol
-from .templates import (ZERO, Assertion, EquationTemplate, RelationTemplate, TypeTemplates,
-                        WhenTemplate, build_templates, qualify, rename)
+from .templates import (ZERO, Assertion, DiscreteEquation, EquationTemplate, RelationTemplate,
+                        TypeTemplates, WhenTemplate, build_templates, qualify, rename)
 
 
 @dataclass(frozen=True, slots=True)
@@ -31,6 +31,7 @@ class FlatParam:
     doc: str
     span: Span
     instance: Span | None = None  # the instance declaration that gives it no value, if any
+    type: str = "Real"  # "Real", "Integer" or "Boolean"
 
 
 @dataclass(frozen=True, slots=True)
@@ -96,7 +97,11 @@ class System:
     state_hints: set[str] = field(default_factory=set)  # `state x;`: keep x a state if it can be
     initial: list[FlatEquation] = field(default_factory=list)  # `initial { ... }`, at the start
     whens: list[WhenTemplate] = field(default_factory=list)  # in qualified names
-    discrete: set[str] = field(default_factory=set)  # variables that only `when`s change
+    discrete: set[str] = field(default_factory=set)  # variables that only events change
+    # `y = expr;` of a discrete variable y, evaluated at the start and at every event, in
+    # dependency order
+    discrete_equations: list[DiscreteEquation] = field(default_factory=list)
+    types: dict[str, str] = field(default_factory=dict)  # the Integer and Boolean names
     reduction: object = None  # what index reduction did (structure.Reduction), if anything
     # equations that bind their variables more often than there are variables, whatever is
     # differentiated (two voltage sources in parallel): for the planner's diagnostics
@@ -108,6 +113,15 @@ class System:
 
     def var(self, name: str) -> FlatVar:
         return self.variables[self.index[name]]
+
+    def event_reads(self) -> set[str]:
+        """The variables the event iteration reads (`when` conditions and bodies, discrete
+        equations), which every evaluation must compute."""
+        exprs = [d.value for d in self.discrete_equations]
+        for w in self.whens:
+            exprs += [w.cond] + [v for kind, _, v, _ in w.actions if kind != "terminate"]
+        return {s.name for expr in exprs if expr is not None for s in expr.free_symbols
+                if s.name in self.index}
 
     def recorded(self) -> list[str]:
         """The recorded names: the `record` setting as written (paths or der(x)), or every
@@ -146,6 +160,8 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
     state_hints: set[str] = set()
     whens: list[WhenTemplate] = []
     discrete: set[str] = set()
+    discrete_equations: list[DiscreteEquation] = []
+    types: dict[str, str] = {}
     der_of: set[str] = set()
     connections: list[tuple[str, ConnectionSet]] = []
     unconnected: list[tuple[str, Span]] = []
@@ -161,14 +177,18 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             value = given[name][0] if name in given else (
                 rename(p.default, prefix) if p.default is not None else None)
             params[q] = FlatParam(q, p.kind, value, p.unit, p.doc, p.span,
-                                  instance_span if value is None else None)
+                                  instance_span if value is None else None, p.type)
         for name, v in t.variables.items():
             q = prefix + name
             index[q] = len(variables)
             variables.append(FlatVar(q, v.unit.text if v.unit else None, v.doc, v.span))
             if v.discrete:
                 discrete.add(q)
-        whens.extend(w.renamed(prefix) for w in t.whens)
+                if v.type != "Real":
+                    types[q] = v.type
+        statements = 1 + max((w.statement for w in whens), default=-1)
+        whens.extend(w.renamed(prefix, statements + w.statement) for w in t.whens)
+        discrete_equations.extend(d.renamed(prefix) for d in t.discrete_equations)
         for eq, names, span, origin in t.equations + t.initial:
             names = tuple(qualify(prefix, n) for n in (names or eq.symbols))
             for name in names:
@@ -236,11 +256,68 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             if kind == "reinit" and target not in der_of:
                 raise error(f"`reinit` changes a state, and `{target}` is none (no equation has "
                             f"`der({target.rpartition('.')[2]})`)", span)
+    _one_definition(discrete_equations, whens)
+    discrete_equations = _discrete_order(discrete_equations)
+    types.update({q: p.type for q, p in params.items() if p.type != "Real"})
     system = System(root, program, params, variables, index, sorted(der_of), equations,
                     relations, asserts, inits, tears, root_variant, connections, unconnected,
-                    state_hints, initial, whens=whens, discrete=discrete)
+                    state_hints, initial, whens=whens, discrete=discrete,
+                    discrete_equations=discrete_equations, types=types)
     _check_relations(system, import_hosts)
     return system
+
+
+def _one_definition(equations: list[DiscreteEquation], whens: list[WhenTemplate]) -> None:
+    """A discrete variable is defined by one discrete equation or by `when` bodies, never
+    both: an error that names the two places."""
+    defined: dict[str, DiscreteEquation] = {}
+    for d in equations:
+        if d.target in defined:
+            raise error(f"`{d.target}` has two discrete equations; a discrete variable has one "
+                        "definition (one equation, or `when` bodies)", d.span,
+                        notes=[("the first is here", defined[d.target].span)])
+        defined[d.target] = d
+    for w in whens:
+        for kind, target, _, span in w.actions:
+            if kind == "assign" and target in defined:
+                raise error(f"`{target}` is assigned in a `when` body and defined by a discrete "
+                            "equation; a discrete variable has one definition: either its "
+                            "equation or `when` bodies", span,
+                            notes=[("its discrete equation is here", defined[target].span)])
+
+
+def _discrete_order(equations: list[DiscreteEquation]) -> list[DiscreteEquation]:
+    """The discrete equations in dependency order (as the planner sorts equations): each after
+    those whose variables it reads by plain name (`pre(y)` reads the value from before the
+    round, and orders nothing). A cycle is an error that names the equations in it."""
+    by_target = {d.target: d for d in equations}
+    reads = {d.target: sorted(s.name for s in d.value.free_symbols if s.name in by_target)
+             for d in equations}
+    order, state = [], {}
+    for first in by_target:
+        stack = [(first, iter(reads[first]))]
+        state.setdefault(first, 1)
+        if state[first] == 2:
+            continue
+        while stack:
+            name, deps = stack[-1]
+            for dep in deps:
+                if state.get(dep) == 1:
+                    cycle = [n for n, _ in stack][[n for n, _ in stack].index(dep):]
+                    raise error("these discrete equations read one another's new values in a "
+                                "loop: " + " -> ".join(f"`{n}`" for n in cycle + [dep])
+                                + "; read one of them with `pre(...)`", by_target[dep].span,
+                                notes=[(f"`{n}` is defined here", by_target[n].span)
+                                       for n in cycle])
+                if dep not in state:
+                    state[dep] = 1
+                    stack.append((dep, iter(reads[dep])))
+                    break
+            else:
+                stack.pop()
+                state[name] = 2
+                order.append(by_target[name])
+    return order
 
 
 def _check_relations(system: System, import_hosts: bool) -> None:

@@ -33,6 +33,16 @@ def der_name(name: str) -> str:
     return f"der({name})"
 
 
+def pre_name(name: str) -> str:
+    """The symbol of `pre(y)`: y's value from before the event iteration's round (between
+    events, y's own value)."""
+    return f"pre({name})"
+
+
+# initial(): true in the start instant's event iteration
+INITIAL = symbol("initial()")
+
+
 class unwatched(sp.Function):
     """The left side of a relation under `noEvent(...)`: the same value, but no event watches
     the relation (printed as its argument)."""
@@ -154,6 +164,9 @@ _FUNCTIONS = {name: getattr(sp, b.sympy) for name, b in vocabulary.FUNCTIONS.ite
               if b.language and b.sympy}
 
 
+EVENT_CALLS = ("pre", "edge", "change", "initial")
+
+
 class ToSympy:
     """Converts expressions of one component type. `name_of(path)` gives the local name of a
     path that denotes a variable, parameter or constant (and None for a built-in constant)."""
@@ -165,6 +178,9 @@ class ToSympy:
         self.directory = directory  # where `table` finds its files
         self.constants = constants or {}  # the component's `const`s, folded in as numbers
         self.inlined: dict[tuple, sp.Expr] = {}  # a call with the same arguments is inlined once
+        # pre(y) is y: in the equations the run evaluates between events, where pre(y) = y
+        # (edge and change are false there)
+        self.held = False
 
     def __call__(self, e, bound: dict[str, sp.Expr] | None = None) -> sp.Expr:
         bound = bound or {}
@@ -185,6 +201,10 @@ class ToSympy:
             return symbol(local)
         if isinstance(e, ast.Time):
             return TIME
+        if isinstance(e, ast.Bool):
+            return sp.true if e.value else sp.false
+        if isinstance(e, ast.Call) and e.func in EVENT_CALLS and e.func not in self.functions:
+            return self.event_call(e)
         if isinstance(e, ast.Der):
             return symbol(der_name(self.name_of(e.arg)))
         if isinstance(e, ast.Unary):
@@ -205,6 +225,11 @@ class ToSympy:
                 return self.inline(e, fn, args)
             if e.func == "log10":
                 return sp.log(args[0]) / sp.log(10)
+            if e.func in ("div", "mod"):  # Modelica's, as runtime/vocabulary.py writes them
+                a, b = args
+                if e.func == "mod":
+                    return _defined(a - sp.floor(a / b) * b, e.span)
+                return _defined(sp.sign(a / b) * sp.floor(sp.Abs(a / b)), e.span)
             if e.func == "noEvent":
                 return _unwatch(args[0])
             if e.func == "interp":
@@ -221,6 +246,19 @@ class ToSympy:
                                 f"`(if {ast.text_of(node)} then 1 else 0)` for a number",
                                 node.span)
         return _defined(self._binary(e.op, a, b), e.span)
+
+    def event_call(self, e: ast.Call) -> sp.Expr:
+        """pre(y) as the symbol `pre(y)` (y itself where `held`: in the equations, between
+        events), edge(b) as `b and not pre(b)`, change(v) as `v != pre(v)`, initial()."""
+        if e.func == "initial":
+            return INITIAL
+        value = self(e.args[0])
+        before = value if self.held else symbol(pre_name(value.name))
+        if e.func == "pre":
+            return before
+        if e.func == "edge":
+            return sp.And(value, sp.Not(before)) if not self.held else sp.false
+        return sp.Ne(value, before, evaluate=False) if not self.held else sp.false
 
     def inline(self, call: ast.Call, fn: ast.FnDecl, args: list) -> sp.Expr:
         """The body of `fn` with the arguments in place. Expressions share what they repeat,

@@ -16,10 +16,10 @@ import sympy as sp
 from ..diagnostics import Span, error
 from ..front import builtins
 from ..front import syntax as ast
-from ..front.resolve import ComponentType, Program, lookup
+from ..front.resolve import ComponentType, Program, UnknownName, lookup
 from .connections import Joined, join
 from .elaborate import Variant
-from .symbolic import TIME, ToSympy, der_name, solve_for, symbol
+from .symbolic import INITIAL, TIME, ToSympy, der_name, solve_for, symbol
 
 
 def qualify(prefix: str, local: str) -> str:
@@ -151,17 +151,38 @@ class WhenTemplate:
     sample: tuple[sp.Expr, sp.Expr] | None
     actions: tuple[tuple[str, str | None, sp.Expr | str, Span], ...]  # (kind, target, value)
     span: Span
+    # one `when` statement's branches (`elsewhen`) and the conditions of a list `{c1, c2}` are
+    # a template each: the statement (numbered in the type, then in the system), the branch
+    statement: int = 0
+    branch: int = 0
+    text: str = ""  # the branch's condition as written
 
-    def renamed(self, prefix: str) -> "WhenTemplate":
-        if not prefix:
-            return self
+    @property
+    def at_start(self) -> bool:
+        """Whether it may fire at the start: `when initial()` (and a `sample` at the start)."""
+        return self.sample is not None or (self.cond is not None and self.cond.has(INITIAL))
+
+    def renamed(self, prefix: str, statement: int) -> "WhenTemplate":
         return WhenTemplate(
             rename(self.cond, prefix) if self.cond is not None else None,
             tuple(rename(x, prefix) for x in self.sample) if self.sample else None,
             tuple((kind, qualify(prefix, target) if target else None,
                    value if kind == "terminate" else rename(value, prefix), span)
                   for kind, target, value, span in self.actions),
-            self.span)
+            self.span, statement, self.branch, self.text)
+
+
+@dataclass(frozen=True)
+class DiscreteEquation:
+    """`y = expr;` of a discrete variable y: evaluated at the start and at every event."""
+
+    target: str
+    value: sp.Expr
+    span: Span
+
+    def renamed(self, prefix: str) -> "DiscreteEquation":
+        return DiscreteEquation(qualify(prefix, self.target), rename(self.value, prefix),
+                                self.span)
 
 
 @dataclass(frozen=True)
@@ -172,6 +193,7 @@ class ParamTemplate:
     unit: str | None
     doc: str
     span: Span
+    type: str = "Real"  # "Real", "Integer" or "Boolean"
 
 
 @dataclass
@@ -191,6 +213,7 @@ class TypeTemplates:
     joined: Joined
     initial: list[tuple[EquationTemplate, tuple[str, ...], Span, str]]  # `initial { ... }`
     whens: list[WhenTemplate]
+    discrete_equations: list[DiscreteEquation] = field(default_factory=list)
 
     @property
     def ctype(self) -> ComponentType:
@@ -241,7 +264,7 @@ def build_templates(program: Program, variant: Variant, reporter,
     params = {}
     for name, (p, default) in variant.params.items():
         params[name] = ParamTemplate(name, "param", convert(default) if default else None,
-                                     p.unit.text if p.unit else None, p.doc, p.span)
+                                     p.unit.text if p.unit else None, p.doc, p.span, p.type)
     for name, k in ctype.consts.items():
         params[name] = ParamTemplate(name, "const", sp.Float(variant.consts[name]),
                                      k.unit.text if k.unit else None, k.doc, k.span)
@@ -259,6 +282,7 @@ def build_templates(program: Program, variant: Variant, reporter,
                 return slots.get(name, name) if name is not None else None
 
             placeholder = ToSympy(slot, variant.functions, directory, variant.consts)
+            placeholder.held = True  # an equation the run evaluates between events
             residual = placeholder(eq.lhs) - placeholder(eq.rhs)
             template = EquationTemplate(
                 residual, _variables_of(residual, lambda n: is_var(_unslot(n, names))),
@@ -276,7 +300,12 @@ def build_templates(program: Program, variant: Variant, reporter,
             raise error(f"this assertion fails whatever the run: {a.message}", a.span)
         asserts.append(Assertion(cond, _variables_of(cond, is_var), a.message, a.span))
     equations: list = []
+    discrete_equations = []
     for eq, key, names in variant.equations:
+        target = _discrete_target(program, ctype, eq)
+        if target is not None:
+            discrete_equations.append(DiscreteEquation(target, convert(eq.rhs), eq.span))
+            continue
         pairs = _pole_pairs(variant, eq)
         if pairs is not None:
             equations.extend((ALIAS, pair, eq.span, "") for pair in pairs)
@@ -319,22 +348,45 @@ def build_templates(program: Program, variant: Variant, reporter,
         name: [(target, convert(value), span) for target, value, span in element.modifiers]
         for name, element in variant.instances.items()
     }
-    whens = []
-    for w in variant.whens:
-        sample = None
-        if isinstance(w.cond, ast.Call) and w.cond.func == "sample":
-            sample = (convert(w.cond.args[0]), convert(w.cond.args[1]))
-        actions = tuple((a.kind, a.target.dotted if a.target else None,
-                         a.value.value if a.kind == "terminate" else convert(a.value), a.span)
-                        for a in w.body)
-        whens.append(WhenTemplate(None if sample else convert(w.cond), sample, actions, w.span))
+    whens = [template for number, w in enumerate(variant.whens)
+             for template in _when_templates(w, number, convert)]
     for name, var in variant.vars.items():  # a discrete variable: a state that only events move
         if var.discrete:
-            inits.append((name, convert(var.start), var.span))
+            start = convert(var.start) if var.start is not None else sp.Integer(0)
+            inits.append((name, start, var.span))
             equations.append((ZERO, (der_name(name),), var.span, f"discrete {name}"))
     return TypeTemplates(variant, params, dict(variant.vars), equations, relations, asserts,
                          inits, list(variant.tears), list(variant.state_hints), modifiers, joined,
-                         initial, whens)
+                         initial, whens, discrete_equations)
+
+
+def _when_templates(w: ast.When, number: int, convert) -> list[WhenTemplate]:
+    """The templates of a `when` statement: one a condition of each branch, in order."""
+    out = []
+    for branch, b in enumerate((w,) + w.elsewhen):
+        actions = tuple((a.kind, a.target.dotted if a.target else None,
+                         a.value.value if a.kind == "terminate" else convert(a.value), a.span)
+                        for a in b.body)
+        conds = b.cond.items if isinstance(b.cond, ast.CondList) else (b.cond,)
+        for cond in conds:
+            sample = None
+            if isinstance(cond, ast.Call) and cond.func == "sample":
+                sample = (convert(cond.args[0]), convert(cond.args[1]))
+            out.append(WhenTemplate(None if sample else convert(cond), sample, actions, b.span,
+                                    number, branch, ast.text_of(cond)))
+    return out
+
+
+def _discrete_target(program: Program, ctype: ComponentType, eq: ast.Equation) -> str | None:
+    """The discrete variable an equation defines (its left-hand side, a plain name), or
+    None for an equation of the continuous part."""
+    if not isinstance(eq.lhs, ast.Path):
+        return None
+    try:
+        found = lookup(program, ctype, _path(eq.lhs.dotted))
+    except UnknownName:  # reported when resolving
+        return None
+    return eq.lhs.dotted if found.kind == "var" and found.decl.discrete else None
 
 
 def _unslot(name: str, names: tuple[str, ...]) -> str:

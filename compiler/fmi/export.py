@@ -49,6 +49,7 @@ class Exported:
 def export(file: str, component: str | None, path: str, kinds=("me", "cs")) -> Exported:
     _refuse_hosts(file, component)
     model = compile_bench(file, component, [], None).module
+    _refuse_v3_discrete(model)
     graph = _Graph(model)
     identifier = "".join(ch if ch.isalnum() or ch == "_" else "_" for ch in model.COMPONENT)
     work = tempfile.mkdtemp(prefix="polesynth-fmu-")
@@ -78,6 +79,33 @@ def _refuse_hosts(file: str, component: str | None) -> None:
         raise error(f"this relation calls the host function `{relation.template.module}."
                     f"{relation.template.func}`, which an FMU cannot carry (it is Python): an "
                     "FMU holds the model's equations as C", relation.span)
+
+
+def _refuse_v3_discrete(model) -> None:
+    """The discrete part of language v3 that the FMU's C does not carry yet, refused by name
+    (never a silently different FMU): discrete equations, `elsewhen`, `when {...}` lists,
+    `when initial()`, `pre`/`edge`/`change` in `when` conditions, and Integer and Boolean
+    variables and parameters (an FMU declares each with its type)."""
+    features = []
+    if model.DISCRETE_EQUATIONS:
+        _, text, place = model.DISCRETE_EQUATIONS[0]
+        features.append(f"discrete equations (`{text}`, line {place[1]})")
+    statements = [statement for statement, _, _ in model.BRANCHES]
+    if any(branch for _, branch, _ in model.BRANCHES):
+        features.append("`elsewhen`")
+    if len(set(statements)) < len(statements):
+        features.append("`when {...}` lists of conditions")
+    rows = zip(model.WHENS, model.BRANCHES)
+    if any(at_start and sample is None for (_, _, sample, _), (_, _, at_start) in rows):
+        features.append("`when initial()`")
+    if any("pre(" in text for text, _, _, _ in model.WHENS):
+        features.append("`pre`, `edge` or `change` in a `when` condition")
+    if model.TYPES:
+        features.append("Integer and Boolean variables and parameters ("
+                        + ", ".join(f"`{n}`" for n in list(model.TYPES)[:3]) + ")")
+    if features:
+        raise error("the model cannot be exported as an FMU yet: the FMU's C does not carry "
+                    + "; ".join(features) + " (language v3); run it with `polesynth run`")
 
 
 # ---- the graph -----------------------------------------------------------------------------------

@@ -17,6 +17,11 @@ TABLES: dict[str, tuple[int, int]] = dict(vocabulary.TABLES)
 
 REDUCTIONS = ("sum", "prod", "min", "max")
 
+# the functions of events (language v3): pre(y), edge(b), change(v) of a discrete variable,
+# initial() true at the start
+EVENT_FUNCTIONS: dict[str, tuple[int, int]] = {"pre": (1, 1), "edge": (1, 1), "change": (1, 1),
+                                               "initial": (0, 0)}
+
 CONSTANTS: dict[str, float] = {name: value for name, (value, _, _) in vocabulary.CONSTANTS.items()}
 
 SWEEP_KINDS: dict[str, int] = {"linspace": 3, "normal": 3, "uniform": 3}
@@ -30,7 +35,8 @@ SETTINGS = ("start", "stop", "method", "step", "rtol", "atol", "output", "record
 
 
 def arity(name: str) -> tuple[int, int | None] | None:
-    return FUNCTIONS.get(name) or SOURCES.get(name) or TABLES.get(name)
+    return FUNCTIONS.get(name) or SOURCES.get(name) or TABLES.get(name) \
+        or EVENT_FUNCTIONS.get(name)
 
 
 def arity_text(least: int, most: int | None) -> str:

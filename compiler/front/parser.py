@@ -126,9 +126,12 @@ class _ToAst(Transformer):
         return _Size(c[0])
 
     def param_decl(self, c):
+        kind = "Real"
+        if _is_type(c[1]):
+            kind, c = str(c[1]), [c[0]] + list(c[2:])
         default, unit, string, size = self._decl_parts(c[2:])
         return ast.Param(str(c[1]), default, unit, self.doc(c[0].line, string), self.span(c[1]),
-                         size)
+                         size, kind)
 
     def const_decl(self, c):
         value, unit, string, _ = self._decl_parts(c[2:])
@@ -143,15 +146,35 @@ class _ToAst(Transformer):
 
     def discrete_decl(self, c):
         line = c[0].line
-        return [ast.Var(name, unit, self.doc(line) if not string else string, span, None, start)
-                for name, start, unit, string, span in c[1:]]
+        kind, items = (str(c[1]), c[2:]) if _is_type(c[1]) else ("Real", c[1:])
+        return [ast.Var(name, unit, self.doc(line) if not string else string, span, None, start,
+                        True, kind)
+                for name, start, unit, string, span in items]
 
     def discrete_item(self, c):
         start, unit, string, _ = self._decl_parts(c[1:])
         return (str(c[0]), start, unit, string[1:-1] if string else "", self.span(c[0]))
 
     def when_stmt(self, c):
+        branches = tuple(a for a in c[2:] if isinstance(a, ast.When))
+        body = tuple(a for a in c[2:] if isinstance(a, ast.Action))
+        return ast.When(c[1], body, self.span(c[0]), branches)
+
+    def elsewhen(self, c):
         return ast.When(c[1], tuple(c[2:]), self.span(c[0]))
+
+    def cond_list(self, c):
+        items = tuple(c)
+        return ast.CondList(items, _join(items[0].span, items[-1].span))
+
+    def name_atom(self, c):
+        path = c[0]
+        if path.dotted in ("true", "false"):
+            return ast.Bool(path.dotted == "true", path.span)
+        return path
+
+    def initial_call(self, c):
+        return ast.Call("initial", (), self.span(c[0]))
 
     def assign_action(self, c):
         return ast.Action("assign", c[0], c[2], _join(c[0].span, c[2].span))
@@ -473,6 +496,11 @@ def _position(item, end=False) -> tuple[int, int]:
         return (item.end_line, item.end_column) if end else (item.line, item.column)
     span = item.span
     return (span.end_line, span.end_column) if end else (span.line, span.column)
+
+
+def _is_type(item) -> bool:
+    """The `Boolean` or `Integer` of a declaration."""
+    return isinstance(item, Token) and item.type in ("BOOLEAN", "INTEGER")
 
 
 def _join(first: Span, last: Span) -> Span:

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 from . import syntax as ast
 from ..diagnostics import Reporter, Span, did_you_mean
-from .check_names import CheckContext, DeclarationChecker, ExpressionChecker
-from .check_statements import SimulateChecker, StatementChecker
+from .checks.check_names import CheckContext, DeclarationChecker, ExpressionChecker
+from .checks.check_statements import SimulateChecker, StatementChecker
+from .checks.check_types import TypeChecker
 from .loader import LoadedFiles, load
 from .program import ComponentType, Program, Resolved, UnknownName, base_name, lookup
 from .units import dimension_of
@@ -263,6 +264,7 @@ def _check(program: Program, ctype: ComponentType, scope: _Scope, reporter: Repo
     DeclarationChecker(ctx, expressions).check()
     StatementChecker(ctx, expressions).check()
     SimulateChecker(ctx, expressions).check()
+    TypeChecker(ctx).check()
 
 
 def load_program(path: str) -> tuple[Program, Reporter]:

@@ -20,6 +20,14 @@ class Number:
 
 
 @dataclass(frozen=True)
+class Bool:
+    """`true` or `false`."""
+
+    value: bool
+    span: Span
+
+
+@dataclass(frozen=True)
 class Path:
     """A dotted name as written, `a.b[i + 1].c`: each part may carry an index expression
     (`indices` is empty, or one entry a part, None where the part has no index)."""
@@ -112,7 +120,16 @@ class Reduction:
     span: Span
 
 
-Expr = Number | Path | Time | Call | Der | Unary | Binary | IfExpr | ArrayLit | StringLit | Reduction
+@dataclass(frozen=True)
+class CondList:
+    """`{c1, c2, ...}`, the conditions of a `when` that fires when any of them turns true."""
+
+    items: tuple["Expr", ...]
+    span: Span
+
+
+Expr = (Number | Bool | Path | Time | Call | Der | Unary | Binary | IfExpr | ArrayLit | StringLit
+        | Reduction | CondList)
 
 
 def children(e) -> tuple:
@@ -121,7 +138,7 @@ def children(e) -> tuple:
         return tuple(i for i in e.indices if i is not None)
     if isinstance(e, Call):
         return e.args
-    if isinstance(e, ArrayLit):
+    if isinstance(e, (ArrayLit, CondList)):
         return e.items
     if isinstance(e, Reduction):
         return (e.body, e.lo, e.hi)
@@ -155,6 +172,10 @@ def text_of(e, outer: int = 0) -> str:
         return str(int(e.value)) if e.value.is_integer() and "e" not in e.text.lower() else e.text
     if isinstance(e, Path):
         return e.dotted
+    if isinstance(e, Bool):
+        return "true" if e.value else "false"
+    if isinstance(e, CondList):
+        return "{" + ", ".join(text_of(i) for i in e.items) + "}"
     if isinstance(e, Time):
         return "time"
     if isinstance(e, StringLit):
@@ -233,6 +254,7 @@ class Param:
     doc: str
     span: Span
     size: Expr | None = None  # an array of parameters
+    type: str = "Real"  # "Real", "Integer" or "Boolean"
 
 
 @dataclass(frozen=True)
@@ -251,11 +273,9 @@ class Var:
     doc: str
     span: Span
     size: Expr | None = None  # an array of variables
-    start: Expr | None = None  # `discrete n = start;`: a variable changed only by `when`
-
-    @property
-    def discrete(self) -> bool:
-        return self.start is not None
+    start: Expr | None = None  # `discrete n = start;` (None: false or 0)
+    discrete: bool = False  # changed only at events: by `when` bodies or a discrete equation
+    type: str = "Real"  # "Real", "Integer" or "Boolean" (a `var` is Real)
 
 
 @dataclass(frozen=True)
@@ -375,9 +395,10 @@ class Action:
 class When:
     """`when cond { ... }`: the body runs at the instant cond turns from false to true."""
 
-    cond: Expr
+    cond: Expr  # a CondList for `when {c1, c2}`
     body: tuple[Action, ...]
     span: Span
+    elsewhen: tuple["When", ...] = ()  # the branches after the first, in order
 
 
 @dataclass(frozen=True)

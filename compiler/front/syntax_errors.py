@@ -21,6 +21,8 @@ NEW_KEYWORDS = frozenset(
     "package for in connect flow discrete when reinit initial state noEvent sample terminate"
     .split()
 )
+# Reserved since version 3.
+V3_KEYWORDS = frozenset("elsewhen Boolean Integer".split())
 
 # how a message names a terminal that lark's grammar names
 _TOKEN_WORDS = {
@@ -112,6 +114,10 @@ def syntax_error(parser: Lark, exc: UnexpectedInput, text: str, file: str) -> Di
         return Diagnostic(
             "error", f"`{value}` is a reserved word since version 2 of the language and cannot "
             "be used as a name; rename it", span)
+    if value in V3_KEYWORDS and "NAME" in expected:
+        return Diagnostic(
+            "error", f"`{value}` is a reserved word since version 3 of the language and cannot "
+            "be used as a name; rename it", span)
     if value in KEYWORDS and "NAME" in expected:
         return Diagnostic(
             "error", f"`{value}` is a reserved keyword and cannot be used as a name", span
@@ -146,7 +152,8 @@ def syntax_error(parser: Lark, exc: UnexpectedInput, text: str, file: str) -> Di
             file, previous.end_line, previous.end_column, previous.end_line, previous.end_column + 1
         )
         return Diagnostic("error", f"expected `;` after `{previous}`", span)
-    shown = f"keyword `{value}`" if value in KEYWORDS | NEW_KEYWORDS else f"`{value}`"
+    shown = f"keyword `{value}`" if value in KEYWORDS | NEW_KEYWORDS | V3_KEYWORDS \
+        else f"`{value}`"
     message = f"unexpected {shown}" + (f"; expected {want}" if want else "")
     return Diagnostic("error", message, span)
 

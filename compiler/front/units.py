@@ -174,7 +174,7 @@ class _Wild:
 
 WILD = _Wild()
 
-_SAME_AS_ARGUMENT = {"abs", "min", "max"}
+_SAME_AS_ARGUMENT = {"abs", "min", "max", "pre", "integer", "noEvent"}
 _DIMENSIONLESS_ARGUMENT = {"sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
                            "exp", "log", "log10"}
 
@@ -227,7 +227,7 @@ class DimensionChecker:
         if isinstance(e, ast.Reduction):
             body = self.infer(e.body)
             return body if e.op != "prod" else (WILD if body is WILD else None)
-        if isinstance(e, (ast.ArrayLit, ast.StringLit)):
+        if isinstance(e, (ast.ArrayLit, ast.StringLit, ast.Bool, ast.CondList)):
             return None
         return self._binary(e)
 

@@ -51,6 +51,18 @@ def equation_crossings(plan: Plan, system: System) -> list[sp.Expr]:
     return out
 
 
+def discrete_crossings(system: System) -> list[tuple]:
+    """(lhs - rhs, where, the relation) of the relations of the discrete equations that
+    depend on more than parameters: watched, so that each changes exactly where they cross."""
+    params = {symbol(n) for n in system.params}
+    out = []
+    for d in system.discrete_equations:
+        for g, rel in watched(d.value):
+            if g.free_symbols - params or g.has(TIME):
+                out.append((g, d.span, rel, d))
+    return out
+
+
 def time_root(g: sp.Expr, system: System) -> sp.Expr | None:
     """The one time where the relation of crossing g (lhs - rhs) changes, where it is a
     relation of `time` and parameters only: a time event, which the integration steps onto,

@@ -10,6 +10,7 @@ from ..diagnostics import SpecError, error
 from ..front.builtins import FIXED_STEP_METHODS
 from ..flat.flatten import System
 from ..flat.spec_text import equation_text, expr_text, residual_text
+from .balance import balance
 from .events import equation_crossings
 from .planner import prune, step_inputs, synthesize
 from .steps import Assign, Block, Call, Check, Plan, outputs_of
@@ -180,6 +181,7 @@ def to_json(plan: Plan, system: System) -> str:
         "inputs": list(plan.inputs),
         "targets": list(plan.targets),
         "states": list(system.states),
+        "balance": balance(system).as_json(),
         "connections": [{"poles": [prefix + p for p in joined.poles],
                          "place": _span_json(joined.span)}
                         for prefix, joined in system.connections],

@@ -38,6 +38,11 @@ MAX_EVENTS = 100_000  # in a run, unless `maxevents` says otherwise
 # condition that is switched back by what it switches, each a round-off apart)
 CHATTER_EVENTS = 100
 CHATTER_SPAN = 1e-9
+# the crossings that are events of their own (those of a `when` are the `when`'s, those of a
+# discrete equation its variable's change): a branch of an `if` switches
+SWITCHES = ("a branch",)
+# what switches, in a message about chattering: a branch, a discrete equation's variable
+SWITCHED = ("a branch", "a discrete equation")
 
 
 class EventLoop:
@@ -45,6 +50,8 @@ class EventLoop:
         self.model = model
         self.evaluate = evaluate  # (t, list of floats, want)
         self.whens = model.WHENS
+        self.branches = model.BRANCHES
+        self.equations = model.DISCRETE_EQUATIONS
         span = settings.stop - settings.start
         self.tolerance = settings.eventtol if settings.eventtol is not None else \
             1e-12 * span + 1e-14
@@ -77,7 +84,7 @@ class EventLoop:
         if many or (len(self.instants) >= CHATTER_EVENTS and
                     t - self.instants[-CHATTER_EVENTS] <= self.chatter_span):
             worst = max(self.fired, key=self.fired.get)
-            what = (f"`{worst[0].split(': ', 1)[-1]}` switched" if worst[0].startswith("a branch")
+            what = (f"`{worst[0].split(': ', 1)[-1]}` switched" if worst[0].startswith(SWITCHED)
                     else f"`{worst[0]}` fired")
             why = (f"more than {self.max_events} events (`maxevents` in the `simulate` block "
                    "raises the limit)" if many else
@@ -88,14 +95,14 @@ class EventLoop:
     def branch_switched(self, t, x, first):
         """The event of crossing `first` where it is a branch of an `if`: logged, counted."""
         text, place = self.model.CROSSINGS[first]
-        if text.startswith("a branch"):
+        if text.startswith(SWITCHES):
             self.happened(t, text, place)
             self._paired(t, x, x)
 
-    def fire_logged(self, t, x, before, sampled=(), at=None):
+    def fire_logged(self, t, x, before, sampled=(), at=None, initial=False):
         """fire(), keeping the states on both sides of the instant when something fired."""
         count = len(self.log)
-        after = self.fire(t, x, before, sampled, at)
+        after = self.fire(t, x, before, sampled, at, initial)
         if len(self.log) > count:
             self._paired(t, x, after)
         return after
@@ -141,13 +148,11 @@ class EventLoop:
 
     def start(self, t, x, until, sampled=()):
         """The run's start at t (the first time event after it at `until`): the branches as they
-        hold from t on, and the `sample`s of t fired (no other `when` fires at the start). The
-        state after it."""
+        hold from t on, and the start instant's event iteration: the discrete equations
+        evaluated, `when initial()` and the `sample`s of t fired (no other `when` fires at the
+        start). The state after it."""
         right = self.after(t, until)
-        support.capture_modes(lambda: self.evaluate(right, list(x), "derivatives"))
-        if not sampled:
-            return np.array(x, dtype=float)
-        return self.fire_logged(t, x, self.conditions(right, x), sampled, right)
+        return self.fire_logged(t, x, [False] * len(self.whens), sampled, right, initial=True)
 
     def time_event(self, t, x, since, until, sampled=()):
         """The time event at t (the event before it at `since`, the next time event at
@@ -200,31 +205,41 @@ class EventLoop:
 
     # ---- firing ---------------------------------------------------------------------------
 
-    def fire(self, t, x, before, sampled=(), at=None):
-        """Apply the `when`s that turn true at t (and those of the sample instants `sampled`),
-        with event iteration; the new state. The branches and the conditions after the event
-        are evaluated at `at` (just after a time event), the bodies at t."""
+    def fire(self, t, x, before, sampled=(), at=None, initial=False):
+        """The event iteration at t: the `when`s that turn true there (and those of the sample
+        instants `sampled`) and the discrete equations, round by round as the language's
+        rule says (docs/language.md, *The event iteration*): (1) the discrete equations, in
+        their order, with the `pre` values from before the round; (2) the `when` conditions
+        on the values after (1), a `when` firing where its condition is true now and was false
+        before the round (the first round: `before`, just before the instant), only the first
+        branch that fires of each statement; (3) its body, on the values after (1); all
+        assignments at the end of the round; (4) another round while anything changed. At the
+        start (`initial`), only `when initial()` and the samples fire. The new state. The
+        rounds are evaluated at `at` (just after a time event), where the branches of the
+        `if`s are taken from this instant on."""
         at = t if at is None else at
         x = np.array(x, dtype=float)
         # the branches of the `if`s as they are from this instant on: a `when` that reads one
         # sees its new side (`before` was evaluated on the old)
         support.capture_modes(lambda: self.evaluate(at, list(x), "derivatives"))
-        now = self.conditions(at, x)
-        firing = [k for k, (b, c) in enumerate(zip(before, now)) if c and not b] + list(sampled)
-        rounds = 0
-        while firing:
-            rounds += 1
+        was, sampled, changing, fired = list(before), list(sampled), [], []
+        for rounds in range(1, EVENT_ROUNDS + 2):
             if rounds > EVENT_ROUNDS:
-                names = ", ".join(f"`{self.whens[k][0]}`" for k in sorted(set(firing)))
-                raise EventError(f"the event iteration does not settle in {EVENT_ROUNDS} rounds: "
-                                 f"{names} keep firing", self.whens[firing[0]][1], t)
-            values = self.evaluate(t, list(x), "actions")
-            assigned: dict[int, int] = {}
+                self._unsettled(t, changing, fired)
+            values, now, actions = self.evaluate(at, list(x), "initial" if initial else "round")
             new = x.copy()
-            for k in sorted(set(firing)):
-                text, place, _, actions = self.whens[k]
+            for (index, text, place), value in zip(self.equations, values):
+                new[index] = float(value)
+                if new[index] != x[index] and not initial:  # at the start: its start value
+                    self.happened(t, f"a discrete equation changes: {text}", place)
+            firing = [k for k, (b, c) in enumerate(zip(was, now))
+                      if c and not b and (not initial or self.branches[k][2])] + sampled
+            fired = self._first_branches(firing)
+            assigned: dict[int, int] = {}
+            for k in fired:
+                text, place, _, acts = self.whens[k]
                 self.happened(t, text, place)
-                for (kind, target, action_place), value in zip(actions, values[k]):
+                for (kind, target, action_place), value in zip(acts, actions[k]):
                     if kind == "terminate":
                         self.terminated = target
                         continue
@@ -236,14 +251,32 @@ class EventLoop:
                             f"`{text}`", action_place, t)
                     assigned[target] = k
                     new[target] = float(value)
-            if self.terminated is not None:
-                return new
-            x = new
+            changing = [i for i in range(len(x)) if new[i] != x[i]]
+            x, was, sampled = new, now, []
+            if self.terminated is not None or not changing:
+                return x
             support.capture_modes(lambda: self.evaluate(at, list(x), "derivatives"))
-            after = self.conditions(at, x)
-            firing = [k for k, (b, c) in enumerate(zip(now, after)) if c and not b]
-            now = after
         return x
+
+    def _first_branches(self, firing) -> list[int]:
+        """Of the `when` rows that fire, the first branch of each statement (one row of it:
+        the conditions of a list share their body)."""
+        first: dict[int, int] = {}
+        for k in sorted(set(firing)):
+            statement, branch, _ = self.branches[k]
+            if statement not in first or branch < self.branches[first[statement]][1]:
+                first[statement] = k
+        return sorted(first.values())
+
+    def _unsettled(self, t, changing, fired):
+        """The error of an event iteration that does not settle: what kept changing."""
+        names = ", ".join(f"`{self.model.STATES[i]}`" for i in changing)
+        whens = ", ".join(f"`{self.whens[k][0]}`" for k in fired)
+        place = self.whens[fired[0]][1] if fired else self.equations[0][2] \
+            if self.equations else None
+        raise EventError(f"the event iteration does not settle in {EVENT_ROUNDS} rounds: "
+                         f"{names} keep changing" + (f" ({whens} keep firing)" if whens else ""),
+                         place, t)
 
 
 def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol, progress):

@@ -87,8 +87,9 @@ def bode(responses, path: str, title: str, labels=None) -> None:
     fig, (top, bottom) = plt.subplots(2, 1, sharex=True, figsize=(8, 6))
     for k, r in enumerate(responses):
         label = labels[k] if labels else r.how
-        top.semilogx(r.frequencies, r.magnitude_db, label=label)
-        bottom.semilogx(r.frequencies, r.phase_deg, label=label)
+        style = dict(marker="o", ms=4) if r.measured else {}  # a measured point is a point
+        top.semilogx(r.frequencies, r.magnitude_db, label=label, **style)
+        bottom.semilogx(r.frequencies, r.phase_deg, label=label, **style)
     top.set_ylabel("magnitude [dB]")
     bottom.set_ylabel("phase [deg]")
     bottom.set_xlabel("frequency [Hz]")

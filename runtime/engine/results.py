@@ -123,7 +123,8 @@ class Results:
     def write(self, path: str) -> None:
         """CSV for `.csv`, NumPy for `.npz`; written to a temporary file first, so that a run
         that fails midway never leaves a file that looks complete."""
-        write_atomically(path, self._write_npz if path.endswith(".npz") else self._write_csv)
+        npz = path.lower().endswith(".npz")
+        write_atomically(path, self._write_npz if npz else self._write_csv)
 
     def _write_csv(self, path):
         with open(path, "w", newline="") as f:

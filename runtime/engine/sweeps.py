@@ -22,15 +22,22 @@ class Members:
         return len(self.labels)
 
 
-def _label_value(v: float) -> str:
+def _label_value(v: float, kind: str = "Real") -> str:
+    if kind == "Boolean":
+        return "true" if v else "false"
     return format(float(v), ".12g")
 
 
-def expand(sweeps, seed: int = 0) -> Members:
+def expand(sweeps, seed: int = 0, types=None) -> Members:
     """Lists and linspaces cross into a grid, the first varying slowest; random sweeps with the
-    same number of samples are drawn jointly (member k takes the k-th sample of each)."""
+    same number of samples are drawn jointly (member k takes the k-th sample of each). `types`:
+    the Integer and Boolean parameters (model_api's TYPES), whose values are checked."""
+    types = types or {}
     if not sweeps:
         return Members({}, [""], False)
+    for name, kind, args, place in sweeps:
+        if name in types:
+            _typed_sweep(name, types[name], kind, args, place)
     rng = None  # made where a sweep is random (making it costs more than a grid)
     axes: list[tuple[list[str], np.ndarray, bool]] = []  # (names, values (n, k), random?)
     random_groups: dict[int, int] = {}
@@ -74,8 +81,26 @@ def expand(sweeps, seed: int = 0) -> Members:
         if monte_carlo:
             labels.append(f"#{k}")
         else:
-            labels.append(";".join(f"{n}={_label_value(values[n][k])}" for n in values))
+            labels.append(";".join(f"{n}={_label_value(values[n][k], types.get(n, 'Real'))}"
+                                   for n in values))
     return Members(values, labels, monte_carlo)
+
+
+def _typed_sweep(name, kind, how, args, place) -> None:
+    """A sweep of an Integer parameter takes whole numbers, of a Boolean true and false."""
+    if how in ("normal", "uniform"):
+        raise ModelError(f"sweep of `{name}`: `{how}` draws Reals, and `{name}` is "
+                         f"{'an Integer' if kind == 'Integer' else 'a Boolean'}; sweep it over "
+                         "a list", place)
+    values = [float(a) for a in args] if how == "list" else \
+        list(np.linspace(float(args[0]), float(args[1]), _count(name, args[2], place)))
+    for v in values:
+        if kind == "Integer" and not float(v).is_integer():
+            raise ModelError(f"sweep of `{name}`: `{name}` is an Integer, and {v:g} is not a "
+                             "whole number", place)
+        if kind == "Boolean" and (how != "list" or v not in (0.0, 1.0)):
+            raise ModelError(f"sweep of `{name}`: `{name}` is a Boolean; sweep it over "
+                             "`[false, true]`", place)
 
 
 def _count(name, n, place) -> int:

@@ -8,15 +8,16 @@ frequency(u)*time)`: the analyses set those parameters, a user names the inputs 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..engine.start import free_states, steady_state
 from ..engine.sweeps import Members
-from ..model_api import bench_parameter
 from ..errors import ModelError
 from ..faults import model_faults
-from ..simulation import member_start, read_settings, run, steady_state
+from ..model_api import bench_parameter
+from ..simulation import member_start, read_settings, run
 
 
 def bench_values(model, at: dict) -> dict:
@@ -50,6 +51,7 @@ class Operating:
     t: float
     x: np.ndarray  # (n,)
     steady: bool
+    held: tuple = ()  # the states left out of the steady state (free_states), by name
 
     def inputs(self, model) -> list[float]:
         p = model.parameters(self.values)
@@ -83,13 +85,14 @@ def operating_point(model, at: dict, time: float | None = None, x=None) -> Opera
                        for n in missing})
         p = model.parameters(values)
         evaluate = model.bind(p)
+    held: list[int] = []
     try:
         if not model.STATES:  # a static model: its operating point is its inputs'
             x0 = np.zeros(0)
-        elif x is None:
-            x0 = member_start(model, evaluate, p, s)[:, 0]
         else:
-            x0 = _steady(model, evaluate, np.asarray(x, dtype=float), s)
+            start = member_start(model, evaluate, p, replace(s, init="rest"))[:, 0] \
+                if x is None else np.asarray(x, dtype=float)
+            x0, held = _steady(model, evaluate, start, s)
     except ModelError as exc:
         prefix = "init = steady: no steady state found: "
         if not exc.message.startswith(prefix):
@@ -98,10 +101,13 @@ def operating_point(model, at: dict, time: float | None = None, x=None) -> Opera
                          + exc.message[len(prefix):] + "; give other values with --at, or "
                          "linearize at a time of a run with --time T", None, exc.time,
                          exc.member) from None
-    return Operating(values, s.start, x0, True)
+    return Operating(values, s.start, x0, True, tuple(model.STATES[k] for k in held))
 
 
 def _steady(model, evaluate, x, s):
+    """(the steady state from x, the states held): where all states cannot stand still, those
+    that feed nothing (free_states: a shaft turning at its speed) are held, the others
+    solved."""
     n = len(model.STATES)
 
     def rhs(t, xs):
@@ -109,7 +115,15 @@ def _steady(model, evaluate, x, s):
 
     jacobian = (lambda t, xs: evaluate(t, list(np.ravel(xs)), "jacobian")) \
         if model.HAS_JACOBIAN else None
-    return steady_state(rhs, x.reshape(n, 1), s.start, model.STATES, s.atol, jacobian)[:, 0]
+    try:
+        return steady_state(rhs, x.reshape(n, 1), s.start, model.STATES, s.atol,
+                            jacobian)[:, 0], []
+    except ModelError:
+        held = free_states(rhs, x.reshape(n, 1), s.start, jacobian)
+        if not held:
+            raise
+    return steady_state(rhs, x.reshape(n, 1), s.start, model.STATES, s.atol, jacobian,
+                        held)[:, 0], held
 
 
 @dataclass
@@ -131,6 +145,7 @@ class Linear:
     steady: bool
     exact: bool  # from the generated derivatives; else central differences
     units: dict
+    held: tuple = ()  # the states left out of the steady state: they feed nothing
 
     @property
     def eigenvalues(self) -> np.ndarray:
@@ -150,13 +165,21 @@ class Linear:
         return out
 
     def static_gain(self, input: str, output: str) -> float | None:
-        """dy/du at rest (D - C A^-1 B), None where A is singular (an integrator)."""
+        """dy/du at rest: D - C A^-1 B; where A is singular (a free integrator: a shaft's
+        angle, a position), the limit of the response toward frequency 0 where it has one (the
+        integrator that `output` does not see, or that a loop closes), else None."""
         i, o = self.inputs.index(input), self.outputs.index(output)
         if not len(self.states):
             return float(self.D[o, i])
-        if np.linalg.cond(self.A) > 1e14:
-            return None
-        return float(self.D[o, i] - self.C[o] @ np.linalg.solve(self.A, self.B[:, i]))
+        if np.linalg.cond(self.A) <= 1e14:
+            return float(self.D[o, i] - self.C[o] @ np.linalg.solve(self.A, self.B[:, i]))
+        rates = np.abs(self.eigenvalues)
+        slowest = rates[rates > 1e-9 * max(rates.max(), 1e-300)].min() / (2 * math.pi) \
+            if np.any(rates > 0) else 1.0
+        near, nearer = self.response(input, output, [1e-6 * slowest, 1e-8 * slowest])
+        if abs(nearer - near) > 1e-6 * max(abs(near), 1e-300):
+            return None  # it grows toward 0: the integrator is on the path
+        return float(nearer.real)
 
 
 @model_faults
@@ -186,7 +209,7 @@ def linearize(model, at: dict, time: float | None = None) -> Linear:
     return Linear(model.COMPONENT, list(model.STATES), list(model.INPUTS), list(model.OUTPUTS),
                   full[:n, :n], full[:n, n:], full[n:, :n], full[n:, n:], x, u,
                   np.array([float(np.asarray(v)) for v in y]), point.t, point.steady, exact,
-                  units)
+                  units, point.held)
 
 
 def _differences(model, point: Operating, p) -> np.ndarray:
@@ -226,6 +249,10 @@ class Response:
     reference: complex  # the static gain (or the lowest frequency's value) the crossings use
     how: str  # "the linear model" or "simulation at amplitude A"
     static: bool  # the reference is a static gain, not a value of the response
+    # the response at any frequency (the linear model's), to locate the crossings exactly
+    at_frequency: object = None
+    measured: bool = False  # values measured at the frequencies (drawn as points)
+    phase: np.ndarray | None = None  # degrees, where the branch is known beyond the angle
 
     @property
     def magnitude_db(self) -> np.ndarray:
@@ -234,7 +261,10 @@ class Response:
 
     @property
     def phase_deg(self) -> np.ndarray:
-        """Unwrapped from the branch of the reference's phase."""
+        """Unwrapped from the branch of the reference's phase (a measured response: each on
+        the branch of the linear model's)."""
+        if self.phase is not None:
+            return self.phase
         phase = np.unwrap(np.angle(self.values))
         start = np.angle(self.reference)
         phase += 2 * math.pi * round((start - phase[0]) / (2 * math.pi))
@@ -255,9 +285,38 @@ class Response:
         for k in range(1, len(f)):
             if level[k - 1] > goal >= level[k]:
                 w = (goal - level[k - 1]) / (level[k] - level[k - 1])
-                return float(10 ** (math.log10(f[k - 1]) + w * (math.log10(f[k]) -
-                                                                  math.log10(f[k - 1]))))
+                guess = float(10 ** (math.log10(f[k - 1]) + w * (math.log10(f[k]) -
+                                                                   math.log10(f[k - 1]))))
+                if self.at_frequency is None:
+                    return guess
+                return self._located(what, goal, float(f[k - 1]), float(f[k]),
+                                     level[k - 1] - goal)
         return None
+
+    def _located(self, what: str, goal: float, low: float, high: float, above: float) -> float:
+        """The crossing between two frequencies of the grid, by bisection in log frequency on
+        the response itself (to a relative 1e-9)."""
+        offset = self.phase_deg[0] - math.degrees(np.angle(self.values[0]))
+
+        def level(f):
+            value = self.at_frequency(f)
+            if what == "db":
+                return 20 * math.log10(abs(value) / abs(self.reference)) - goal
+            phase = math.degrees(np.angle(value)) + offset
+            turns = round((phase - np.interp(math.log10(f), np.log10(self.frequencies),
+                                             self.phase_deg)) / 360)
+            return phase - 360 * turns - round(math.degrees(np.angle(self.reference)) / 180) \
+                * 180 - goal
+
+        for _ in range(60):
+            if high / low - 1 < 1e-9:
+                break
+            middle = math.sqrt(low * high)
+            if (level(middle) > 0) == (above > 0):
+                low = middle
+            else:
+                high = middle
+        return math.sqrt(low * high)
 
 
 def linear_response(lin: Linear, input: str, output: str, frequencies) -> Response:
@@ -265,7 +324,8 @@ def linear_response(lin: Linear, input: str, output: str, frequencies) -> Respon
     gain = lin.static_gain(input, output)
     reference = gain if gain is not None and gain != 0 else values[0]
     return Response(input, output, np.asarray(frequencies, float), values, reference,
-                    "the linear model", reference is gain)
+                    "the linear model", reference is gain,
+                    lambda f: lin.response(input, output, [f])[0])
 
 
 def default_range(lin: Linear) -> tuple[float, float]:
@@ -328,10 +388,16 @@ def simulated_response(model, at: dict, input: str, output: str, frequencies,
             values[k] = y / u
         if progress is not None:
             progress(len(frequencies) - len(order), len(frequencies))
+    # each measured angle on the branch nearest to the linear model's phase there: above a
+    # lightly damped resonance the measured angle alone cannot tell -340 deg from +20 deg
+    model_phase = np.radians(linear_response(lin, input, output, frequencies).phase_deg)
+    angle = np.angle(values)
+    angle += 2 * math.pi * np.round((model_phase - angle) / (2 * math.pi))
     gain = _large_signal_gain(model, at, point, input, output, amplitude)
     return Response(input, output, frequencies, values,
                     values[0] if gain is None else gain,
-                    f"simulation at amplitude {amplitude:g}", gain is not None)
+                    f"simulation at amplitude {amplitude:g}", gain is not None,
+                    measured=True, phase=np.degrees(angle))
 
 
 def _fundamental(t, y, f) -> complex:

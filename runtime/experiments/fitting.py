@@ -19,6 +19,12 @@ from ..simulation import read_settings, run
 # difference step of DIFF_STEP must stand well above the integrator's error.
 FIT_RTOL = 1e-8
 DIFF_STEP = 1e-4
+# A fit is told as unreliable where its residuals are this many times the data's own noise
+# (estimated from the data: the spread of second differences), or where their signs run in
+# fewer runs than chance allows by this many standard deviations (Wald-Wolfowitz): the model
+# misses a structure of the data, and standard errors computed as if it did not mean nothing.
+NOISE_RATIO = 3.0
+RUNS_SIGMAS = 3.0
 
 
 @dataclass
@@ -40,13 +46,20 @@ class Fit:
     runs: int
     results: object  # the run at the fitted values
     data: dict  # column -> (times, values) of the data
+    starts: list  # each start point tried and the cost it reached (the best first)
+    warnings: list[str]  # why the standard errors are not to be trusted, if they are not
+
+    @property
+    def reliable(self) -> bool:
+        return not self.warnings
 
 
 @model_faults
 def fit(model, times: np.ndarray, data: dict[str, np.ndarray], parameters: list[Parameter],
-        fixed: dict, backend: str | None = None) -> Fit:
+        fixed: dict, backend: str | None = None, starts: int = 1) -> Fit:
     """Fit `parameters` so that the recorded columns match `data` (column -> values at
-    `times`), the other parameters at `fixed` or their defaults."""
+    `times`), the other parameters at `fixed` or their defaults; from `starts` start points
+    (the given one, then points spread within the bounds: start_points), the best kept."""
     from scipy.optimize import least_squares  # deferred: 0.5 s to import
 
     names = [p.name for p in parameters]
@@ -98,9 +111,14 @@ def fit(model, times: np.ndarray, data: dict[str, np.ndarray], parameters: list[
     low = np.array([p.low for p in parameters])
     high = np.array([p.high for p in parameters])
     scale = np.where(start != 0, np.abs(start), 1.0)
-    solution = least_squares(lambda theta: residuals_of(simulate(theta)), start,
-                             bounds=(low, high), x_scale=scale, diff_step=DIFF_STEP,
-                             method="trf")
+    tried = []
+    for point in start_points(start, low, high, starts):
+        found = least_squares(lambda theta: residuals_of(simulate(theta)), point,
+                              bounds=(low, high), x_scale=scale, diff_step=DIFF_STEP,
+                              method="trf")
+        tried.append((point, float(found.cost), found))
+    tried.sort(key=lambda item: item[1])
+    solution = tried[0][2]
     J = solution.jac
     m, n = J.shape
     sigma2 = float(np.sum(solution.fun ** 2)) / max(m - n, 1)
@@ -115,6 +133,61 @@ def fit(model, times: np.ndarray, data: dict[str, np.ndarray], parameters: list[
         record, k = where[c]
         keep = np.isfinite(data[c])
         rms[c] = float(np.sqrt(np.mean((final.series[record][keep, k] - data[c][keep]) ** 2)))
+    warnings = _doubts({c: data[c][np.isfinite(data[c])] for c in columns},
+                       {c: final.series[where[c][0]][np.isfinite(data[c]), where[c][1]]
+                        for c in columns})
     return Fit(parameters, solution.x, errors, columns, rms,
                float(np.sqrt(np.mean(solution.fun ** 2))), count[0], final,
-               {c: (times, data[c]) for c in columns})
+               {c: (times, data[c]) for c in columns},
+               [(point, cost) for point, cost, _ in tried], warnings)
+
+
+def start_points(start, low, high, count: int) -> list[np.ndarray]:
+    """The given start, then count - 1 points spread over the box of the bounds (evenly in
+    each coordinate, the coordinates shuffled against each other, the same every time): on a
+    log scale where a bound pair spans more than a decade above 0; where a parameter has no
+    bounds, from a tenth to ten times its start."""
+    points = [np.array(start, dtype=float)]
+    if count <= 1:
+        return points
+    rng = np.random.default_rng(0)
+    lo = np.where(np.isfinite(low), low, np.where(start != 0, start / 10, -1.0))
+    hi = np.where(np.isfinite(high), high, np.where(start != 0, start * 10, 1.0))
+    lo, hi = np.minimum(lo, hi), np.maximum(lo, hi)
+    logarithmic = (lo > 0) & (hi > 10 * lo)
+    k = count - 1
+    for j in range(k):
+        point = np.empty(len(start))
+        for i in range(len(start)):
+            u = (rng.permutation(k)[j] + 0.5) / k
+            point[i] = np.exp(np.log(lo[i]) + u * (np.log(hi[i]) - np.log(lo[i]))) \
+                if logarithmic[i] else lo[i] + u * (hi[i] - lo[i])
+        points.append(np.clip(point, low, high))
+    return points
+
+
+def _doubts(measured: dict, computed: dict) -> list[str]:
+    """Why a fit's residuals say the model misses the data (see NOISE_RATIO, RUNS_SIGMAS)."""
+    out = []
+    for c, y in measured.items():
+        r = computed[c] - y
+        if len(y) < 8:
+            continue
+        noise = float(np.std(np.diff(y, 2))) / np.sqrt(6)  # white noise: var(d2) = 6 var
+        rms = float(np.sqrt(np.mean(r ** 2)))
+        if noise > 0 and rms > NOISE_RATIO * noise:
+            out.append(f"{c}: the residuals are {rms / noise:.3g} times the data's noise "
+                       f"({noise:.3g}, from the data's second differences)")
+            continue
+        signs = r[r != 0] > 0
+        n1, n2 = int(signs.sum()), int((~signs).sum())
+        if n1 and n2:
+            runs = 1 + int(np.count_nonzero(signs[1:] != signs[:-1]))
+            mean = 2 * n1 * n2 / (n1 + n2) + 1
+            var = (mean - 1) * (mean - 2) / (n1 + n2 - 1)
+            z = (runs - mean) / np.sqrt(var) if var > 0 else 0.0
+            if z < -RUNS_SIGMAS:
+                out.append(f"{c}: the residuals keep their sign in long runs ({runs} runs where "
+                           f"chance gives {mean:.0f} +- {np.sqrt(var):.0f}): the model misses a "
+                           "structure of the data")
+    return out

@@ -53,12 +53,12 @@ component Spool {
     th2 = ltu/(2*E*Jtu)*(Tz + Thd);
     Fz = cz*(z + l*(th1 - th2) - x);
     der(z) = v;
-    for k in 1:1 - stops { der(v) = (A*dp - Ffr*tanh(v/vf) - hsp*v - F13 - F24 - Fz)/msp; }
+    var Fnet [N] "net force on the spool";
+    Fnet = A*dp - Ffr*tanh(v/vf) - hsp*v - F13 - F24 - Fz;
+    for k in 1:1 - stops { der(v) = Fnet/msp; }
     // the end stops: the spool hits one, stops dead, and rests there while the net force
     // presses it on; the stop releases it where the force turns
-    var Fnet [N] "net force on the spool";
     for k in 1:stops {
-        Fnet = A*dp - Ffr*tanh(v/vf) - hsp*v - F13 - F24 - Fz;
         der(v) = (if z >= zmax and Fnet > 0 or z <= -zmax and Fnet < 0 then 0 else Fnet/msp);
         when z >= zmax and v > 0 { reinit(v, 0); }
         when z <= -zmax and v < 0 { reinit(v, 0); }

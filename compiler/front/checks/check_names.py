@@ -11,17 +11,20 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from . import builtins
-from . import syntax as ast
-from ..diagnostics import Reporter, did_you_mean, source_text
-from .program import ComponentType, Program, Resolved, UnknownName, kind_word, lookup
-from .units import looks_like_unit
+from .. import builtins
+from .. import syntax as ast
+from ...diagnostics import Reporter, did_you_mean, source_text
+from ..program import ComponentType, Program, Resolved, UnknownName, kind_word, lookup
+from ..units import looks_like_unit
 
 # What an expression may name, by where it stands.
 DYNAMIC = frozenset({"param", "const", "var"})
 STATIC = frozenset({"param", "const"})
 CONST = frozenset({"const"})
 VAR = frozenset({"var"})
+
+# Where initial() may stand: what the event iteration evaluates.
+_AT_EVENTS = ("a `when` condition", "a `when` body", "a discrete equation")
 
 # Where a whole array (a name without an index) may stand instead of a number.
 _WHOLE_ARRAY_WHERE = ("a parameter's default", "a parameter value", "an argument of `interp`",
@@ -183,9 +186,38 @@ class ExpressionChecker:
                 else:
                     self.name(node.arg, VAR, "`der`", names)
             else:
+                if isinstance(node, ast.Call) and node.func in builtins.EVENT_FUNCTIONS \
+                        and node.func not in self.ctype.functions:
+                    self._event_call(node, where)
+                    if node.func != "initial":
+                        continue
                 if isinstance(node, ast.Call):
                     self._call(node)
                 stack.extend((c, names) for c in ast.children(node))
+
+    def _event_call(self, call: ast.Call, where: str) -> None:
+        """pre(y), edge(b), change(v) of a discrete variable; initial() where the event
+        iteration evaluates it: in `when` conditions and bodies and discrete equations."""
+        if call.func == "initial":
+            if where not in _AT_EVENTS:
+                self.reporter.error(
+                    "`initial()` stands in `when` conditions and bodies and in discrete "
+                    f"equations, which the event iteration evaluates; not in {where}",
+                    call.span)
+            return
+        if not self._call(call):
+            return
+        arg = call.args[0]
+        if not isinstance(arg, ast.Path):
+            self.reporter.error(f"`{call.func}` takes a discrete variable, not an expression",
+                                arg.span)
+            return
+        found = self.name(arg, VAR, f"`{call.func}`")
+        if found is not None and not found.decl.discrete:
+            self.reporter.error(
+                f"`{arg.dotted}` is a continuous variable; `{call.func}` takes a `discrete` "
+                f"variable (its value just before an event: only discrete variables hold one)",
+                arg.span)
 
     def _table_call(self, call: ast.Call, allowed, where: str, names) -> None:
         """interp(x, xs, ys): xs and ys array literals or array parameters; table(t, "file",
@@ -269,7 +301,7 @@ class DeclarationChecker:
         for v in c.vars.values():
             if self.ctx.owned(v):
                 self._size(v)
-                if v.discrete:
+                if v.discrete and v.start is not None:
                     self.expressions.expr(v.start, STATIC,
                                           "the start value of a `discrete` variable",
                                           allow_time=False)

@@ -8,12 +8,12 @@ its settings and sweeps. The names and expressions in them go through `Expressio
 
 from __future__ import annotations
 
-from . import builtins
-from . import syntax as ast
-from ..diagnostics import did_you_mean
+from .. import builtins
+from .. import syntax as ast
+from ...diagnostics import did_you_mean
 from .check_names import CONST, DYNAMIC, STATIC, VAR, CheckContext, ExpressionChecker
-from .program import UnknownName, kind_word, lookup
-from .units import DimensionChecker
+from ..program import UnknownName, kind_word, lookup
+from ..units import DimensionChecker
 
 
 class StatementChecker:
@@ -146,10 +146,22 @@ class StatementChecker:
                 side.span,
             )
             return
-        self.expressions.expr(eq.lhs, DYNAMIC, "an equation")
-        self.expressions.expr(eq.rhs, DYNAMIC, "an equation")
+        where = "a discrete equation" if self._discrete(eq.lhs) else "an equation"
+        self.expressions.expr(eq.lhs, DYNAMIC, where)
+        self.expressions.expr(eq.rhs, DYNAMIC, where)
         self._keeps_itself(eq)
         self.dimensions.equation(eq)
+
+    def _discrete(self, lhs) -> bool:
+        """Whether an equation of this left-hand side is a discrete equation: its left-hand
+        side a discrete variable, as a plain name."""
+        if not isinstance(lhs, ast.Path):
+            return False
+        try:
+            found = lookup(self.program, self.ctype, lhs)
+        except UnknownName:
+            return False
+        return found.kind == "var" and found.decl.discrete
 
     def _keeps_itself(self, eq: ast.Equation) -> None:
         """`y = if c then a else y`: in one branch the equation says nothing of y. A value kept
@@ -245,13 +257,18 @@ class WhenChecker:
         self.ctype, self.reporter = ctx.ctype, ctx.reporter
 
     def check(self, when: ast.When) -> None:
-        cond = when.cond
-        if isinstance(cond, ast.Call) and cond.func == "sample":
-            for arg in cond.args:
-                self.expressions.expr(arg, STATIC, "`sample(t0, dt)`", allow_time=False)
-        else:
-            self.expressions.expr(cond, DYNAMIC, "a `when` condition")
-        self._equality_of_continuous(cond)
+        for branch in (when,) + when.elsewhen:
+            self._branch(branch)
+
+    def _branch(self, when: ast.When) -> None:
+        conds = when.cond.items if isinstance(when.cond, ast.CondList) else (when.cond,)
+        for cond in conds:
+            if isinstance(cond, ast.Call) and cond.func == "sample":
+                for arg in cond.args:
+                    self.expressions.expr(arg, STATIC, "`sample(t0, dt)`", allow_time=False)
+            else:
+                self.expressions.expr(cond, DYNAMIC, "a `when` condition")
+            self._equality_of_continuous(cond)
         changed: dict[str, ast.Path] = {}
         for action in when.body:
             if action.kind == "terminate":
@@ -351,7 +368,7 @@ class SimulateChecker:
     def _setting(self, s: ast.Setting) -> None:
         value = s.value
         if s.name == "events":
-            if not (isinstance(value, ast.Path) and value.dotted in ("true", "false")):
+            if not isinstance(value, ast.Bool):
                 self.reporter.error("`events` is `true` or `false`", s.span)
             return
         if s.name in ("method", "init", "backend"):
