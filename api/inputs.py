@@ -11,6 +11,7 @@ import numpy as np
 
 from .compiler.diagnostics import Diagnostic, Span, SpecError, did_you_mean, error
 from .compiler.front.builtins import METHODS
+from .compiler.front.units import dimension_of_text
 from .runtime import model_api
 from .runtime.errors import ModelError
 from .runtime.simulation import read_settings
@@ -94,7 +95,8 @@ def check_settings(module, settings: dict, flag) -> dict:
     for name, value in settings.items():
         if name not in RUN_SETTINGS:
             raise error(f"{flag(name)}: no setting `{name}`; the settings are "
-                        + ", ".join(f"`{n}`" for n in RUN_SETTINGS) + did_you_mean(name, RUN_SETTINGS))
+                        + ", ".join(f"`{n}`" for n in RUN_SETTINGS)
+                        + did_you_mean(name, RUN_SETTINGS))
         kind = RUN_SETTINGS[name]
         if kind is str and not isinstance(value, str) or kind is not str and (
                 isinstance(value, (bool, str)) or not isinstance(value, (int, float))
@@ -114,6 +116,42 @@ def check_settings(module, settings: dict, flag) -> dict:
     except ModelError as exc:
         raise error(exc.message) from None
     return settings
+
+
+# the display units (`--display NAME=UNIT`): unit -> (the SI unit it measures, its size in it,
+# its zero in it): the value shown is (SI value - zero) / size
+DISPLAY_UNITS = {
+    "mm": ("m", 1e-3, 0.0), "um": ("m", 1e-6, 0.0), "km": ("m", 1e3, 0.0),
+    "ms": ("s", 1e-3, 0.0), "min": ("s", 60.0, 0.0), "h": ("s", 3600.0, 0.0),
+    "g": ("kg", 1e-3, 0.0), "bar": ("Pa", 1e5, 0.0), "kPa": ("Pa", 1e3, 0.0),
+    "MPa": ("Pa", 1e6, 0.0), "degC": ("K", 1.0, 273.15), "rpm": ("rad/s", math.pi / 30, 0.0),
+    "l/min": ("m^3/s", 1e-3 / 60, 0.0), "kW": ("W", 1e3, 0.0), "kN": ("N", 1e3, 0.0),
+    "deg": ("rad", math.pi / 180, 0.0),
+}
+
+
+def check_display(module, items, flag: str = "--display") -> dict:
+    """`--display NAME=UNIT` items: name -> (unit, size, zero), each NAME recorded and its unit's
+    dimension that of the display unit."""
+    out = {}
+    for item in items:
+        name, sep, unit = (part.strip() for part in item.partition("="))
+        if not sep or not name or not unit:
+            raise error(f"{flag} `{item}`: write it as NAME=UNIT (sv.z=mm)")
+        if unit not in DISPLAY_UNITS:
+            raise error(f"{flag} {name}={unit}: `{unit}` is not a display unit; they are "
+                        + " ".join(DISPLAY_UNITS) + did_you_mean(unit, DISPLAY_UNITS))
+        if name not in module.RECORD:
+            raise error(f"{flag} {name}={unit}: `{name}` is not recorded by this run"
+                        + did_you_mean(name, module.RECORD))
+        si, size, zero = DISPLAY_UNITS[unit]
+        own = module.UNITS.get(name)
+        if own is None or dimension_of_text(own) != dimension_of_text(si):
+            raise error(f"{flag} {name}={unit}: `{name}` is "
+                        + (f"in {own}" if own else "without a unit")
+                        + f", and {unit} measures {si}")
+        out[name] = (unit, size, zero)
+    return out
 
 
 def user_parameters(model) -> list[str]:

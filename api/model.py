@@ -6,13 +6,15 @@ from __future__ import annotations
 
 import html
 import json
+import os
 from dataclasses import dataclass
 
 import numpy as np
 
 from polesynth.compiler.build import compile_bench, compile_model
 from polesynth.compiler.diagnostics import error
-from polesynth.inputs import RUN_SETTINGS, check_at, check_sets, check_settings, read_data
+from polesynth.inputs import (RUN_SETTINGS, check_at, check_display, check_sets, check_settings,
+                              read_data)
 from polesynth.runtime.engine.results import Results
 from polesynth.runtime.experiments import analysis, studies
 from polesynth.runtime.experiments.analysis import linearize, steady_sweep
@@ -30,9 +32,12 @@ class Parameter:
 
 
 class Model:
-    def __init__(self, path: str, component: str | None = None):
+    def __init__(self, path: str, component: str | None = None, lib=()):
         self.path = str(path)
         self.component = component
+        # the library directories searched before POLESYNTH_PATH's; one may be given alone
+        self.lib = (str(lib),) if isinstance(lib, (str, os.PathLike)) else \
+            tuple(str(d) for d in lib or ())
         self._compiled = None
         self._plan = None
 
@@ -41,7 +46,7 @@ class Model:
         """The generated module of the dynamics, compiled when first needed (a component with
         only goals has none, and is used through `compute`)."""
         if self._compiled is None:
-            self._compiled = compile_model(self.path, self.component, "run")
+            self._compiled = compile_model(self.path, self.component, "run", lib=self.lib)
         return self._compiled.module
 
     @property
@@ -60,18 +65,25 @@ class Model:
                 for name in module.SETTABLE}
 
     def run(self, values: dict[str, float] | None = None, backend: str | None = None,
-            record: list[str] | None = None, **more: float) -> Results:
+            record: list[str] | None = None, display: dict[str, str] | None = None,
+            **more: float) -> Results:
         """Simulate as the `simulate` block says; the keywords that are settings (`stop`,
         `rtol`, ...: RUN_SETTINGS) override the block's, `record` its list; `values` (or the
-        other keywords) override parameters (a parameter named like a setting: in `values`)."""
+        other keywords) override parameters (a parameter named like a setting: in `values`);
+        `display` ({"sv.z": "mm"}) shows variables in display units in the summary and the
+        plots (the data stay SI)."""
         settings = {n: v for n, v in more.items() if n in RUN_SETTINGS}
         given = _given(values, {n: v for n, v in more.items() if n not in RUN_SETTINGS})
         module = self.module if record is None and "stop" not in settings else compile_model(
             self.path, self.component, "run", record=list(record) if record is not None
-            else None, needs_simulate="stop" not in settings).module
+            else None, needs_simulate="stop" not in settings, lib=self.lib).module
         check_sets(module, given)
         check_settings(module, settings, lambda name: f"run({name}={settings[name]!r})")
-        return simulate(module, given, backend=backend, settings=settings)
+        shown = check_display(module, [f"{n}={u}" for n, u in (display or {}).items()],
+                              "display")
+        results = simulate(module, given, backend=backend, settings=settings)
+        results.display = shown
+        return results
 
     def study(self, values: dict[str, float] | None = None, out: str | None = None,
               workers: int | None = None, scheduler: str | None = None, resume: bool = False,
@@ -88,7 +100,7 @@ class Model:
     def compute(self, goal: str | None = None, values: dict[str, float] | None = None,
                 **more: float) -> dict[str, float]:
         """Solve a goal ("a, b -> c", or the component's only goal) for the given values."""
-        compiled = compile_model(self.path, self.component, "compute", goal)
+        compiled = compile_model(self.path, self.component, "compute", goal, lib=self.lib)
         model = compiled.module
         given = _given(values, more)
         check_sets(model, given, model.GOAL_INPUTS)
@@ -98,11 +110,11 @@ class Model:
     def plan(self) -> dict:
         """The plan of the dynamics as data, as `polesynth plan --format json` prints it."""
         if self._plan is None:
-            self._plan = json.loads(_plan_output(self.path, self.component, "json"))
+            self._plan = json.loads(_plan_output(self.path, self.component, "json", self.lib))
         return self._plan
 
     def plan_text(self) -> str:
-        return _plan_output(self.path, self.component, "text")
+        return _plan_output(self.path, self.component, "text", self.lib)
 
     # ---- analyses (see runtime/analysis and docs/analysis.md) ---------------------------
 
@@ -110,7 +122,7 @@ class Model:
         """The test bench's module of the analyses: the component driven through `inputs`
         (and whatever it leaves undetermined), recording `outputs`."""
         return compile_bench(self.path, self.component, list(inputs),
-                             list(outputs) if outputs is not None else None).module
+                             list(outputs) if outputs is not None else None, lib=self.lib).module
 
     def linearize(self, inputs=(), outputs=None, at: dict | None = None,
                   time: float | None = None):
@@ -188,7 +200,7 @@ def _number(value):
     return float(np.ravel(value)[0]) if np.ndim(value) else float(value)
 
 
-def _plan_output(path: str, component: str | None, form: str) -> str:
+def _plan_output(path: str, component: str | None, form: str, lib=()) -> str:
     # deferred: the compiler's passes (sympy) take 0.3 s to import, which a model run from
     # the cache does not need
     from polesynth.compiler.front.resolve import load_program
@@ -197,7 +209,7 @@ def _plan_output(path: str, component: str | None, form: str) -> str:
     from polesynth.compiler.plan import plan_text as plan_format
 
     with compiling():
-        program, _ = load_program(path)
+        program, _ = load_program(path, lib)
         system = reduced_system(program, program.component(component), import_hosts=False)
         plan = plan_problem(system, DYNAMICS)
     if form == "json":
@@ -212,6 +224,7 @@ def _given(values, more: dict) -> dict:
     return {**(values or {}), **more}
 
 
-def load(path, component: str | None = None) -> Model:
-    """The model of `component` (default: the last one) of the spec at `path`."""
-    return Model(path, component)
+def load(path, component: str | None = None, lib=()) -> Model:
+    """The model of `component` (default: the last one) of the spec at `path`; `lib`: library
+    directories, searched for `import NAME;` before POLESYNTH_PATH and the standard library."""
+    return Model(path, component, lib)

@@ -1,5 +1,7 @@
-"""Events: a bouncing ball with 1,000 bounces, and the MSL Rectifier (six ideal diodes) over
-0.1 s; `polesynth run` end to end (fresh process, empty cache), events per second."""
+"""Events: a bouncing ball with 1,000 bounces, an Integer counter of 1,000 events (language v3:
+`discrete Integer`, a discrete equation, `pre` and `edge`), and the MSL Rectifier (six ideal
+diodes) over 0.1 s; `polesynth run` end to end (fresh process, empty cache), events per
+second, on both backends."""
 
 from __future__ import annotations
 
@@ -25,20 +27,40 @@ component Ball {
 }
 """
 
+COUNTER = """
+/// 1,000 events counted by an Integer: a sine's crossings of a threshold, a discrete equation
+/// and its edges.
+component Counter {
+    param w = 6.283185307179586 [rad/s];
+    discrete Integer count = 0;
+    discrete Boolean high;
+    var y;
+    init y = 0;
+    der(y) = w*cos(w*time);
+    high = y > 0.5;
+    when edge(high) { count := pre(count) + 1; }
+    when count >= 500 { terminate("1000 events"); }
+    simulate { stop = 1000; output = 0.1; record = (y, count); }
+}
+"""
+
 
 def main():
     folder = Path(tempfile.mkdtemp(prefix="events-"))
-    ball = folder / "ball.spec"
+    ball, counter = folder / "ball.spec", folder / "counter.spec"
     ball.write_text(BALL)
+    counter.write_text(COUNTER)
     rows = []
     for name, path in (("bouncing ball, 1,000 bounces", ball),
+                       ("Integer counter, 1,000 events (v3)", counter),
                        ("MSL Rectifier, 0.1 s", ROOT / "specs" / "msl" / "Rectifier.spec")):
-        seconds, out = timed_cli("run", path)
-        events = int(re.search(r", (\d+) events?,", out).group(1))
-        rows.append((name, events, f"{seconds:.1f}", f"{events / seconds:.0f}"))
-        print(rows[-1], flush=True)
+        for backend in ("native", "python"):
+            seconds, out = timed_cli("run", path, "--backend", backend)
+            events = int(re.search(r", (\d+) events?,", out).group(1))
+            rows.append((name, backend, events, f"{seconds:.1f}", f"{events / seconds:.0f}"))
+            print(rows[-1], flush=True)
     print()
-    print(table(rows, ("model", "events", "run end to end s", "events per second")))
+    print(table(rows, ("model", "backend", "events", "run end to end s", "events per second")))
 
 
 if __name__ == "__main__":

@@ -1,7 +1,8 @@
 """From a spec file to a loaded, runnable model module, with a cache of generated modules.
 
-The cache key is the main file, the component and the problem; an entry is valid while every
-spec file it was built from has the same contents and the compiler has the same version. An entry
+The cache key is the main file, the component, the problem and the library path; an entry is
+valid while every spec file it was built from has the same contents, each package it imports by
+name is found in the same file, and the compiler has the same version. An entry
 is the module's source, its compiled code (for this Python) and what it was built from, each
 part sealed with the key and checked before it is used (runtime/cache.py).
 """
@@ -20,6 +21,7 @@ from dataclasses import dataclass
 from ..runtime import cache, model_api
 from . import __version__, compiling
 from .diagnostics import Diagnostic, Span, error
+from .front import library
 from .front.resolve import load_program
 
 _FINGERPRINT: list[str] = []
@@ -42,8 +44,9 @@ def compiler_fingerprint() -> str:
     return _FINGERPRINT[0]
 
 
-def _key(file: str, component: str | None, problem: str) -> str:
-    text = json.dumps([compiler_fingerprint(), os.path.abspath(file), component, problem])
+def _key(file: str, component: str | None, problem: str, directories: tuple[str, ...]) -> str:
+    text = json.dumps([compiler_fingerprint(), os.path.abspath(file), component, problem,
+                       [os.path.abspath(d) for d in directories]])
     return hashlib.sha256(text.encode()).hexdigest()[:24]
 
 
@@ -60,43 +63,54 @@ class Compiled:
 
 
 def compile_model(file: str, component: str | None, mode: str, goal: str | None = None,
-                  record: list[str] | None = None, needs_simulate: bool = True) -> Compiled:
+                  record: list[str] | None = None, needs_simulate: bool = True,
+                  lib=()) -> Compiled:
     """The model module of `file` for `mode` ("run": the dynamics; "compute": the goal given,
     or the component's only goal), from the cache when none of its specs has changed;
     `record` replaces the `simulate` block's list; `needs_simulate=False` where the settings
-    come from elsewhere (a run's `--stop`)."""
+    come from elsewhere (a run's `--stop`); `lib`, the library directories searched first."""
     if record is not None:  # in the key, as the bench's inputs are
         goal = json.dumps({"record": list(record)})
+    lib = tuple(str(d) for d in lib or ())
+    directories = library.search_path(lib)
     directory = cache.usable_directory()
-    key = _key(file, component, f"{mode}:{goal}")
-    cached = _from_cache(directory, key) if directory else None
+    key = _key(file, component, f"{mode}:{goal}", directories)
+    cached = _from_cache(directory, key, directories) if directory else None
     if cached is not None:
         return cached
-    source, warnings, files = _source_of(file, component, mode, goal, needs_simulate)
+    source, warnings, built = _source_of(file, component, mode, goal, needs_simulate, lib)
     path = os.path.join(directory or cache.cache_directory(), f"{key}.py")
     code = compile_source(source, path)
     module = model_api.load(code, f"polesynth_model_{key}", path, source)
     if directory:
-        _store(directory, key, source, code, files, warnings)
+        _store(directory, key, source, code, built, warnings)
     return Compiled(module, warnings, False)
 
 
 def compile_bench(file: str, component: str | None, inputs: list[str],
-                  outputs: list[str] | None) -> Compiled:
+                  outputs: list[str] | None, lib=()) -> Compiled:
     """The test bench's module of the analyses, from the cache as compile_model's."""
-    return compile_model(file, component, "bench", json.dumps([list(inputs), outputs]))
+    return compile_model(file, component, "bench", json.dumps([list(inputs), outputs]), lib=lib)
+
+
+@dataclass(frozen=True)
+class _Sources:
+    """What a module was built from: every spec file read, and the file each package imported
+    by name was found in."""
+    files: list[str]
+    packages: dict[str, str]
 
 
 def _source_of(file: str, component: str | None, mode: str, goal: str | None,
-               needs_simulate: bool = True):
-    """(generated source, warnings, the spec files it was built from). The compiler's own data
+               needs_simulate: bool = True, lib=()):
+    """(generated source, warnings, the _Sources it was built from). The compiler's own data
     is freed when this returns: CPython compiles a large module at half the speed while millions
     of other objects are alive."""
     # deferred: a model from the cache needs none of the passes, and sympy alone takes 0.3 s
     from . import pipeline
 
     with compiling():
-        program, reporter = load_program(file)
+        program, reporter = load_program(file, lib)
         ctype = program.component(component)
         if mode == "run" and ctype.simulate is None and needs_simulate:
             raise error(f"component `{ctype.name}` has no `simulate` block, so there is nothing "
@@ -111,12 +125,15 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None,
                 else pipeline.DYNAMICS
             record = json.loads(goal)["record"] if mode == "run" and goal else None
             source, plan, _ = pipeline.generate(program, ctype, problem, record)
-    return source, reporter.warnings() + plan.warnings, list(program.files.files)
+    loaded = program.files
+    return source, reporter.warnings() + plan.warnings, _Sources(list(loaded.files),
+                                                                 dict(loaded.packages))
 
 
-def _from_cache(directory: str, key: str) -> Compiled | None:
+def _from_cache(directory: str, key: str, library_path: tuple[str, ...]) -> Compiled | None:
     """The entry of `key` if every part of it is intact and was built from the spec files as
-    they are now by this compiler; else None (and it is built again)."""
+    they are now (each package found on `library_path` where it was) by this compiler; else
+    None (and it is built again)."""
     try:
         meta = json.loads(cache.read_entry(directory, f"{key}.json", key) or b"")
     except ValueError:
@@ -125,6 +142,10 @@ def _from_cache(directory: str, key: str) -> Compiled | None:
         return None
     for path, digest in meta.get("files", {}).items():
         if cache.file_digest(path) != digest:
+            return None
+    for name, path in meta.get("packages", {}).items():  # a new file may hide the one used
+        found = library.find(name, library_path)
+        if found is None or os.path.abspath(found) != path:
             return None
     source_path = os.path.join(directory, f"{key}.py")
     source = cache.read_entry(directory, f"{key}.py", key)
@@ -160,12 +181,13 @@ def _cached_code(directory: str, key: str, meta: dict, source: str, source_path:
     return compile_source(source, source_path)
 
 
-def _store(directory: str, key: str, source: str, code: list[types.CodeType], spec_files: list[str],
+def _store(directory: str, key: str, source: str, code: list[types.CodeType], built: _Sources,
            warnings) -> None:
     compiled = importlib.util.MAGIC_NUMBER + marshal.dumps(code)
     meta = {
         "version": compiler_fingerprint(),
-        "files": {os.path.abspath(p): cache.file_digest(p) for p in spec_files},
+        "files": {os.path.abspath(p): cache.file_digest(p) for p in built.files},
+        "packages": {name: os.path.abspath(p) for name, p in built.packages.items()},
         "source": hashlib.sha256(source.encode()).hexdigest(),
         "code": hashlib.sha256(compiled).hexdigest(),
         "warnings": [

@@ -17,6 +17,7 @@ from polesynth.cli import main
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
+LIBRARY = ROOT / "api" / "library"  # the standard library, installed as polesynth/library
 
 
 @contextlib.contextmanager

@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import ROOT, SPECS, read_csv
+from conftest import LIBRARY, ROOT, read_csv
 from test_diagnostics import first
 
 LAG = """
@@ -45,7 +45,7 @@ component Mimo {
 }
 """
 
-SERVOVALVE = SPECS / "servovalve" / "servovalve.spec"
+SERVOVALVE = LIBRARY / "servovalve" / "servovalve.spec"
 
 
 def linear(cli, path, *extra):
@@ -458,3 +458,33 @@ def test_freqresp_at_a_time_of_a_run(cli, write):
     r = cli("freqresp", path, "--input", "u", "--output", "y", "--time", "0.1",
             "--amplitude", "1")
     assert r.code == 1 and "leave out one of the two" in r.err
+
+
+THERMOSTAT = """
+component Room {
+    param C = 1e5 [J/K];
+    param G = 50 [W/K];
+    param Ta = 278.15 [K];
+    param P = 2000 [W];
+    param Tset = 293.15 [K];
+    var T [K], Q [W];
+    discrete Boolean on = false;
+    init T = 288.15;
+    on = T < Tset;
+    Q = if on then P else 0;
+    C*der(T) = Q - G*(T - Ta);
+    simulate { stop = 7200; record = (T, on); }
+}
+"""
+
+
+def test_the_analyses_hold_a_discrete_variable_at_its_value_after_the_start(cli, write):
+    path = write("room.spec", THERMOSTAT)
+    got = linear(cli, path, "--output", "T")
+    # `on` is no state: the room alone, with the heater on as the start made it (T < Tset)
+    assert got["states"] == ["T"]
+    assert got["A"] == [[pytest.approx(-50 / 1e5)]]
+    r = cli("linearize", path, "--output", "T")
+    assert "T = 318.15" in r.out  # Ta + P/G, the heater held on
+    r = cli("steady", path, "--sweep", "P=[1000, 2000]")
+    assert r.code == 0, r.err

@@ -10,7 +10,7 @@ import re
 
 import pytest
 
-from conftest import ROOT, SPECS
+from conftest import LIBRARY, ROOT, SPECS
 
 LINE = re.compile(r"^(?P<component>\S+): (?P<equations>\d+) equations, (?P<unknowns>\d+) unknowns "
                   r"\((?P<states>\d+) states, (?P<algebraic>\d+) algebraic, "
@@ -304,7 +304,7 @@ def test_equations_that_index_reduction_differentiates_count_once(cli, write):
 
 
 def test_a_test_bench_component_names_its_input(cli):
-    r = cli("check", SPECS / "servovalve" / "servovalve.spec")
+    r = cli("check", LIBRARY / "servovalve" / "servovalve.spec")
     assert r.code == 0, r.err
     assert "note: `U` is determined by no equation: an input of the component" in r.err
 

@@ -3,30 +3,91 @@ without running its code, the plan as a picture, the titles of plots."""
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
 import zipfile
+from pathlib import Path
 
 import pytest
 
 from conftest import ROOT
 
 
-def test_the_wheel_holds_the_grammar_and_the_templates(tmp_path):
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory):
+    """polesynth's wheel, built once for the tests below."""
+    folder = tmp_path_factory.mktemp("wheel")
     build = subprocess.run(
         [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "--quiet",
-         "-w", str(tmp_path), str(ROOT)],
-        capture_output=True, text=True, cwd=tmp_path)
+         "-w", str(folder), str(ROOT)],
+        capture_output=True, text=True, cwd=folder)
     assert build.returncode == 0, build.stderr
     assert "is absent from the `packages` configuration" not in build.stderr
-    (wheel,) = tmp_path.glob("polesynth-*.whl")
+    (built,) = folder.glob("polesynth-*.whl")
+    return built
+
+
+def test_the_wheel_holds_the_grammar_and_the_templates(wheel):
     names = set(zipfile.ZipFile(wheel).namelist())
     assert "polesynth/compiler/front/grammar.lark" in names
     assert "polesynth/compiler/emit/model.py.j2" in names
     assert {"polesynth/compiler/fmi/fmi2.c.j2", "polesynth/compiler/fmi/fmi2.h"} <= names
     assert "polesynth/cli/__main__.py" in names
     assert "polesynth/runtime/engine/integrate.py" in names
+    library = ROOT / "api" / "library"
+    assert {f"polesynth/library/{p.relative_to(library)}" for p in library.rglob("*.spec")} \
+        <= names
+
+
+def test_the_installed_wheel_imports_its_standard_library_from_an_empty_folder(wheel,
+                                                                              tmp_path):
+    """A fresh environment with the wheel installed (its dependencies borrowed from this one's
+    site-packages, whose editable polesynth it does not see): `import electrical; import
+    blocks;` from a folder that holds nothing else."""
+    env = tmp_path / "env"
+    subprocess.run([sys.executable, "-m", "venv", "--without-pip", str(env)], check=True)
+    python = env / "bin" / "python"
+    where = "import sysconfig; print(sysconfig.get_paths()['purelib'])"
+    fresh = subprocess.run([python, "-c", where], capture_output=True, text=True, check=True)
+    ours = subprocess.run([sys.executable, "-c", where], capture_output=True, text=True,
+                          check=True)
+    (Path(fresh.stdout.strip()) / "dependencies.pth").write_text(ours.stdout)
+    install = subprocess.run([sys.executable, "-m", "pip", "--python", str(python), "install",
+                              "--no-deps", "--no-index", "--quiet", str(wheel)],
+                             capture_output=True, text=True)
+    assert install.returncode == 0, install.stderr
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    (empty / "rc.spec").write_text("""\
+import electrical;
+import blocks;
+component RC {
+    electrical.StepVoltage source(V = 1);
+    electrical.Resistor r(R = 1000);
+    electrical.Capacitor c(C = 1e-3);
+    electrical.Ground g;
+    blocks.Gain k(k = 2);
+    connect(source.p, r.p);
+    connect(r.n, c.p);
+    connect(c.n, source.n, g.p);
+    k.u = c.v;
+    init c.v = 0;
+    simulate { stop = 1; record = (k.y); }
+}
+""")
+    environment = {k: v for k, v in os.environ.items() if k != "POLESYNTH_PATH"}
+    run = subprocess.run([env / "bin" / "polesynth", "run", "rc.spec"], capture_output=True,
+                         text=True, cwd=empty, env=environment)
+    assert run.returncode == 0, run.stderr
+    assert "k.y = 1.26" in run.stdout
+    listing = subprocess.run([env / "bin" / "polesynth", "lib"], capture_output=True,
+                             text=True, cwd=empty, env=environment)
+    installed = listing.stdout.splitlines()[1]
+    assert installed.startswith(str(env)) and installed.endswith(os.path.join("polesynth",
+                                                                              "library"))
+    assert f"electrical  {os.path.join(installed, 'electrical.spec')}" in listing.stdout
 
 
 def test_version(cli):

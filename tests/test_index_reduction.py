@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import ROOT, read_csv, values
+from conftest import read_csv, values
 from test_diagnostics import first
 
 GEAR = """
@@ -90,9 +90,9 @@ def test_inconsistent_inits_are_an_error_at_the_init(cli, write, tmp_path):
 
 def test_two_capacitors_in_parallel(cli, write, tmp_path):
     """A loop of capacitors: one voltage for both, the charge shared by capacitance."""
-    path = write("par.spec", f"""
-        import "{ROOT / 'specs/lib/electrical.spec'}";
-        component Parallel {{
+    path = write("par.spec", """
+        import electrical;
+        component Parallel {
             electrical.Capacitor c1(C = 1);
             electrical.Capacitor c2(C = 3);
             electrical.Resistor r(R = 2);
@@ -100,8 +100,8 @@ def test_two_capacitors_in_parallel(cli, write, tmp_path):
             connect(c1.p, c2.p, r.p);
             connect(c1.n, c2.n, r.n, g.p);
             init c1.v = 1;
-            simulate {{ stop = 4; output = 0.5; record = (c1.v, c2.v, c2.i); }}
-        }}
+            simulate { stop = 4; output = 0.5; record = (c1.v, c2.v, c2.i); }
+        }
     """)
     c = run(cli, path, tmp_path)
     t = c["time"]
@@ -194,17 +194,17 @@ def test_start_errors_at_their_place(cli, write, body, place, message):
 def test_a_genuinely_singular_model_names_the_equations_that_over_determine(cli, write):
     """Two ideal voltage sources in parallel: no differentiation helps, and the error says
     which equations bind the node twice (it used to ask for a current as an extra input)."""
-    path = write("par.spec", f"""
-        import "{ROOT / 'specs/lib/electrical.spec'}";
-        component Parallel {{
+    path = write("par.spec", """
+        import electrical;
+        component Parallel {
             electrical.StepVoltage a(V = 1);
             electrical.StepVoltage b(V = 2);
             electrical.Capacitor c(C = 1);
             electrical.Ground g;
             connect(a.p, b.p, c.p);
             connect(a.n, b.n, c.n, g.p);
-            simulate {{ stop = 1; }}
-        }}
+            simulate { stop = 1; }
+        }
     """)
     r = cli("run", path)
     assert r.code == 1
@@ -215,9 +215,9 @@ def test_a_genuinely_singular_model_names_the_equations_that_over_determine(cli,
 
 
 def test_a_loop_of_capacitors_and_a_cut_set_of_inductors_simply_work(cli, write, tmp_path):
-    path = write("cut.spec", f"""
-        import "{ROOT / 'specs/lib/electrical.spec'}";
-        component CutSet {{
+    path = write("cut.spec", """
+        import electrical;
+        component CutSet {
             electrical.StepVoltage u(V = 1);
             electrical.Inductor l1(L = 1);
             electrical.Inductor l2(L = 3);
@@ -226,8 +226,8 @@ def test_a_loop_of_capacitors_and_a_cut_set_of_inductors_simply_work(cli, write,
             connect(u.p, l1.p, l2.p);      // two inductors in parallel: a cut set
             connect(l1.n, l2.n, r.p);
             connect(r.n, u.n, g.p);
-            simulate {{ stop = 2; output = 0.5; record = (l1.i, l2.i, r.i); }}
-        }}
+            simulate { stop = 2; output = 0.5; record = (l1.i, l2.i, r.i); }
+        }
     """)
     c = run(cli, path, tmp_path)
     t = c["time"]

@@ -1,4 +1,4 @@
-"""The model library of specs/lib and specs/hydraulics, component by component, against hand
+"""The model library (the standard library, api/library), component by component, against hand
 calculations and closed forms, each run through the command line."""
 
 from __future__ import annotations
@@ -8,13 +8,10 @@ import math
 import numpy as np
 import pytest
 
-from conftest import ROOT, read_csv
+from conftest import LIBRARY, ROOT, read_csv
 
-LIB = ROOT / "specs" / "lib"
-IMPORTS = "".join(f'import "{path}";\n' for path in (
-    LIB / "electrical.spec", LIB / "translational.spec", LIB / "rotational.spec",
-    LIB / "thermal.spec", LIB / "blocks.spec", LIB / "machines.spec",
-    ROOT / "specs" / "hydraulics" / "circuit.spec"))
+IMPORTS = "".join(f"import {name};\n" for name in (
+    "electrical", "translational", "rotational", "thermal", "blocks", "machines", "hydraulics"))
 
 
 @pytest.fixture
@@ -641,9 +638,9 @@ def test_cylinder_pushes_its_load_onto_the_end_stop(simulate):
 
 # ---- the catalogue ----------------------------------------------------------------------------
 
-LIBRARY_FILES = [LIB / f"{name}.spec" for name in (
+LIBRARY_FILES = [LIBRARY / f"{name}.spec" for name in (
     "electrical", "translational", "rotational", "thermal", "blocks", "machines")] + [
-    ROOT / "specs" / "hydraulics" / "circuit.spec"]
+    LIBRARY / "hydraulics" / "circuit.spec"]
 
 
 @pytest.mark.parametrize("path", LIBRARY_FILES, ids=lambda p: p.stem)

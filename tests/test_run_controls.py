@@ -82,6 +82,10 @@ def test_a_plot_title_is_never_cut_mid_sentence(write):
            "current controller limits the armature current. Tuned by symmetric optimum.")
     assert plot_title(doc) == ("A DC drive with speed and current control: a PI speed "
                                "controller; the current controller limits the armature current.")
+    # an abbreviation's full stop ends no sentence
+    assert plot_title("Fig. 5: step response at U = 8 V, a family of curves over the supply "
+                      "pressure.") == ("Fig. 5: step response at U = 8 V, a family of curves "
+                                       "over the supply pressure.")
     path = write("drive.spec", "/// " + doc.replace("\n", "\n/// ") + "\n" + FAST.lstrip())
     fig = load(path).run().plot()
     title = fig._suptitle.get_text().replace("\n", " ")
@@ -178,3 +182,68 @@ def test_the_api_takes_the_settings_as_keywords(write):
     assert results["y"][-1, 0] == pytest.approx(2 * math.exp(-4), rel=1e-7)
     with pytest.raises(Exception, match=r"run\(rtol=-1\): `rtol` and `atol` must be positive"):
         model.run(stop=1, rtol=-1)
+
+
+SPOOL = """
+component Spool {
+    param zmax = 6.8e-4 [m];
+    param p0 = 2.1e7 [Pa];
+    var z [m], p [Pa], T [K];
+    init z = 0;
+    der(z) = (zmax - z)/0.01;
+    p = p0*z/zmax;
+    T = 293.15 + 10*z/zmax;
+    simulate { stop = 0.1; output = 0.01; record = (z, p, T); }
+}
+"""
+
+
+def test_display_units_in_the_summary_the_plot_and_on_request_the_csv(cli, write, tmp_path):
+    import numpy as np
+
+    path = write("spool.spec", SPOOL)
+    out = tmp_path / "r.csv"
+    r = cli("run", path, "--display", "z=mm", "--display", "p=bar", "--display", "T=degC",
+            "--out", out, "--display-csv")
+    assert r.code == 0, r.err
+    results = load(path).run()
+    z, p, T = (results[n][-1, 0] for n in ("z", "p", "T"))
+    assert f"  z = {z * 1e3:.6g} [mm]" in r.out
+    assert f"  p = {p / 1e5:.6g} [bar]" in r.out
+    assert f"  T = {T - 273.15:.6g} [degC]" in r.out
+    header, *rows = out.read_text().splitlines()
+    assert header == "time,z [mm],p [bar],T [degC]"
+    assert float(rows[-1].split(",")[1]) == pytest.approx(z * 1e3, rel=1e-9)
+    plain = tmp_path / "plain.csv"
+    assert cli("run", path, "--display", "z=mm", "--out", plain).code == 0
+    assert plain.read_text().splitlines()[0] == "time,z,p,T"  # SI without --display-csv
+    npz = tmp_path / "r.npz"
+    assert cli("run", path, "--display", "z=mm", "--out", npz).code == 0
+    assert np.load(npz)["z"][-1, 0] == pytest.approx(z)  # NPZ is SI always
+    fig = load(path).run(display={"z": "mm"}).plot()
+    assert fig.axes[0].get_ylabel() == "z [mm]"
+    assert max(fig.axes[0].lines[0].get_ydata()) == pytest.approx(z * 1e3, rel=1e-9)
+
+
+@pytest.mark.parametrize("flag, says", [
+    ("z=bar", "--display z=bar: `z` is in m, and bar measures Pa"),
+    ("z=inch", "--display z=inch: `inch` is not a display unit"),
+    ("zz=mm", "--display zz=mm: `zz` is not recorded by this run; did you mean `z`?"),
+    ("z", "--display `z`: write it as NAME=UNIT"),
+])
+def test_a_display_unit_must_fit_what_it_shows(cli, write, flag, says):
+    r = cli("run", write("spool.spec", SPOOL), "--display", flag)
+    assert r.code == 1 and says in r.err, r.err
+
+
+def test_plot3d_draws_a_family_of_one_swept_parameter_as_surfaces(cli, write, tmp_path):
+    path = write("lag.spec", NO_BLOCK.replace("    y = 2*x;\n", "    y = 2*x;\n    simulate { "
+                                               "stop = 1; record = (x, y); sweep T = "
+                                               "[0.1, 0.3, 0.5, 0.7]; }\n"))
+    r = cli("run", path, "--plot3d", tmp_path / "s.png")
+    assert r.code == 0, r.err
+    assert (tmp_path / "s.png").stat().st_size > 10_000
+    single = write("one.spec", FAST)
+    r = cli("run", single, "--plot3d", tmp_path / "one.png")
+    assert r.code == 1 and "--plot3d" in r.err and "sweeps no parameter" in r.err
+    assert not (tmp_path / "one.png").exists()

@@ -1,5 +1,6 @@
-"""The hydraulic servo drive of specs/servovalve/servo_drive.spec: its steady position error
-under a constant load force against the static calculation of docs/servovalve.md."""
+"""The hydraulic servo drive of the package servovalve (`ServoDrive`, in
+api/library/servovalve/servo_drive.spec): its steady position error under a constant load force
+against the static calculation of docs/servovalve.md."""
 
 from __future__ import annotations
 
@@ -8,13 +9,11 @@ import math
 import numpy as np
 import pytest
 
-from conftest import ROOT, read_csv
-
-SERVOVALVE = ROOT / "specs" / "servovalve"
+from conftest import read_csv
 
 
 def steady(cli, write, tmp_path, body, record):
-    path = write("s.spec", f'import "{SERVOVALVE / "servo_drive.spec"}";\n'
+    path = write("s.spec", "import servovalve;\n"
                            f"component S {{\n{body}\n"
                            f"simulate {{ stop = 0.002; output = 0.001; init = steady; "
                            f"record = ({', '.join(record)}); }}\n}}\n")

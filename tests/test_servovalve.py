@@ -217,11 +217,9 @@ def test_a_gap_too_narrow_stops_the_run_with_the_models_own_message(cli, tmp_pat
 
 # ---- the library elements against a hand calculation ---------------------------------------------
 
-LIBRARY = """
-    import "{lib}/resistor.spec";
-    import "{lib}/nozzle.spec";
-    import "{lib}/tee.spec";
-    component Bench {{
+ELEMENTS = """
+    import hydraulics;
+    component Bench {
         Resistor r(d = 1e-3, lr = 1e-3);
         Nozzle n(dnoz = 4e-4, lrn = 5e-4);
         Tee t;
@@ -230,7 +228,7 @@ LIBRARY = """
         goal n.p_in, n.q, n.gap -> n.p_out;
         goal t.q1, t.q2 -> t.q_trunk;
         goal oil.p -> oil.rho, oil.nue;
-    }}
+    }
 """
 
 
@@ -240,7 +238,7 @@ def _oil(p):
 
 
 def test_library_elements_against_hand_calculations(cli, write):
-    path = write("bench.spec", LIBRARY.format(lib=SPECS / "hydraulics"))
+    path = write("bench.spec", ELEMENTS)
     out = values(cli("compute", path, "--goal", "oil.p -> oil.rho, oil.nue", "--set",
                      "oil.p=2e7").out)
     rho, nue = _oil(2e7)

@@ -90,16 +90,15 @@ def test_a_tear_that_starts_at_zero_is_named_with_the_init_it_needs(cli, backend
 
 
 def test_a_parameter_that_makes_a_component_meaningless_is_named(cli, write):
-    lib = SPECS / "lib" / "blocks.spec"
-    path = write("pi.spec", f"""
-        import "{lib}";
-        component PI {{
+    path = write("pi.spec", """
+        import blocks;
+        component PI {
             blocks.LimPID c(Td = 0);
             var x; init x = 0;
             c.u_s = 1; c.u_m = x;
             der(x) = c.y - x;
-            simulate {{ stop = 1; }}
-        }}
+            simulate { stop = 1; }
+        }
     """)
     r = cli("run", path)
     assert r.code == 1 and "internal error" not in r.err

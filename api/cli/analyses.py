@@ -29,7 +29,7 @@ from .commands import model_error, parse_sets, report_warnings
 
 
 def _bench(args, inputs, outputs=None):
-    compiled = compile_bench(args.file, args.component, inputs, outputs)
+    compiled = compile_bench(args.file, args.component, inputs, outputs, lib=args.lib)
     report_warnings(compiled.warnings, args.strict)
     return compiled.module
 
@@ -335,7 +335,7 @@ def parse_param(text: str):
 def fit(args) -> int:
     if args.plot and not args.plot.endswith((".png", ".svg")):
         raise error(f"--plot {args.plot}: the plot file ends in .png or .svg")
-    compiled = compile_model(args.file, args.component, "run")
+    compiled = compile_model(args.file, args.component, "run", lib=args.lib)
     report_warnings(compiled.warnings, args.strict)
     model = compiled.module
     fixed = parse_sets(args.set)
@@ -398,7 +398,7 @@ def export(args) -> int:
         raise error(f"-o {args.output}: an FMU's file ends in .fmu")
     kinds = ("me", "cs") if args.kind == "both" else (args.kind,)
     try:
-        done = write_fmu(args.file, args.component, args.output, kinds)
+        done = write_fmu(args.file, args.component, args.output, kinds, lib=args.lib)
     except ModelError as exc:
         raise model_error(exc) from None
     what = {"me": "Model Exchange", "cs": "Co-Simulation"}

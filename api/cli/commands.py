@@ -12,8 +12,8 @@ from ..compiler.build import compile_model
 from ..compiler.diagnostics import Diagnostic, Span, SpecError, did_you_mean, error, render
 from ..compiler.front.resolve import ComponentType, Program, load_program
 from ..compiler import compiling
-from ..inputs import RUN_SETTINGS, check_sets, check_settings
-from ..runtime.engine.plots import plot
+from ..inputs import RUN_SETTINGS, check_display, check_sets, check_settings
+from ..runtime.engine.plots import plot, surface_reason, surfaces
 from ..runtime.engine.results import publish, temporary_beside
 from ..runtime.errors import ModelError
 from ..runtime.experiments import studies
@@ -34,7 +34,7 @@ def report_warnings(warnings, strict: bool) -> None:
 
 def front_end(args) -> tuple[Program, ComponentType]:
     with compiling():
-        program, reporter = load_program(args.file)
+        program, reporter = load_program(args.file, args.lib)
     report_warnings(reporter.warnings(), args.strict)
     return program, program.component(args.component)
 
@@ -69,7 +69,7 @@ def parse_sets(items) -> dict[str, float]:
 
 
 def compute(args) -> int:
-    compiled = compile_model(args.file, args.component, "compute", args.goal)
+    compiled = compile_model(args.file, args.component, "compute", args.goal, lib=args.lib)
     report_warnings(compiled.warnings, args.strict)
     model = compiled.module
     values = parse_sets(args.set)
@@ -77,7 +77,7 @@ def compute(args) -> int:
     try:
         start = None
         if model.START_FROM_DYNAMICS:
-            dynamics = compile_model(args.file, args.component, "run").module
+            dynamics = compile_model(args.file, args.component, "run", lib=args.lib).module
             start = start_values(dynamics, {n: v for n, v in values.items()
                                             if n in dynamics.SETTABLE})
         results = evaluate_goal(model, values, start)
@@ -93,8 +93,9 @@ def compute(args) -> int:
 
 
 def run(args) -> int:
-    if args.plot and not args.plot.endswith((".png", ".svg")):
-        raise error(f"--plot {args.plot}: the plot file ends in .png or .svg")
+    for flag, path in (("--plot", args.plot), ("--plot3d", args.plot3d)):
+        if path and not path.endswith((".png", ".svg")):
+            raise error(f"{flag} {path}: the plot file ends in .png or .svg")
     folder = _results_folder(args.out)
     _check_study_flags(args, folder)
     record = [n.strip() for n in args.record.split(",") if n.strip()] if args.record else None
@@ -103,14 +104,22 @@ def run(args) -> int:
     settings = {name: getattr(args, name) for name in RUN_SETTINGS
                 if getattr(args, name) is not None}
     compiled = compile_model(args.file, args.component, "run", record=record,
-                             needs_simulate="stop" not in settings)
+                             needs_simulate="stop" not in settings, lib=args.lib)
     report_warnings(compiled.warnings, args.strict)
     model = compiled.module
     values = parse_sets(args.set)
     check_sets(model, values)
     check_settings(model, settings, lambda name: f"--{name} {_shown(getattr(args, name))}")
     panels = _plot_variables(args, model)
+    display = check_display(model, args.display)
+    if args.display_csv and not display:
+        raise error("--display-csv writes the displayed variables in their display units: give "
+                    "--display NAME=UNIT too")
     if folder or args.workers or args.scheduler:
+        if display:
+            raise error("--display: a study in chunks reports its summary in SI; run the "
+                        "family here (without --out DIR, --workers or --scheduler) to see it "
+                        "in display units")
         if settings:
             raise error(f"--{next(iter(settings))}: a study in chunks runs as its simulate "
                         "block says; change the block, or run the family here (without --out "
@@ -119,13 +128,16 @@ def run(args) -> int:
     try:
         with Progress(model.COMPONENT) as progress:
             results = simulate(model, values, progress, args.backend, settings)
+        results.display = display
+        if args.plot3d and surface_reason(results):
+            raise error(f"--plot3d {args.plot3d}: {surface_reason(results)}")
         _write_outputs(args, results, panels)
     except ModelError as exc:
         raise model_error(exc) from None
     if results.fallback is not None:
         print(f"polesynth: note: on the Python backend: {results.fallback}", file=sys.stderr)
     print(results.report())
-    for path in (args.out, args.plot):
+    for path in (args.out, args.plot, args.plot3d):
         if path:
             print(f"wrote {path}")
     return 0
@@ -171,9 +183,10 @@ def _write_outputs(args, results, panels=None) -> None:
     """The results (--out) and the plot (--plot), both or neither: each is written into a
     temporary file beside its place and moved there once both are written, so that a run
     whose plot cannot be written leaves no results file that looks like its output."""
-    wanted = [(flag, path, write) for flag, path, write in
-              (("--out", args.out, results.write), ("--plot", args.plot,
-                                                      lambda p: plot(results, p, panels))) if path]
+    outputs = (("--out", args.out, lambda p: results.write(p, args.display_csv)),
+               ("--plot", args.plot, lambda p: plot(results, p, panels)),
+               ("--plot3d", args.plot3d, lambda p: surfaces(results, p)))
+    wanted = [(flag, path, write) for flag, path, write in outputs if path]
     written: list[tuple[str, str]] = []
     try:
         for flag, path, write in wanted:
@@ -210,6 +223,9 @@ def _check_study_flags(args, folder) -> None:
     if (args.resume or args.trajectories) and folder is None:
         flag = "--resume" if args.resume else "--trajectories"
         raise error(f"{flag} needs a results folder: --out DIR (a name without .csv or .npz)")
+    if folder and args.plot3d:
+        raise error("--plot3d draws every trajectory, and a results folder keeps a summary: "
+                    "write the study to a .npz or .csv file to plot it")
     if folder and args.plot:
         raise error("--plot draws every trajectory, and a results folder keeps a summary: "
                     "write the study to a .npz or .csv file to plot it")

@@ -29,7 +29,13 @@ def _parser() -> argparse.ArgumentParser:
         sub.add_argument("--component", metavar="C", help="the component to work on "
                          "(default: the last one of FILE)")
         sub.add_argument("--strict", action="store_true", help="treat warnings as errors")
+        library_flag(sub)
         return sub
+
+    def library_flag(sub: argparse.ArgumentParser) -> None:
+        sub.add_argument("--lib", action="append", default=[], metavar="DIR",
+                         help="a library directory, searched for `import NAME;` before "
+                         "POLESYNTH_PATH and the standard library (repeatable, in order)")
 
     command("check", "parse and check a spec without planning it")
 
@@ -56,6 +62,13 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--plot", metavar="FILE", help="write a plot as PNG (.png) or SVG (.svg)")
     run.add_argument("--plot-vars", metavar="A,B", help="the plot's panels: these recorded "
                      "variables, in this order (default: every recorded variable)")
+    run.add_argument("--plot3d", metavar="FILE", help="for a family of one swept parameter: a "
+                     "3-D panel per recorded variable over time and the parameter (.png or .svg)")
+    run.add_argument("--display", action="append", default=[], metavar="NAME=UNIT",
+                     help="show NAME in a display unit in the summary and the plot (mm um km "
+                          "ms min h g bar kPa MPa degC rpm l/min kW kN deg)")
+    run.add_argument("--display-csv", action="store_true", help="the CSV too in the display "
+                     "units (header `sv.z [mm]`); NPZ stays SI")
     run.add_argument("--backend", choices=("native", "python"),
                      help="native (compiled, the default where it applies) or python; "
                           "overrides the simulate block's `backend`")
@@ -140,11 +153,16 @@ def _parser() -> argparse.ArgumentParser:
     fmu.add_argument("--kind", choices=("me", "cs", "both"), default="both",
                      help="Model Exchange, Co-Simulation or both (the default)")
     fmu.add_argument("-o", dest="output", required=True, metavar="model.fmu")
+
+    lib = commands.add_parser("lib", help="list the library path and the packages on it",
+                              description="list the library path and the packages on it")
+    library_flag(lib)
     return parser
 
 
 ANALYSES = ("linearize", "freqresp", "steady", "fit", "export")
 PLANNING = ("check", "plan", "compile")
+LIBRARY = ("lib",)
 
 
 def _on_interrupt(signum, frame):
@@ -168,7 +186,8 @@ def main(argv: list[str] | None = None) -> int:
 def _commands_of(command: str):
     """The module of a command, imported when it runs: `polesynth --help` and a run from the
     cache do not import the compiler's passes, an analysis's scipy or the FMU exporter."""
-    name = "analyses" if command in ANALYSES else "planning" if command in PLANNING else "commands"
+    name = "analyses" if command in ANALYSES else "planning" if command in PLANNING \
+        else "library" if command in LIBRARY else "commands"
     return importlib.import_module(f".{name}", __package__)
 
 

@@ -264,9 +264,14 @@ def _leftover_text(eq: FlatEquation) -> str:
     return eq.origin or f"0 = {expr_text(eq.residual())}"
 
 
+# where a sentence ends: a full stop before a capital (not "Fig. 5", not "e.g. the")
+_SENTENCE_END = re.compile(r"\.\s+(?=[A-Z])")
+
+
 def plot_title(doc: str, width: int = 64) -> str:
     """A plot's title from a documentation comment: its first paragraph where that is short,
-    else its first sentence, whole (the plot wraps it; a title is never cut mid-sentence)."""
+    else the sentences of it that fit in `width`, else its first sentence, whole (the plot
+    wraps it; a title is never cut mid-sentence)."""
     lines = []
     for line in doc.strip().splitlines():
         if not line.strip():
@@ -275,10 +280,11 @@ def plot_title(doc: str, width: int = 64) -> str:
     paragraph = " ".join(lines)
     if len(paragraph) <= width:
         return paragraph
-    if ". " in paragraph[:width]:  # the sentences that fit
-        return paragraph[:paragraph[:width].rindex(". ") + 1]
-    end = paragraph.find(". ")  # else the first, whole
-    return paragraph[:end + 1] if end >= 0 else paragraph
+    ends = [m.start() + 1 for m in _SENTENCE_END.finditer(paragraph)]
+    fitting = [end for end in ends if end <= width]
+    if fitting:
+        return paragraph[:fitting[-1]]
+    return paragraph[:ends[0]] if ends else paragraph
 
 
 def _simulate_code(system: System, simulate: ast.Simulate | None, e: Emitter):

@@ -46,9 +46,10 @@ class Exported:
         self.path, self.binary, self.why_not, self.counts = path, binary, why_not, counts
 
 
-def export(file: str, component: str | None, path: str, kinds=("me", "cs")) -> Exported:
-    _refuse_hosts(file, component)
-    model = compile_bench(file, component, [], None).module
+def export(file: str, component: str | None, path: str, kinds=("me", "cs"), lib=()) -> Exported:
+    """The FMU of `component` of `file` (packages also from the library directories `lib`)."""
+    _refuse_hosts(file, component, lib)
+    model = compile_bench(file, component, [], None, lib=lib).module
     _refuse_v3_discrete(model)
     graph = _Graph(model)
     identifier = "".join(ch if ch.isalnum() or ch == "_" else "_" for ch in model.COMPONENT)
@@ -71,9 +72,9 @@ def export(file: str, component: str | None, path: str, kinds=("me", "cs")) -> E
     return Exported(path, binary, why_not, counts)
 
 
-def _refuse_hosts(file: str, component: str | None) -> None:
+def _refuse_hosts(file: str, component: str | None, lib) -> None:
     with compiling():  # before the bench is compiled: that would import the host modules
-        program, _ = load_program(file)
+        program, _ = load_program(file, lib)
         system = reduced_system(program, program.component(component), import_hosts=False)
     for relation in system.relations:
         raise error(f"this relation calls the host function `{relation.template.module}."

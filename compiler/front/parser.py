@@ -8,7 +8,6 @@ stack here, and the depth limit below keeps it from overflowing any later pass.
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path as FsPath
 
 from lark import Token, Transformer
@@ -18,7 +17,7 @@ from . import syntax as ast
 from .builtins import REDUCTIONS
 from ..diagnostics import SOURCES, Diagnostic, SpecError, Span, error
 from .parser_tables import lalr_parser
-from .syntax_errors import syntax_error
+from .syntax_errors import refuse_control_characters, syntax_error
 
 MAX_EXPRESSION_DEPTH = 400
 
@@ -90,6 +89,10 @@ class _ToAst(Transformer):
         return path.dotted, self.span(c[0])
 
     def import_stmt(self, c):
+        if isinstance(c[1], ast.Path):  # a package, by its dotted name
+            if c[1].is_indexed:
+                self.errors.append(Diagnostic("error", "a package name has no index", c[1].span))
+            return ast.Import("", self.span(c[0], c[1]), c[1].dotted)
         return ast.Import(c[1][1:-1], self.span(c[0], c[1]))
 
     def component(self, c):
@@ -544,25 +547,9 @@ _transformer = _ToAst()
 _lark = lalr_parser(_GRAMMAR, _transformer)
 
 
-_CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]|\r(?!\n)")
-
-
-def _refuse_control_characters(text: str, file: str) -> None:
-    """A control character (a lone carriage return, an escape) hides the text after it from a
-    terminal and an editor: a spec that holds one says more than its reader sees."""
-    found = _CONTROL.search(text)
-    if found is None:
-        return
-    line = text.count("\n", 0, found.start()) + 1
-    column = found.start() - (text.rfind("\n", 0, found.start()) + 1) + 1
-    what = "a carriage return without a line feed" if found[0] == "\r" else "a control character"
-    raise error(f"{what} (U+{ord(found[0]):04X}) in the text: it hides what follows it from "
-                "terminals and editors; delete it", Span(file, line, column, line, column + 1))
-
-
 def parse(text: str, file: str) -> ast.SpecFile:
     """Parse the text of one file. Raises SpecError with the place of the first syntax error."""
-    _refuse_control_characters(text, file)
+    refuse_control_characters(text, file)
     _transformer.file = file
     _transformer.docs = _collect_docs(text)
     _transformer.depth = {}
@@ -576,6 +563,15 @@ def parse(text: str, file: str) -> ast.SpecFile:
     if _transformer.errors:
         raise SpecError(_transformer.errors)
     return tree
+
+
+def tokens(text: str):
+    """The tokens of `text` as the parser reads them, comments left out, one at a time, up to
+    the first character that begins no token."""
+    try:
+        yield from _lark.lex(text)
+    except UnexpectedInput:
+        return
 
 
 def read_and_parse(path: str) -> tuple[str, ast.SpecFile]:

@@ -267,10 +267,11 @@ def _check(program: Program, ctype: ComponentType, scope: _Scope, reporter: Repo
     TypeChecker(ctx).check()
 
 
-def load_program(path: str) -> tuple[Program, Reporter]:
-    """Load, parse and resolve; raise SpecError with every error found, keep the warnings."""
+def load_program(path: str, lib=()) -> tuple[Program, Reporter]:
+    """Load (packages from the library path that starts with the directories `lib`), parse and
+    resolve; raise SpecError with every error found, keep the warnings."""
     reporter = Reporter()
-    files = load(path)
+    files = load(path, lib)
     program = resolve(files, reporter)
     reporter.raise_if_errors()
     return program, reporter

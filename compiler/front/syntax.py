@@ -477,8 +477,12 @@ class Component:
 
 @dataclass(frozen=True)
 class Import:
+    """`import "parts.spec";` (`path`, relative to the importing file) or `import fluid.pipes;`
+    (`package`, found on the library path; then `path` is empty)."""
+
     path: str
     span: Span
+    package: str = ""
 
 
 @dataclass(frozen=True)

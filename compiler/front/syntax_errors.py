@@ -1,4 +1,5 @@
-"""Syntax errors in the user's words: lark's exceptions become the Diagnostic of a SpecError.
+"""Syntax errors in the user's words: lark's exceptions become the Diagnostic of a SpecError;
+and the text a parse refuses before it starts (control characters).
 
 lark says which token it did not expect and which terminals it would have taken; a user is better
 served by what the mistake probably is (a unit written without its space, a keyword used as a
@@ -7,10 +8,12 @@ name, a missing `;` shown at the end of its line) and by what to write instead.
 
 from __future__ import annotations
 
+import re
+
 from lark import Lark, Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
-from ..diagnostics import Diagnostic, Span
+from ..diagnostics import Diagnostic, Span, error
 
 KEYWORDS = frozenset(
     "import component extends param const var pole fn init goal tear assert simulate sweep der "
@@ -186,3 +189,19 @@ def _token_before(parser: Lark, text: str, position: int) -> Token | None:
     except UnexpectedInput:
         return None
     return previous
+
+
+_CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]|\r(?!\n)")
+
+
+def refuse_control_characters(text: str, file: str) -> None:
+    """A control character (a lone carriage return, an escape) hides the text after it from a
+    terminal and an editor: a spec that holds one says more than its reader sees."""
+    found = _CONTROL.search(text)
+    if found is None:
+        return
+    line = text.count("\n", 0, found.start()) + 1
+    column = found.start() - (text.rfind("\n", 0, found.start()) + 1) + 1
+    what = "a carriage return without a line feed" if found[0] == "\r" else "a control character"
+    raise error(f"{what} (U+{ord(found[0]):04X}) in the text: it hides what follows it from "
+                "terminals and editors; delete it", Span(file, line, column, line, column + 1))

@@ -6,6 +6,7 @@ accepted (and `kg`), and a prefixed or foreign unit is an error that says what t
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -156,6 +157,73 @@ def dimension_of(unit: ast.Unit, reporter: Reporter) -> Dim | None:
 
     dim = walk(unit.expr)
     return dim if ok else None
+
+
+_UNIT_TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-z]+)|(?P<number>\d+(?:\.\d*)?)|(?P<op>[*/^()-]))")
+
+
+def dimension_of_text(text: str) -> Dim | None:
+    """The dimension of a unit as written (`m^3/s`, `N*m`, `kg*m^(2)`, `1`), None where it is
+    not one of the language's."""
+    tokens = []
+    position = 0
+    while position < len(text):
+        match = _UNIT_TOKEN.match(text, position)
+        if match is None:
+            return None
+        tokens.append(match.group("name") or match.group("number") or match.group("op"))
+        position = match.end()
+        if position < len(text) and text[position:].strip() == "":
+            break
+    at = [0]
+
+    def peek():
+        return tokens[at[0]] if at[0] < len(tokens) else None
+
+    def take():
+        at[0] += 1
+        return tokens[at[0] - 1]
+
+    def exponent() -> Fraction:
+        sign = -1 if peek() == "-" and take() else 1
+        if peek() == "(":
+            take()
+            value = exponent()
+            if peek() == "/":
+                take()
+                value = value / exponent()
+            take()  # ")"
+            return sign * value
+        return sign * Fraction(take())
+
+    def factor() -> Dim:
+        token = take()
+        if token == "(":
+            inner = product()
+            take()
+            dim = inner
+        elif token in UNITS:
+            dim = UNITS[token]
+        elif token in ("1", "1.0"):
+            dim = DIMENSIONLESS
+        else:
+            raise ValueError(token)
+        if peek() == "^":
+            take()
+            dim = dim ** exponent()
+        return dim
+
+    def product() -> Dim:
+        dim = factor()
+        while peek() in ("*", "/"):
+            dim = dim * factor() if take() == "*" else dim / factor()
+        return dim
+
+    try:
+        dim = product()
+    except (ValueError, IndexError, ZeroDivisionError):
+        return None
+    return dim if at[0] == len(tokens) else None
 
 
 def describe(dim: Dim) -> str:

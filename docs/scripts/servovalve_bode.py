@@ -20,7 +20,7 @@ SMALL, LARGE = 0.1, 8.0  # V: 1 % and 80 % of the rated 10 V
 
 
 def main() -> None:
-    model = load(str(ROOT / "specs" / "servovalve" / "servovalve.spec"), "Servovalve")
+    model = load(str(ROOT / "specs" / "servovalve" / "valve.spec"), "Servovalve")
     dense = np.logspace(0, np.log10(300), 200)
     sparse = np.logspace(0, np.log10(300), 25)
     responses, labels = [], []

@@ -373,6 +373,18 @@ def _locate(loop, state_at, a, b, changed, g_a, tolerance):
     return best, first
 
 
+def started(model, evaluate, p, s, x0) -> np.ndarray:
+    """The state after the start instant's event iteration (the discrete equations, `when
+    initial()`, the samples of the start), as the first row of a run has it: where an analysis
+    holds the discrete variables."""
+    loop = EventLoop(model, lambda t, x, want: evaluate(t, x, want), p, s)
+    corners = sorted({float(c) for item in model.corners(p, s.start, s.stop)
+                      for c in np.ravel(item)})
+    edges, sampled_at = loop.schedule(corners, s.start, s.stop)
+    return loop.start(s.start, np.array(x0, dtype=float).ravel(), edges[0],
+                      sampled_at.get(s.start, ()))
+
+
 def crossed(before: float, after: float) -> bool:
     """A crossing function has crossed 0: strictly to the other side. Exactly 0 is not across
     yet (`a < b` is still false where a = b): the event lies where the relation has changed."""

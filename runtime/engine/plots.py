@@ -59,7 +59,7 @@ def figure(results: Results, names: list[str] | None = None):
                              squeeze=False)
     labels = results.members.labels
     for ax, name in zip(axes[:, 0], names):
-        values = series[name]
+        values, unit = results.shown(name, series[name])
         if results.members.monte_carlo and values.shape[1] > MAX_CURVES:
             lo, mid, hi = np.percentile(values, [5, 50, 95], axis=1)
             ax.fill_between(times, lo, hi, alpha=0.3, label="5% .. 95%")
@@ -67,7 +67,6 @@ def figure(results: Results, names: list[str] | None = None):
         else:
             for k in range(values.shape[1]):
                 ax.plot(times, values[:, k], label=labels[k] or None, lw=1.2)
-        unit = results.units.get(name)
         ax.set_ylabel(f"{name} [{unit}]" if unit else name)
         ax.grid(True, alpha=0.3)
         ax.ticklabel_format(axis="y", useOffset=False)  # a flat curve reads as its value
@@ -79,6 +78,45 @@ def figure(results: Results, names: list[str] | None = None):
     fig.suptitle(textwrap.fill(title, 90), fontsize="medium")
     fig.tight_layout()
     return fig
+
+
+def surface_reason(results: Results) -> str | None:
+    """Why a run has no 3-D plot (a family of one swept parameter has), or None."""
+    if results.members.monte_carlo:
+        return "a Monte-Carlo study's members have no order to draw a surface over"
+    swept = list(results.members.values)
+    if len(swept) != 1:
+        return ("a 3-D plot draws a family of one swept parameter over time and that "
+                f"parameter; this run sweeps {len(swept) or 'no'} parameter"
+                + ("s" if len(swept) != 1 else ""))
+    if results.members.size < 2:
+        return "a 3-D plot needs at least two members"
+    return None
+
+
+def surfaces(results: Results, path: str) -> None:
+    """One 3-D panel per recorded variable: its value over time and the swept parameter, the
+    members in the parameter's order (CoCoViLa's Process 3D)."""
+    plt = _pyplot()
+    (name_p, values_p), = results.members.values.items()
+    order = np.argsort(np.asarray(values_p, dtype=float))
+    names = list(results.series)
+    unit_of_time, seconds = time_unit(float(results.times[-1] - results.times[0]))
+    fig = plt.figure(figsize=(8, 4.8 * len(names) + 0.6))
+    T, P = np.meshgrid(results.times / seconds, np.asarray(values_p, dtype=float)[order])
+    for k, name in enumerate(names):
+        ax = fig.add_subplot(len(names), 1, k + 1, projection="3d")
+        values, unit = results.shown(name, results.series[name])
+        ax.plot_surface(T, P, np.asarray(values)[:, order].T, cmap="viridis", linewidth=0,
+                        antialiased=True)
+        ax.set_xlabel(f"time [{unit_of_time}]")
+        ax.set_ylabel(f"{name_p} [{results.units[name_p]}]" if name_p in results.units
+                      else name_p)
+        ax.set_zlabel(f"{name} [{unit}]" if unit else name)
+    title = f"{results.component}: {results.title}" if results.title else results.component
+    fig.suptitle(textwrap.fill(title, 90), fontsize="medium")
+    with np.errstate(over="ignore"):  # mplot3d's projection of the layout's probe points
+        _save(fig, path)
 
 
 def bode(responses, path: str, title: str, labels=None) -> None:

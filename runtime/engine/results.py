@@ -97,6 +97,16 @@ class Results:
     backend: str = "python"  # or the native engine that ran it: "IDAS", "CVODES"
     fallback: str | None = None  # why the native backend did not apply, where it was asked for
     docs: dict = field(default_factory=dict)  # name -> its documentation in the spec
+    # name -> (display unit, its size in SI, its zero in SI): how the summary and the plots
+    # show it (`--display sv.z=mm`); the data stay SI
+    display: dict = field(default_factory=dict)
+
+    def shown(self, name: str, values):
+        """`values` of `name` in its display unit, and that unit (else as they are, in SI)."""
+        if name in self.display:
+            unit, size, zero = self.display[name]
+            return (np.asarray(values) - zero) / size, unit
+        return values, self.units.get(name)
 
     @property
     def terminated(self):
@@ -120,20 +130,27 @@ class Results:
                            + " (the `record` of the `simulate` block chooses what is)")
         return self.series[name]
 
-    def write(self, path: str) -> None:
+    def write(self, path: str, displayed: bool = False) -> None:
         """CSV for `.csv`, NumPy for `.npz`; written to a temporary file first, so that a run
-        that fails midway never leaves a file that looks complete."""
-        npz = path.lower().endswith(".npz")
-        write_atomically(path, self._write_npz if npz else self._write_csv)
+        that fails midway never leaves a file that looks complete. `displayed`: the CSV's
+        displayed variables in their display units (`sv.z [mm]`); NPZ is SI always."""
+        if path.lower().endswith(".npz"):
+            write_atomically(path, self._write_npz)
+        else:
+            write_atomically(path, lambda tmp: self._write_csv(tmp, displayed))
 
-    def _write_csv(self, path):
+    def _write_csv(self, path, displayed: bool = False):
         with open(path, "w", newline="") as f:
             out = csv.writer(f)
             header = ["time"]
             for name in self.series:
-                header += self.column_names(name)
+                shown = displayed and name in self.display
+                header += [f"{c} [{self.display[name][0]}]" if shown else c
+                           for c in self.column_names(name)]
             out.writerow(header)
-            table = np.column_stack([self.times] + [self.series[n] for n in self.series])
+            table = np.column_stack([self.times] + [
+                self.shown(n, self.series[n])[0] if displayed else self.series[n]
+                for n in self.series])
             for row in self._with_event_rows(table):
                 out.writerow([format(v, ".12g") for v in row])
 
@@ -297,8 +314,9 @@ class Results:
                              f"5% {s['p5']:.6g}, 95% {s['p95']:.6g}{unit}")
             return "\n".join(lines)
         for name, values in self.series.items():
-            unit = f" {self.units[name]}" if name in self.units else ""
-            for column, v in zip(self.column_names(name), values[-1]):
+            last, unit = self.shown(name, values[-1])
+            unit = "" if unit is None else f" [{unit}]" if name in self.display else f" {unit}"
+            for column, v in zip(self.column_names(name), last):
                 lines.append(f"  {column} = {v:.6g}{unit}")
         return "\n".join(lines)
 

@@ -12,6 +12,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .. import model_api
+from ..engine.events import started
 from ..engine.start import free_states, steady_state
 from ..engine.sweeps import Members
 from ..errors import ModelError
@@ -92,6 +94,8 @@ def operating_point(model, at: dict, time: float | None = None, x=None) -> Opera
         else:
             start = member_start(model, evaluate, p, replace(s, init="rest"))[:, 0] \
                 if x is None else np.asarray(x, dtype=float)
+            if x is None and model.DISCRETE and model_api.has_events(model):
+                start = started(model, evaluate, p, s, start)  # the discrete values held
             x0, held = _steady(model, evaluate, start, s)
     except ModelError as exc:
         prefix = "init = steady: no steady state found: "
@@ -115,15 +119,17 @@ def _steady(model, evaluate, x, s):
 
     jacobian = (lambda t, xs: evaluate(t, list(np.ravel(xs)), "jacobian")) \
         if model.HAS_JACOBIAN else None
+    discrete = list(model.DISCRETE)  # held at their values: only events change them
     try:
         return steady_state(rhs, x.reshape(n, 1), s.start, model.STATES, s.atol,
-                            jacobian)[:, 0], []
+                            jacobian, discrete)[:, 0], []
     except ModelError:
-        held = free_states(rhs, x.reshape(n, 1), s.start, jacobian)
+        held = [k for k in free_states(rhs, x.reshape(n, 1), s.start, jacobian)
+                if k not in discrete]
         if not held:
             raise
     return steady_state(rhs, x.reshape(n, 1), s.start, model.STATES, s.atol, jacobian,
-                        held)[:, 0], held
+                        sorted(held + discrete))[:, 0], held
 
 
 @dataclass
@@ -206,10 +212,15 @@ def linearize(model, at: dict, time: float | None = None) -> Linear:
         raise ModelError(f"the linear model is not finite: the derivatives of `{rows[bad]}` at "
                          "the operating point are NaN or infinite", None, point.t)
     units = dict(model.UNITS)
-    return Linear(model.COMPONENT, list(model.STATES), list(model.INPUTS), list(model.OUTPUTS),
-                  full[:n, :n], full[:n, n:], full[n:, :n], full[n:, n:], x, u,
-                  np.array([float(np.asarray(v)) for v in y]), point.t, point.steady, exact,
-                  units, point.held)
+    # the discrete variables are held, not states: their rows (0) and columns leave the model
+    keep = [k for k in range(n) if k not in set(model.DISCRETE)]
+    rows = keep + list(range(n, n + q))
+    full = full[rows][:, keep + list(range(n, n + m))]
+    k = len(keep)
+    return Linear(model.COMPONENT, [model.STATES[j] for j in keep], list(model.INPUTS),
+                  list(model.OUTPUTS), full[:k, :k], full[:k, k:], full[k:, :k], full[k:, k:],
+                  np.asarray(x)[keep], u, np.array([float(np.asarray(v)) for v in y]), point.t,
+                  point.steady, exact, units, point.held)
 
 
 def _differences(model, point: Operating, p) -> np.ndarray:

@@ -133,7 +133,7 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
     """From t toward `edge`: to the edge, or to the first crossing, located and fired.
     (t, x, z, modes) where it stopped."""
     pp = params(modes, np.nextafter(edge, t))
-    grid = _stretch(t, edge, times)
+    grid = _stretch(t, edge, times, _last_gap(loop.log))
     if loop.failed is not None and loop.failed <= t:
         loop.failed = None
     while loop.failed is not None and grid[-1] >= loop.failed:
@@ -361,13 +361,27 @@ def _bracketed(a, b, at, points, g_a, changed, tolerance, crossed):
 
 
 STRETCH = 1024  # samples a stretch of the native event loop integrates at most
+MIN_STRETCH = 8  # and at least, where events come close after one another
 
 
-def _stretch(t, edge, times) -> list:
+def _last_gap(log) -> float | None:
+    """The time between the last two events of the log, None before the second."""
+    last = None
+    for t, _, _ in reversed(log):
+        if last is None:
+            last = t
+        elif t != last:
+            return last - t
+    return None
+
+
+def _stretch(t, edge, times, gap: float | None = None) -> list:
     """The times a stretch from t integrates to: up to the next sample where t is none (after
     an event), else a power of two (up to STRETCH) of equally spaced samples, else to the edge;
     equal steps, so that an integrator of the time scaled to them serves every stretch of that
-    length. (Long stretches: each start of IDAS costs accuracy as well as time.)"""
+    length. (Long stretches: each start of IDAS costs accuracy as well as time.) Where events
+    came `gap` apart, a stretch reaches about twice as far, not further: the integration past
+    the next event is thrown away (the Python backend's steps stop there by themselves)."""
     after = times[np.searchsorted(times, t, "right"):np.searchsorted(times, edge, "right")]
     if not len(after):
         return [edge]
@@ -376,6 +390,8 @@ def _stretch(t, edge, times) -> list:
         return [float(after[0])]  # t is between two samples
     equal = np.abs(np.diff(after[:STRETCH]) - step) <= 1e-9 * step
     n = 1 + (len(equal) if equal.all() else int(np.argmin(equal)))
+    if gap is not None and gap > 0:
+        n = min(n, max(MIN_STRETCH, int(2 * gap / step) + 1))
     n = 1 << (n.bit_length() - 1)  # a power of two: a few integrators serve every stretch
     return after[:n].tolist()
 

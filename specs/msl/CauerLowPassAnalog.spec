@@ -1,4 +1,4 @@
-import "../lib/electrical.spec";
+import electrical;
 
 /// Modelica.Electrical.Analog.Examples.CauerLowPassAnalog: a fifth-order Cauer low-pass filter
 /// of capacitors and inductors, its step response. Written as the Modelica original: C1, C2, C3

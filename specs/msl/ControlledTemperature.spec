@@ -1,5 +1,5 @@
-import "../lib/electrical.spec";
-import "../lib/thermal.spec";
+import electrical;
+import thermal;
 
 /// An on-off controller with hysteresis: `y` turns 0 where `u` rises above `reference +
 /// bandwidth/2` and 1 where it falls below `reference - bandwidth/2`.

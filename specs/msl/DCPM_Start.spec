@@ -1,6 +1,6 @@
-import "../lib/electrical.spec";
-import "../lib/rotational.spec";
-import "../lib/machines.spec";
+import electrical;
+import rotational;
+import machines;
 
 /// Modelica.Electrical.Machines.Examples.DCMachines.DCPM_Start: a permanent-magnet DC machine
 /// started by an armature voltage ramp, accelerating a load inertia; at `tStep` the load

@@ -1,4 +1,4 @@
-import "../lib/blocks.spec";
+import blocks;
 
 /// Modelica.Blocks.Examples.Filter: the step response of third-order low-pass filters of four
 /// kinds at a cut-off of 2 Hz, each started at rest on the step's offset.

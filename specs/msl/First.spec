@@ -1,4 +1,4 @@
-import "../lib/rotational.spec";
+import rotational;
 
 /// Modelica.Mechanics.Rotational.Examples.First: a motor inertia driven by a sine torque turns,
 /// through an ideal gear, a load over an elastic shaft; a damper in the gear's bearing. Written

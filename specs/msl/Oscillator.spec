@@ -1,4 +1,4 @@
-import "../lib/translational.spec";
+import translational;
 
 /// Modelica.Mechanics.Translational.Examples.Oscillator: two masses on springs, excited at
 /// their resonance (sqrt(c/m) = 100 rad/s) by a sine force; the second is damped, the first is

@@ -1,4 +1,4 @@
-import "../lib/electrical.spec";
+import electrical;
 
 /// Modelica.Electrical.Analog.Examples.Rectifier: a B6 bridge of ideal diodes fed by three
 /// phases through line inductors, loaded by a DC current; the diodes switch at events, and the

@@ -1,4 +1,4 @@
-import "servo_drive.spec";
+import servovalve;
 
 /// Step response of the servo drive, without and against a load force of 2 kN.
 /// The command steps by `dx` at 10 ms, from the steady state at `x0`.

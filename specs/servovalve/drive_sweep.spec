@@ -1,4 +1,4 @@
-import "servo_drive.spec";
+import servovalve;
 
 /// Sine sweep of the servo drive's command, 2 Hz to 30 Hz in half a second.
 /// The command oscillates by `amp` around `x0` at a frequency rising linearly with time, from the

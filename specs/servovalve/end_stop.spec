@@ -1,4 +1,4 @@
-import "servovalve.spec";
+import servovalve;
 
 /// The spool driven onto its end stop at U = 10 V. U rises during `tstep` to more than the rated
 /// stroke needs; with `stops = 1` the spool rests on its stop at zmax = 0.68 mm, the travel without

@@ -1,4 +1,4 @@
-import "servovalve.spec";
+import servovalve;
 
 /// Fig. 4: step response. U rises linearly to `Uamp` during `tstep`, then stays; a family of
 /// curves over the amplitude, at the supply pressure of 21 MPa.

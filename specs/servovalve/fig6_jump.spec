@@ -1,4 +1,4 @@
-import "servovalve.spec";
+import servovalve;
 
 /// Fig. 6: jump response. U rises to `Uamp` during `tstep1`, stays for `tjum`, and falls back to 0
 /// during `tstep2`; a family of curves over the amplitude, at the supply pressure of 21 MPa.

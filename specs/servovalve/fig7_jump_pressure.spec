@@ -1,4 +1,4 @@
-import "servovalve.spec";
+import servovalve;
 
 /// Fig. 7: jump response at U = 8 V, a family of curves over the supply pressure.
 component Fig7 {

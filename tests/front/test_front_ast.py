@@ -30,6 +30,14 @@ def test_file_items_in_any_order():
     assert f.functions[0].name == "sq" and f.functions[0].params == ("a",)
 
 
+def test_an_import_by_name_is_a_package_and_a_quoted_one_a_path():
+    f = parse('package m;\nimport electrical;\nimport fluid.pipes;\nimport "parts.spec";', "t.spec")
+    assert [(i.package, i.path) for i in f.imports] == [
+        ("electrical", ""), ("fluid.pipes", ""), ("", "parts.spec")]
+    span = f.imports[1].span
+    assert (span.line, span.column, span.end_line, span.end_column) == (3, 1, 3, 19)
+
+
 def test_param_with_default_unit_and_doc():
     (p,) = body('param d = 1e-3 [m] "diameter";')
     assert isinstance(p, ast.Param)

@@ -1,5 +1,5 @@
-import "../../../specs/lib/electrical.spec";
-import "../../../specs/lib/blocks.spec";
+import electrical;
+import blocks;
 
 /// Modelica.Blocks.Sources.Ramp: `offset` before `startTime`, rising by `height` during
 /// `duration`, then held.

@@ -1,4 +1,4 @@
-import "../../../specs/lib/rotational.spec";
+import rotational;
 
 /// Modelica.Blocks.Sources.Ramp: `offset` before `startTime`, rising by `height` during
 /// `duration`, then held.

@@ -1,4 +1,4 @@
-import "../../../specs/lib/rotational.spec";
+import rotational;
 
 /// Modelica.Blocks.Sources.Constant: `y = k`.
 component Constant {

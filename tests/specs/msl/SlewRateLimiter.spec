@@ -1,4 +1,4 @@
-import "../../../specs/lib/blocks.spec";
+import blocks;
 
 /// Modelica.Blocks.Sources.Step: `offset` before `startTime`, `offset + height` from then on.
 component Step {

@@ -1,4 +1,4 @@
-import "../../../specs/lib/electrical.spec";
+import electrical;
 
 /// Modelica.Blocks.Sources.BooleanPulse: true for `width` percent of each `period` from
 /// `startTime`, else false (1 and 0 here).

@@ -7,7 +7,7 @@ component Counter {
     var y;
     init y = 0;
     der(y) = cos(w*time);
-    level = integer(4*y);
+    level = integer(3.5*y);
     when sample(0, 0.1) { ticks := ticks + (if double then 2 else 1); }
     when y > 0.5 { crossings := crossings + 1; }
     simulate { stop = 13; output = 0.25; record = (y, ticks, crossings, level);

@@ -4,7 +4,7 @@
 
 package hydraulics;
 
-import "../lib/translational.spec";
+import translational;
 
 /// An oil volume with compressibility: `der(p) = B/V*q`, `q` the sum of the flows into it.
 component Volume {

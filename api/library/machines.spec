@@ -2,8 +2,8 @@
 
 package machines;
 
-import "electrical.spec";
-import "rotational.spec";
+import electrical;
+import rotational;
 
 /// The electromechanical converter of a DC machine (Modelica's EMF): the induced voltage
 /// `v = k*w`, the torque on the flange `k*i`; the housing takes the reaction.

@@ -1,8 +1,6 @@
 package servovalve;
 
-import "../hydraulics/resistor.spec";
-import "../hydraulics/nozzle.spec";
-import "../hydraulics/tee.spec";
+import hydraulics;
 
 /// NF: nozzle-and-flapper pilot valve, a scheme of multi-poles: resistors R1..R8, nozzles N1, N2
 /// and tees IE1..IE4 in the double nozzle-flapper bridge

@@ -1,8 +1,8 @@
 package servovalve;
 
 import "servovalve.spec";
-import "../hydraulics/circuit.spec";
-import "../lib/translational.spec";
+import hydraulics;
+import translational;
 
 /// A hydraulic position servo drive: the servovalve's spool meters oil through four edges
 /// between supply, tank and the load ports A and B; two lines lead to a double-acting cylinder
