@@ -309,3 +309,30 @@ def test_integer_of_a_continuous_variable_steps_where_its_value_does(cli, write,
     inside = np.abs(x - np.round(x)) > 1e-6  # away from the steps themselves
     assert np.array_equal(n[inside], np.floor(x[inside]))
     assert set(n) == {-2.0, -1.0, 0.0, 1.0}  # 2 sin(t) over 0 .. 6
+
+
+ROOM = """
+import blocks;
+component Room {
+    param Tref = 293;
+    blocks.OnOffController c(bandwidth = 2);
+    var T;
+    init T = 280;
+    c.u = T;
+    c.reference = Tref;
+    der(T) = (if c.y then 1 else 0) - 0.01*(T - 270);
+    simulate { stop = 400; output = 0.5; record = (T, c.y); }
+}
+"""
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_the_library_on_off_controller_heats_a_cold_room_from_the_start(cli, write, tmp_path,
+                                                                        backend):
+    # MSL's OnOffController: a discrete equation with pre(y), here inside an instance
+    data, r = run_npz(cli, write("room.spec", ROOM), tmp_path, "--backend", backend)
+    T, on, t = data["T"][:, 0], data["c.y"][:, 0], data["time"]
+    assert on[0] == 1 and T[1] > T[0]  # on at t = 0: heated from the start
+    settled = t > 100
+    assert np.all((T[settled] > 292 - 0.05) & (T[settled] < 294 + 0.05))  # within the band
+    assert set(on[settled]) == {0.0, 1.0}

@@ -107,15 +107,16 @@ component Limiter {
     y = min(max(u, uMin), uMax);
 }
 
-/// An on-off controller with hysteresis: `y` turns 0 where `u` rises above `reference +
-/// bandwidth/2` and 1 where it falls below `reference - bandwidth/2`.
+/// On-off control with hysteresis (MSL Blocks.Logical.OnOffController): `y` is on (true) while
+/// `u` is below `reference - bandwidth/2`, off above `reference + bandwidth/2`, and in between as
+/// it was. A discrete equation, evaluated at the start too: a cold room is heated from t = 0
+/// (`pre(y)` at the start is `pre_y_start`).
 component OnOffController {
     param bandwidth = 0.1 "width of the hysteresis";
-    param y_start = 0 "output at the start";
+    param Boolean pre_y_start = false "pre(y) at the start";
     var u "the measured value", reference "the wanted value";
-    discrete y = y_start "on (1) or off (0)";
-    when u > reference + bandwidth/2 { y := 0; }
-    when u < reference - bandwidth/2 { y := 1; }
+    discrete Boolean y = pre_y_start "on";
+    y = pre(y) and u < reference + bandwidth/2 or u < reference - bandwidth/2;
 }
 
 // The prototype low-pass filters, cut-off 1 rad/s and -3 dB there (10^(-3/20)): the real

@@ -19,15 +19,17 @@ from ..front import syntax as ast
 from ..front.resolve import ComponentType, Program, UnknownName, lookup
 from .connections import Joined, join
 from .elaborate import Variant
-from .symbolic import INITIAL, TIME, ToSympy, der_name, solve_for, symbol
+from .symbolic import INITIAL, TIME, ToSympy, der_name, pre_name, solve_for, symbol
 
 
 def qualify(prefix: str, local: str) -> str:
     """The qualified name of a type's local name inside the instance at `prefix`."""
-    if not prefix or local == "time":
+    if not prefix or local in ("time", INITIAL.name):
         return local
     if local.startswith("der("):
         return der_name(prefix + local[4:-1])
+    if local.startswith("pre("):
+        return pre_name(prefix + local[4:-1])
     return prefix + local
 
 
@@ -395,6 +397,8 @@ def _unslot(name: str, names: tuple[str, ...]) -> str:
         return names[int(name[1:])]
     if name.startswith("der(%"):
         return der_name(names[int(name[5:-1])])
+    if name.startswith("pre(%"):
+        return pre_name(names[int(name[5:-1])])
     return name
 
 
