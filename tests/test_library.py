@@ -495,7 +495,7 @@ def test_limited_pid_holds_its_limits_and_reaches_the_setpoint(simulate):
 
 def test_on_off_controller_switches_at_the_edges_of_its_band(simulate):
     c = simulate("""
-        blocks.OnOffController ctrl(bandwidth = 0.4, y_start = 1);
+        blocks.OnOffController ctrl(bandwidth = 0.4, pre_y_start = true);
         ctrl.u = sin(2*pi*time);
         ctrl.reference = 0;
         simulate { stop = 2; output = 0.0005; events = true; record = (ctrl.u, ctrl.y); }""")
