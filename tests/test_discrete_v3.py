@@ -289,28 +289,6 @@ def test_the_fmu_refuses_the_v3_discrete_features_by_name(cli, write, tmp_path):
     assert "cannot be exported as an FMU yet" in r.err and "discrete equations" in r.err
 
 
-@pytest.mark.parametrize("backend", BACKENDS)
-def test_integer_of_a_continuous_variable_steps_where_its_value_does(cli, write, tmp_path,
-                                                                      backend):
-    # as Modelica's integer() generates events: n follows floor(x) up and down, each step an
-    # event located where x passes a whole number
-    path = write("fl.spec", """
-        component Floor {
-            discrete Integer n;
-            var x;
-            init x = 0;
-            der(x) = 2*cos(time);
-            n = integer(x);
-            simulate { stop = 6; output = 0.05; record = (x, n); }
-        }
-    """)
-    data, r = run_npz(cli, path, tmp_path, "--backend", backend)
-    x, n = data["x"][:, 0], data["n"][:, 0]
-    inside = np.abs(x - np.round(x)) > 1e-6  # away from the steps themselves
-    assert np.array_equal(n[inside], np.floor(x[inside]))
-    assert set(n) == {-2.0, -1.0, 0.0, 1.0}  # 2 sin(t) over 0 .. 6
-
-
 ROOM = """
 import blocks;
 component Room {

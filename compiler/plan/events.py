@@ -53,19 +53,13 @@ def equation_crossings(plan: Plan, system: System) -> list[sp.Expr]:
 
 def discrete_crossings(system: System) -> list[tuple]:
     """(lhs - rhs, where, the relation) of the relations of the discrete equations that
-    depend on more than parameters: watched, so that each changes exactly where they cross;
-    and of their `integer()` (and `div`, `mod`: floor) of such an argument, sin(pi*arg), which
-    changes sign where the value steps, as Modelica's integer() generates its events."""
+    depend on more than parameters: watched, so that each changes exactly where they cross."""
     params = {symbol(n) for n in system.params}
     out = []
     for d in system.discrete_equations:
         for g, rel in watched(d.value):
             if g.free_symbols - params or g.has(TIME):
                 out.append((g, d.span, rel, d))
-        for step in sorted(d.value.atoms(sp.floor), key=sp.default_sort_key):
-            arg = step.args[0]
-            if arg.free_symbols - params or arg.has(TIME):
-                out.append((sp.sin(sp.pi * arg), d.span, step, d))
     return out
 
 

@@ -64,7 +64,8 @@ def text(plan: Plan, system: System) -> str:
 
         switches = len(equation_crossings(plan, system))
         if system.whens or switches:
-            lines.append(f"events: {_count(len(system.whens), '`when`')}, "
+            statements = sum(1 for w in system.whens if w.branch == 0)  # elsewhen: one
+            lines.append(f"events: {_count(statements, '`when`')}, "
                          f"{_count(switches, 'relation')} of `if`s watched; a sweep with events "
                          "runs member by member")
         lines.append(_backend_line(plan, system))
