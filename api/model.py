@@ -155,7 +155,8 @@ class Model:
             bench = self.bench([name], record)
         at = check_at(bench, dict(at or {}))
         check_at(bench, {name: 0.0})
-        return steady_sweep(bench, at, name, values, list(record or bench.OUTPUTS))
+        values, table, _ = steady_sweep(bench, at, name, values, list(record or bench.OUTPUTS))
+        return values, table
 
     def fit(self, data, parameters: dict, fixed: dict | None = None, starts: int = 1):
         """Least squares of the recorded variables against `data` (a CSV's path, or a dict

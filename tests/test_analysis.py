@@ -446,6 +446,7 @@ def test_a_free_angle_is_left_out_of_the_steady_state_and_said(cli, write):
     assert "w = 10" in r.out  # the speed settles at its reference
     r = cli("steady", path, "--sweep", "w_ref=linspace(0, 10, 3)")
     assert r.code == 0, r.err
+    assert "note: `phi` left out of the steady state" in r.err
 
 
 def test_freqresp_at_a_time_of_a_run(cli, write):

@@ -279,7 +279,8 @@ def steady(args) -> int:
     record = list(model.OUTPUTS) if record is None else record
     _time_note(model)
     try:
-        values, table = analysis.steady_sweep(model, at, name, points, record)
+        values, table, held = analysis.steady_sweep(model, at, name, points, record)
+        held_note(held)
     except ModelError as exc:
         raise model_error(exc) from None
     units = model.UNITS

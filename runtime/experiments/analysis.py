@@ -443,8 +443,10 @@ def _large_signal_gain(model, at, point: Operating, input, output, amplitude) ->
 def steady_sweep(model, at: dict, name: str, points, record: list[str]):
     """The steady states at each value of `name` (a parameter or an input), each Newton
     solve starting from the last one's solution; where it fails, the step to the value is
-    halved (continuation), down to a 256th. (values, {record name: array})."""
+    halved (continuation), down to a 256th. (values, {record name: array}, the states left
+    out of the steady states: they feed nothing, free_states)."""
     first = operating_point(model, {**at, name: float(points[0])})
+    held = dict.fromkeys(first.held)
     x, last = first.x, float(points[0])
     out = {r: [] for r in record}
     values = first.values
@@ -465,9 +467,11 @@ def steady_sweep(model, at: dict, name: str, points, record: list[str]):
                 step /= 2
                 continue
             x, value, values = point.x, trial, point.values
+            held.update(dict.fromkeys(point.held))
         last = target
         evaluate = model.bind(model.parameters(values))
         for r in record:
             out[r].append(_variable(model, evaluate, first.t, x, r) if r not in model.STATES
                           else float(x[model.STATES.index(r)]))
-    return np.array([float(v) for v in points]), {r: np.array(v) for r, v in out.items()}
+    return (np.array([float(v) for v in points]), {r: np.array(v) for r, v in out.items()},
+            tuple(held))
