@@ -130,6 +130,19 @@ DISPLAY_UNITS = {
 }
 
 
+def parse_inputs(items) -> dict[str, str]:
+    """`--input NAME=FILE.csv[:COLUMN]` items: name -> "FILE.csv[:COLUMN]"."""
+    out = {}
+    for item in items:
+        name, sep, table = (part.strip() for part in item.partition("="))
+        if not sep or not name or not table:
+            raise error(f"--input `{item}`: write it as NAME=FILE.csv or NAME=FILE.csv:COLUMN")
+        if name in out:
+            raise error(f"--input {name}: given twice")
+        out[name] = table
+    return out
+
+
 def check_display(module, items, flag: str = "--display") -> dict:
     """`--display NAME=UNIT` items: name -> (unit, size, zero), each NAME recorded and its unit's
     dimension that of the display unit."""

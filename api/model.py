@@ -14,7 +14,7 @@ import numpy as np
 from polesynth.compiler.build import compile_bench, compile_model
 from polesynth.compiler.diagnostics import error
 from polesynth.inputs import (RUN_SETTINGS, check_at, check_display, check_sets, check_settings,
-                              read_data)
+                              parse_inputs, read_data)
 from polesynth.runtime.engine.results import Results
 from polesynth.runtime.experiments import analysis, studies
 from polesynth.runtime.experiments.analysis import linearize, steady_sweep
@@ -66,17 +66,21 @@ class Model:
 
     def run(self, values: dict[str, float] | None = None, backend: str | None = None,
             record: list[str] | None = None, display: dict[str, str] | None = None,
-            **more: float) -> Results:
+            inputs: dict[str, str] | None = None, **more: float) -> Results:
         """Simulate as the `simulate` block says; the keywords that are settings (`stop`,
         `rtol`, ...: RUN_SETTINGS) override the block's, `record` its list; `values` (or the
         other keywords) override parameters (a parameter named like a setting: in `values`);
         `display` ({"sv.z": "mm"}) shows variables in display units in the summary and the
-        plots (the data stay SI)."""
+        plots (the data stay SI); `inputs` ({"sv.U": "voltage.csv:U"}) drives variables from
+        time tables, as `--input` does."""
         settings = {n: v for n, v in more.items() if n in RUN_SETTINGS}
         given = _given(values, {n: v for n, v in more.items() if n not in RUN_SETTINGS})
-        module = self.module if record is None and "stop" not in settings else compile_model(
-            self.path, self.component, "run", record=list(record) if record is not None
-            else None, needs_simulate="stop" not in settings, lib=self.lib).module
+        drives = parse_inputs(f"{n}={t}" for n, t in (inputs or {}).items())
+        module = self.module if record is None and "stop" not in settings and not drives \
+            else compile_model(self.path, self.component, "run",
+                               record=list(record) if record is not None else None,
+                               needs_simulate="stop" not in settings, lib=self.lib,
+                               drives=drives).module
         check_sets(module, given)
         check_settings(module, settings, lambda name: f"run({name}={settings[name]!r})")
         shown = check_display(module, [f"{n}={u}" for n, u in (display or {}).items()],

@@ -64,13 +64,15 @@ class Compiled:
 
 def compile_model(file: str, component: str | None, mode: str, goal: str | None = None,
                   record: list[str] | None = None, needs_simulate: bool = True,
-                  lib=()) -> Compiled:
+                  lib=(), drives: dict[str, str] | None = None) -> Compiled:
     """The model module of `file` for `mode` ("run": the dynamics; "compute": the goal given,
     or the component's only goal), from the cache when none of its specs has changed;
     `record` replaces the `simulate` block's list; `needs_simulate=False` where the settings
-    come from elsewhere (a run's `--stop`); `lib`, the library directories searched first."""
-    if record is not None:  # in the key, as the bench's inputs are
-        goal = json.dumps({"record": list(record)})
+    come from elsewhere (a run's `--stop`); `lib`, the library directories searched first;
+    `drives` (name -> "FILE.csv[:COLUMN]"), the variables `--input` drives from tables."""
+    if record is not None or drives:  # in the key, as the bench's inputs are
+        goal = json.dumps({"record": None if record is None else list(record),
+                           "drives": {n: _table_of(n, t) for n, t in (drives or {}).items()}})
     lib = tuple(str(d) for d in lib or ())
     directories = library.search_path(lib)
     directory = cache.usable_directory()
@@ -85,6 +87,15 @@ def compile_model(file: str, component: str | None, mode: str, goal: str | None 
     if directory:
         _store(directory, key, source, code, built, warnings)
     return Compiled(module, warnings, False)
+
+
+def _table_of(name: str, text: str) -> tuple[str, str]:
+    """(the file, its column) of `--input NAME=FILE.csv[:COLUMN]`: the column NAME where none is
+    given, the path absolute (the key and the module do not depend on the working folder)."""
+    file, _, column = text.rpartition(":")
+    if not file or not column or column.lower().endswith(".csv"):
+        file, column = text, name
+    return os.path.abspath(file), column
 
 
 def compile_bench(file: str, component: str | None, inputs: list[str],
@@ -123,10 +134,13 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None,
         else:
             problem = pipeline.choose_problem(program, ctype, goal) if mode == "compute" \
                 else pipeline.DYNAMICS
-            record = json.loads(goal)["record"] if mode == "run" and goal else None
-            source, plan, _ = pipeline.generate(program, ctype, problem, record)
+            given = json.loads(goal) if mode == "run" and goal else {}
+            source, plan, _ = pipeline.generate(program, ctype, problem, given.get("record"),
+                                                given.get("drives"))
     loaded = program.files
-    return source, reporter.warnings() + plan.warnings, _Sources(list(loaded.files),
+    tables = [file for file, _ in (json.loads(goal).get("drives", {}).values()
+                                   if mode == "run" and goal else ())]
+    return source, reporter.warnings() + plan.warnings, _Sources(list(loaded.files) + tables,
                                                                  dict(loaded.packages))
 
 

@@ -6,14 +6,19 @@ a cached model."""
 
 from __future__ import annotations
 
-from .diagnostics import did_you_mean, error
+import os
+from dataclasses import replace
+
+from .diagnostics import SpecError, did_you_mean, error
 from .emit.emit import emit_module
 from .flat.elaborate import root_variant
 from .flat.flatten import System, flatten
+from .flat.symbolic import read_table
+from .front import syntax as ast
 from .front.resolve import ComponentType, Program
 from .plan.balance import Balance, balance
 from .plan.goals import DYNAMICS, Problem, goal_problem, parse_goal
-from .plan.opening import open_inputs, source_variable
+from .plan.opening import drive_inputs, open_inputs, source_variable
 from .plan.planner import plan_dynamics, plan_goal
 from .plan.start import start_equations, start_problem
 from .structure.index_reduction import reduce_index
@@ -32,10 +37,17 @@ def plan_problem(system, problem: Problem, record: list[str] | None = None, want
 
 
 def generate(program: Program, ctype: ComponentType, problem: Problem,
-             record: list[str] | None = None):
-    """(source of the module, plan, system); `record` replaces the `simulate` block's list."""
+             record: list[str] | None = None, drives: dict | None = None):
+    """(source of the module, plan, system); `record` replaces the `simulate` block's list,
+    `drives` (name -> (table file, column): `--input`) drive variables from time tables."""
     # goals too are planned after index reduction: a goal sees the states its dynamics keep
-    system = reduced_system(program, ctype)
+    if drives:
+        flat = flatten(program, ctype)
+        tables = {n: (lambda n=n, table=table: driving_table(n, *table))
+                  for n, table in drives.items()}
+        system = reduce_index(drive_inputs(flat, tables))
+    else:
+        system = reduced_system(program, ctype)
     if problem.is_goal:
         record = []
     elif record is None:
@@ -50,6 +62,19 @@ def generate(program: Program, ctype: ComponentType, problem: Problem,
                          problem.outputs if problem.is_goal else None, problem.inputs, start,
                          start_from_dynamics)
     return source, plan, system
+
+
+def driving_table(name: str, file: str, column: str):
+    """(times, values, None) of the table `--input` drives `name` by, read as `table()` reads
+    one."""
+    call = ast.Call("table", (None, ast.StringLit(file, None), ast.StringLit(column, None)), None)
+    try:
+        times, values = read_table(os.path.dirname(file), call)
+    except SpecError as exc:
+        first, *rest = exc.diagnostics
+        raise SpecError([replace(first, message=f"--input {name}: {first.message}"),
+                         *rest]) from None
+    return times, values, None
 
 
 def recorded_names(system, names: list[str]) -> list[str]:

@@ -247,3 +247,70 @@ def test_plot3d_draws_a_family_of_one_swept_parameter_as_surfaces(cli, write, tm
     r = cli("run", single, "--plot3d", tmp_path / "one.png")
     assert r.code == 1 and "--plot3d" in r.err and "sweeps no parameter" in r.err
     assert not (tmp_path / "one.png").exists()
+
+
+DRIVEN = """
+component Driven {
+    param T = 0.1;
+    param A = 2;
+    var u, y, w;
+    init y = 0;
+    T*der(y) = u - y;
+    w = A*ramp(time, 0, 1);
+    simulate { stop = 2; output = 0.1; record = (u, y, w); }
+}
+"""
+
+TABLE = "time,u,level\n0,0,1\n0.5,1,2\n1,1,3\n1.5,0,4\n"
+
+
+def test_input_drives_an_open_variable_and_a_source_from_a_table(cli, write, tmp_path):
+    import os
+
+    path = write("driven.spec", DRIVEN)
+    (tmp_path / "drive.csv").write_text(TABLE)
+    out = tmp_path / "r.csv"
+    here = os.getcwd()
+    os.chdir(tmp_path)  # the table's path is relative to the working folder
+    try:
+        r = cli("run", path, "--input", "u=drive.csv", "--input", "w=drive.csv:level",
+                "--out", out)
+    finally:
+        os.chdir(here)
+    assert r.code == 0, r.err
+    header, *rows = out.read_text().splitlines()
+    table = {float(row.split(",")[0]): [float(v) for v in row.split(",")[1:]] for row in rows}
+    # linear between rows, the end values outside: u at 0.3 is 0.6; w follows `level`
+    assert table[0.3][0] == pytest.approx(0.6) and table[0.3][2] == pytest.approx(1.6)
+    assert table[2.0][0] == 0 and table[2.0][2] == 4
+    model = load(path)
+    results = model.run(inputs={"u": str(tmp_path / "drive.csv")})
+    assert results["u"][3, 0] == pytest.approx(0.6)
+
+
+@pytest.mark.parametrize("flag, says", [
+    ("y=drive.csv", "--input y: `y` is a state"),
+    ("u=nope.csv", "--input u: table file"),
+    ("u=drive.csv:uu", "has no column `uu`; its columns are `u`, `level`; did you mean `u`?"),
+    ("u", "--input `u`: write it as NAME=FILE.csv"),
+])
+def test_an_input_that_cannot_be_driven_is_told_why(cli, write, tmp_path, flag, says):
+    import os
+
+    path = write("driven.spec", DRIVEN)
+    (tmp_path / "drive.csv").write_text(TABLE)
+    here = os.getcwd()
+    os.chdir(tmp_path)
+    try:
+        r = cli("run", path, "--input", flag)
+    finally:
+        os.chdir(here)
+    assert r.code == 1 and says in r.err, r.err
+
+
+def test_an_input_may_not_set_aside_a_swept_parameter(cli, write, tmp_path):
+    path = write("driven.spec", DRIVEN.replace("record = (u, y, w);",
+                                               "record = (u, y, w); sweep A = [1, 2];"))
+    (tmp_path / "drive.csv").write_text(TABLE)
+    r = cli("run", path, "--input", f"w={tmp_path / 'drive.csv'}:u")
+    assert r.code == 1 and "sets aside the swept parameter `A`" in r.err

@@ -12,7 +12,7 @@ from ..compiler.build import compile_model
 from ..compiler.diagnostics import Diagnostic, Span, SpecError, did_you_mean, error, render
 from ..compiler.front.resolve import ComponentType, Program, load_program
 from ..compiler import compiling
-from ..inputs import RUN_SETTINGS, check_display, check_sets, check_settings
+from ..inputs import RUN_SETTINGS, check_display, check_sets, check_settings, parse_inputs
 from ..runtime.engine.plots import plot, surface_reason, surfaces
 from ..runtime.engine.results import publish, temporary_beside
 from ..runtime.errors import ModelError
@@ -103,8 +103,9 @@ def run(args) -> int:
         raise error("--record: name at least one variable (a,b)")
     settings = {name: getattr(args, name) for name in RUN_SETTINGS
                 if getattr(args, name) is not None}
+    drives = parse_inputs(args.input)
     compiled = compile_model(args.file, args.component, "run", record=record,
-                             needs_simulate="stop" not in settings, lib=args.lib)
+                             needs_simulate="stop" not in settings, drives=drives, lib=args.lib)
     report_warnings(compiled.warnings, args.strict)
     model = compiled.module
     values = parse_sets(args.set)

@@ -62,6 +62,9 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--plot", metavar="FILE", help="write a plot as PNG (.png) or SVG (.svg)")
     run.add_argument("--plot-vars", metavar="A,B", help="the plot's panels: these recorded "
                      "variables, in this order (default: every recorded variable)")
+    run.add_argument("--input", action="append", default=[], metavar="NAME=FILE.csv[:COLUMN]",
+                     help="drive NAME from a time table (linear between rows; the column "
+                          "defaults to NAME); repeatable")
     run.add_argument("--plot3d", metavar="FILE", help="for a family of one swept parameter: a "
                      "3-D panel per recorded variable over time and the parameter (.png or .svg)")
     run.add_argument("--display", action="append", default=[], metavar="NAME=UNIT",

@@ -25,7 +25,7 @@ import sympy as sp
 from ...runtime import model_api
 from ..diagnostics import Span, did_you_mean, error
 from ..flat.flatten import FlatEquation, FlatParam, FlatVar, System
-from ..flat.symbolic import TIME, symbol
+from ..flat.symbolic import TIME, interp, symbol
 from ..flat.templates import EquationTemplate
 from ..structure.index_reduction import reduce_index
 from ..structure.matching import maximum_matching
@@ -93,6 +93,46 @@ def open_inputs(flat: System, requested: list[str], outputs: list[str] | None) -
         for name in determined:
             sources[name] = _source_of(reduced, plan, name)
     return Opened(_bench(flat, inputs, sources), inputs, sources, outputs)
+
+
+def drive_inputs(flat: System, drives: dict) -> System:
+    """`flat` with each variable of `drives` (name -> a function giving the times and values of
+    its table, read once the variable is known to be one an input may drive) driven by it, as `table()` interpolates one: a variable the component leaves
+    undetermined gets the table's equation; one that a source gives from time and parameters
+    alone has its source set aside for it (as the analyses' inputs); anything else is an error
+    that says what computes it (`--input`)."""
+    reduced = reduce_index(flat)
+    for name in drives:
+        _check_input(reduced, name)
+    free = [n for n in drives if _is_free(reduced, n)]
+    set_aside = set()
+    determined = [n for n in drives if n not in free]
+    if determined:
+        targets = [f"der({s})" for s in reduced.states] + list(reduced.recorded())
+        # what else is left open counts as given here: the run's own plan tells of it
+        known = list(dict.fromkeys(free + undetermined(reduced, free, targets)))
+        plan = synthesize(reduced, "dynamics", list(reduced.states) + known,
+                          [t for t in targets if t not in determined and t in reduced.index]
+                          + determined, [], None)
+        for name in determined:
+            eq = _source_of(reduced, plan, name)
+            set_aside.add((eq.span, eq.names))
+            swept = {sw.target.dotted for sw in (reduced.simulate.sweeps
+                                                 if reduced.simulate else ())}
+            for q in eq.names:
+                if q in swept:
+                    raise error(f"--input {name}: its source sets aside the swept parameter "
+                                f"`{q}`, which then sweeps nothing; an input drives every "
+                                "member alike", eq.span)
+    equations = [eq for eq in flat.equations if (eq.span, eq.names) not in set_aside]
+    for name, table_of in drives.items():
+        times, values, span = table_of()
+        u = symbol("u")
+        table = interp(TIME, sp.Tuple(*times), sp.Tuple(*values))
+        template = EquationTemplate(u - table, ("u",), ("u",), span or flat.var(name).span)
+        equations.append(FlatEquation(template, (name,), (flat.index[name],),
+                                      span or flat.var(name).span, f"--input {name}"))
+    return replace(flat, equations=equations)
 
 
 def _is_free(system: System, name: str) -> bool:
