@@ -496,3 +496,19 @@ def test_a_left_over_equation_is_checked_at_every_sample(cli, write, tmp_path):
     assert message.startswith("this equation does not hold: its variables are all computed by "
                               "other equations, and `0 = y - x - x*(1 + time)` is ")
     assert "at t = 0.001 s" in message
+
+
+def test_a_missing_steady_state_names_the_derivative_that_cannot_settle(cli, write):
+    path = write("push.spec", """
+        component Push {
+            param F = 2;
+            var x, v;
+            init x = 0;
+            der(x) = v;
+            der(v) = F;
+            simulate { stop = 1; init = steady; }
+        }
+    """)
+    r = cli("run", path)
+    assert r.code == 1
+    assert "no state moves der(v) = 2 (its derivative depends on no state)" in r.err

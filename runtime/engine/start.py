@@ -94,8 +94,28 @@ def steady_state(rhs, x0, t, names, atol, jacobian=None, hold=()):
             raise  # the model's own complaint, at its place
         why = exc.message.replace("loop block steady state ", "")
         raise ModelError("init = steady: no steady state found: Newton's method "
-                         + ("failed: " if why.startswith("the ") else "") + why,
-                         None, t, exc.member) from None
+                         + ("failed: " if why.startswith("the ") else "") + why
+                         + _unsettled(system, x0, names), None, t, exc.member) from None
+
+
+def _unsettled(system, x0, names) -> str:
+    """What keeps the states from settling, where the start shows it: a derivative that no
+    state moves (its row of the Jacobian is 0) and that is not 0 (a speed driven by a constant
+    torque, an angle turning at a held speed); else the derivatives farthest from 0."""
+    x = np.asarray(x0, dtype=float)
+    f, jacobian, _ = system(x)
+    f = np.array([float(np.ravel(v)[0]) for v in f])
+    rows = np.array([[float(np.ravel(v)[0]) for v in row] for row in jacobian])
+    stuck = [i for i in range(len(f)) if f[i] != 0 and not np.any(rows[i])]
+    if stuck:
+        said = ", ".join(f"der({names[i]}) = {f[i]:.6g}" for i in stuck[:4])
+        return (f"; no state moves {said} (its derivative depends on no state), so "
+                f"{'it does' if len(stuck) == 1 else 'they do'} not settle")
+    order = [i for i in np.argsort(-np.abs(f)) if f[i] != 0][:3]
+    if not order:
+        return ""
+    return "; the derivatives farthest from 0 at the start: " + ", ".join(
+        f"der({names[i]}) = {f[i]:.6g}" for i in order)
 
 
 def start_state(model, evaluate, x0, t, rtol, atol):
