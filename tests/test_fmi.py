@@ -190,3 +190,32 @@ def test_a_sampled_controller_as_polesynth_runs_it(cli, write, tmp_path, kind):
                                output_interval=0.05, relative_tolerance=1e-10)
     assert np.allclose(np.interp(ours.times, result["time"], result["y"]), ours["y"][:, 0],
                        atol=1e-8)
+
+
+def test_a_discrete_variable_is_declared_discrete_not_a_state(cli, write, tmp_path):
+    path = write("ball.spec", """
+    /// A ball that counts its bounces.
+    component Ball {
+        param r = 0.8;
+        discrete bounces = 0;
+        var h [m], v [m/s];
+        init h = 1;
+        der(h) = v;
+        der(v) = -9.81;
+        when h <= 0 and v < 0 { reinit(v, -r*v); bounces := bounces + 1; }
+        simulate { stop = 2; record = (h, bounces); }
+    }
+    """)
+    fmu = tmp_path / "ball.fmu"
+    r = cli("export", path, "--fmi", "2.0", "-o", fmu)
+    assert r.code == 0, r.err
+    description = fmpy.read_model_description(str(fmu))
+    by_name = {v.name: v for v in description.modelVariables}
+    assert by_name["bounces"].variability == "discrete"
+    assert "der(bounces)" not in by_name
+    assert len(description.derivatives) == 2  # h and v, the continuous states
+    if any(n.startswith("binaries/") for n in zipfile.ZipFile(fmu).namelist()):
+        result = fmpy.simulate_fmu(str(fmu), fmi_type="ModelExchange", stop_time=1.5,
+                                   output=["bounces"], relative_tolerance=1e-8)
+        # the first bounce at sqrt(2/g) = 0.4515 s, the second 0.8*2*0.4515 s later
+        assert result["bounces"][-1] == 2

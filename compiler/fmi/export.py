@@ -267,6 +267,7 @@ class _Graph:
                 mode_rounds=limits.MODE_ROUNDS,
                 nx=self.nx, nz=self.nz, np=len(self.independent), nd=len(self.derived),
                 discrete=list(model.DISCRETE), nominals=_c_list(self.nominals),
+                continuous=[k for k in range(self.nx) if k not in set(model.DISCRETE)],
                 theta_size=len(self.independent) + len(self.derived),
                 nu=len(self.inputs), nr=len(self.record), nm=self.nm, ni=self.ni, ns=ns,
                 nf=ns + self.nz, na=self.nx + self.nz,
@@ -367,10 +368,17 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
         variable(name, np_ + nd + k, "input", "continuous",
                  f' start="{graph.u_start[k]!r}"' + unit(name))
     outputs = set(model.OUTPUTS)
+    discrete = set(model.DISCRETE)  # held between events: no continuous states of the FMU
     for k, name in enumerate(model.STATES):
+        if k in discrete:
+            variable(name, np_ + nd + nu + k, "output" if name in outputs else "local",
+                     "discrete", unit(name), "calculated")
+            continue
         variable(name, np_ + nd + nu + k, "output" if name in outputs else "local",
                  "continuous", unit(name) + f' nominal="{graph.nominals[k]!r}"', "calculated")
     for k, name in enumerate(model.STATES):
+        if k in discrete:
+            continue
         der = f"der({name})"
         variable(der, np_ + nd + nu + nx + k, "output" if der in outputs else "local",
                  "continuous", f' derivative="{index[name]}"' + unit(der), "calculated",
@@ -379,8 +387,10 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
         variable(name, np_ + nd + nu + 2 * nx + k, "output", "continuous", unit(name),
                  "calculated")
     output_rows = [index[n] for n in model.OUTPUTS if n in index]
-    derivative_rows = [index[f"der({s})"] for s in model.STATES]
-    initial_rows = sorted(set(output_rows + derivative_rows + [index[s] for s in model.STATES]))
+    derivative_rows = [index[f"der({s})"] for k, s in enumerate(model.STATES)
+                       if k not in discrete]
+    initial_rows = sorted(set(output_rows + derivative_rows + [
+        index[s] for k, s in enumerate(model.STATES) if k not in discrete]))
     used_units = sorted({units[n] for n in index if n in units})
     p = model.parameters({})
     s = graph.settings
