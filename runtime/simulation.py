@@ -9,8 +9,8 @@ import numpy as np
 
 from . import model_api
 from .engine import integrate
-from .engine.events import EventLoop, integrate as with_events
-from .engine.results import Results, results_of, stacked
+from .engine.events import EventLoop, corner_times, integrate as with_events
+from .engine.results import TERMINATE, Results, results_of, stacked
 from .engine.start import start_state, steady_state
 from .engine.sweeps import Members, expand
 from .errors import ModelError, interrupted
@@ -171,8 +171,7 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
     batch = members.size
     if progress is not None:
         progress.span(s.start, s.stop, batch)
-    corners = sorted({float(c) for item in model.corners(p, s.start, s.stop)
-                      for c in np.ravel(item)})
+    corners = corner_times(model, p, s)
     native, fallback = _native(model, s, p)
     if native is not None:
         try:
@@ -335,7 +334,7 @@ def _simulate_events(model, p, s: Settings, times, corners, progress):
     series = _record(model, model.bind(p), times, states, 1, lambda x: x[:, 0].tolist(),
                      s.rtol, s.atol)
     log = [(t, text, place) for t, text, place in loop.log] + (
-        [(end, f"terminate: {loop.terminated}", None)] if loop.terminated is not None else [])
+        [(end, TERMINATE + loop.terminated, None)] if loop.terminated is not None else [])
     rows = _event_rows(model, evaluate, loop.pairs) if s.events else []
     return series, (log, rows), times
 

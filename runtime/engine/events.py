@@ -373,14 +373,17 @@ def _locate(loop, state_at, a, b, changed, g_a, tolerance):
     return best, first
 
 
+def corner_times(model, p, s) -> list[float]:
+    """The instants where a source of the model has a corner within the run, every member's."""
+    return sorted({float(c) for item in model.corners(p, s.start, s.stop) for c in np.ravel(item)})
+
+
 def started(model, evaluate, p, s, x0) -> np.ndarray:
     """The state after the start instant's event iteration (the discrete equations, `when
     initial()`, the samples of the start), as the first row of a run has it: where an analysis
     holds the discrete variables."""
     loop = EventLoop(model, lambda t, x, want: evaluate(t, x, want), p, s)
-    corners = sorted({float(c) for item in model.corners(p, s.start, s.stop)
-                      for c in np.ravel(item)})
-    edges, sampled_at = loop.schedule(corners, s.start, s.stop)
+    edges, sampled_at = loop.schedule(corner_times(model, p, s), s.start, s.stop)
     return loop.start(s.start, np.array(x0, dtype=float).ravel(), edges[0],
                       sampled_at.get(s.start, ()))
 

@@ -11,6 +11,7 @@ import numpy as np
 from .. import support
 from ..engine.events import EventLoop, crossed, last_side
 from ..engine.integrate import FIXED
+from ..engine.results import TERMINATE
 from ..limits import MODE_ROUNDS
 from . import integrators
 from .functions import STEPS, Native, evaluate
@@ -123,7 +124,7 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
             lambda i: tears_at(float(times[bad[i]]), X[bad[i]]))
     if native.checks:
         check_assertions(native, held[:, :, None], times)
-    log = list(loop.log) + ([(end, f"terminate: {loop.terminated}", None)]
+    log = list(loop.log) + ([(end, TERMINATE + loop.terminated, None)]
                             if loop.terminated is not None else [])
     return values, X, log, loop.pairs, times
 
