@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from conftest import read_csv, values
@@ -98,3 +99,54 @@ def test_a_run_that_does_not_terminate_says_nothing_of_it(cli, write):
     r = cli("run", path)
     assert r.code == 0 and "terminated" not in r.out
     assert load(path).run().terminated is None
+
+
+OPTION = """
+component Heated {
+    const Boolean useHeatPort = false "the heat port in use";
+    param T = 300 [K];
+    var T_port [K], Q_flow [W], loss [W], x;
+    pole heatPort = (T_port, flow Q_flow);
+    init x = 2;
+    der(x) = -x;
+    loss = x*x;
+    0 = if useHeatPort then Q_flow + loss else T_port - T;
+}
+
+component Fixed {
+    param T = 350 [K];
+    var T_port [K], Q_flow [W];
+    pole port = (T_port, flow Q_flow);
+    T_port = T;
+}
+
+component Both {
+    Heated alone;
+    Heated cooled(useHeatPort = true);
+    Fixed ambient;
+    connect(cooled.heatPort, ambient.port);
+    simulate { stop = 1; output = 0.5; record = (alone.T_port, ambient.Q_flow); }
+}
+"""
+
+
+def test_a_boolean_constant_chooses_the_equations_when_compiling(cli, write):
+    path = write("option.spec", OPTION)
+    assert cli("check", path).err.count("warning") == 0
+    out = path.with_suffix(".csv")
+    r = cli("run", path, "--out", out)
+    assert r.code == 0, r.err
+    header, data = read_csv(out)
+    columns = dict(zip(header, data.T))
+    assert list(columns["alone.T_port"]) == [300, 300, 300]
+    x = 2 * np.exp(-columns["time"])
+    assert columns["ambient.Q_flow"] == pytest.approx(x * x, rel=1e-4)  # the loss, into it
+    r = cli("run", path, "--set", "alone.useHeatPort=true")
+    assert r.code == 1 and "is a constant, fixed when compiling" in r.err
+
+
+def test_a_boolean_constant_takes_a_boolean(cli, write):
+    path = write("bad.spec", "component B {\n    const Boolean on = 1;\n    var x;\n    x = 1;\n}\n")
+    r = cli("check", path)
+    assert r.code == 1
+    assert "bad.spec:2:24: error: a number where a Boolean is expected: `on` is a Boolean" in r.err

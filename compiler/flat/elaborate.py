@@ -152,6 +152,8 @@ class Elaborator:
         (`env`), arithmetic, and the functions that make sense on integers and constants."""
         if isinstance(e, ast.Number):
             return e.value
+        if isinstance(e, ast.Bool):
+            return float(e.value)
         if isinstance(e, ast.Path):
             if len(e.parts) == 1 and not e.is_indexed:
                 name = e.parts[0]

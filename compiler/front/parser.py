@@ -137,8 +137,12 @@ class _ToAst(Transformer):
                          size, kind)
 
     def const_decl(self, c):
+        kind = None
+        if _is_type(c[1]):
+            kind, c = str(c[1]), [c[0]] + list(c[2:])
         value, unit, string, _ = self._decl_parts(c[2:])
-        return ast.Const(str(c[1]), value, unit, self.doc(c[0].line, string), self.span(c[1]))
+        return ast.Const(str(c[1]), value, unit, self.doc(c[0].line, string), self.span(c[1]),
+                         kind)
 
     def var_decl(self, c):
         line = c[0].line

@@ -264,6 +264,7 @@ class Const:
     unit: Unit | None
     doc: str
     span: Span
+    type: str | None = None  # "Boolean", "Integer" or "Real" where declared, else its value's
 
 
 @dataclass(frozen=True)

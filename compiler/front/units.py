@@ -252,11 +252,14 @@ class DimensionChecker:
 
     `unit_of(path)` gives the dimension of a name, or None where it has no unit; None means
     "unknown" throughout, and an unknown part silences the check of whatever contains it.
+    `structural(cond)` says whether an `if` condition is decided when compiling (constants
+    alone): its branches are alternative equations, whose dimensions need not agree.
     """
 
-    def __init__(self, unit_of, reporter: Reporter):
+    def __init__(self, unit_of, reporter: Reporter, structural=lambda cond: False):
         self.unit_of = unit_of
         self.reporter = reporter
+        self.structural = structural
 
     def equation(self, eq: ast.Equation) -> None:
         left, right = self.infer(eq.lhs), self.infer(eq.rhs)
@@ -286,6 +289,8 @@ class DimensionChecker:
         if isinstance(e, ast.IfExpr):
             self.infer(e.cond)
             a, b = self.infer(e.then), self.infer(e.else_)
+            if self.structural(e.cond):
+                return a if a == b else None
             if isinstance(a, Dim) and isinstance(b, Dim) and a != b:
                 self._mismatch("the branches of this `if` have different dimensions:", a, b, e.span)
                 return None

@@ -23,7 +23,7 @@ class StatementChecker:
         self.ctx, self.expressions = ctx, expressions
         self.program, self.ctype, self.reporter = ctx.program, ctx.ctype, ctx.reporter
         self.whens = WhenChecker(ctx, expressions)
-        self.dimensions = DimensionChecker(self._unit_of, ctx.reporter)
+        self.dimensions = DimensionChecker(self._unit_of, ctx.reporter, self._constant)
         self.in_initial = False
 
     def check(self) -> None:
@@ -238,6 +238,19 @@ class StatementChecker:
             self.expressions.name(p, DYNAMIC, "a relation's input")
         for p in rel.outputs:
             self.expressions.name(p, VAR, "a relation's output")
+
+    def _constant(self, e) -> bool:
+        """Whether `e` names constants alone (so its value is known when compiling)."""
+        for part in ast.walk(e):
+            if isinstance(part, ast.Path):
+                try:
+                    if lookup(self.program, self.ctype, part).kind != "const":
+                        return False
+                except UnknownName:
+                    return False
+            elif isinstance(part, (ast.Time, ast.Call, ast.Der)):
+                return False
+        return True
 
     def _unit_of(self, path: ast.Path):
         try:

@@ -46,6 +46,9 @@ class TypeChecker:
                 items = p.default.items if isinstance(p.default, ast.ArrayLit) else (p.default,)
                 for item in items:
                     self.value(item, p.type, f"`{p.name}`")
+        for k in c.consts.values():
+            if self.ctx.owned(k) and k.type is not None:
+                self.value(k.value, k.type, f"`{k.name}`")
         for v in c.vars.values():
             if self.ctx.owned(v) and v.discrete and v.start is not None:
                 self.value(v.start, v.type, f"`{v.name}`")
@@ -199,13 +202,15 @@ class TypeChecker:
             return found.decl.type
         if found.kind == "var":
             return found.decl.type if found.decl.discrete else REAL
+        if found.kind == "const" and found.decl.type is not None:
+            return found.decl.type
         if found.kind == "const":
             key = f"{found.owner.name}.{found.decl.name}"
             if key not in self.consts:
                 self.consts[key] = REAL  # while its own value is looked at: no loop
-                self.consts[key] = INTEGER if TypeChecker(
+                self.consts[key] = TypeChecker(
                     CheckContext(self.program, found.owner, {}, _Quiet())).type_of(
-                        found.decl.value, {}) == INTEGER else REAL
+                        found.decl.value, {}) or REAL
             return self.consts[key]
         return None
 
