@@ -13,6 +13,7 @@ from .diagnostics import SpecError, did_you_mean, error
 from .emit.emit import emit_module
 from .flat.elaborate import root_variant
 from .flat.flatten import System, flatten
+from .flat.spec_text import expr_text
 from .flat.symbolic import read_table
 from .front import syntax as ast
 from .front.resolve import ComponentType, Program
@@ -33,6 +34,7 @@ def plan_problem(system, problem: Problem, record: list[str] | None = None, want
         record = system.recorded()
     wanted = set(wanted) | {n for eq in start_equations(system) for n in eq.variables}
     wanted |= system.event_reads()  # computed at every event check
+    wanted |= system.delay_reads()  # the history evaluates them at past instants
     return plan_dynamics(system, record, sorted(wanted))
 
 
@@ -55,6 +57,8 @@ def generate(program: Program, ctype: ComponentType, problem: Problem,
     else:
         record = recorded_names(system, record)
     plan = plan_problem(system, problem, record)
+    if problem.is_goal:
+        _refuse_delays(plan)
     start = None if problem.is_goal else start_problem(system, plan, start_equations(system))
     # a goal's states start where the dynamics' start problem puts them
     start_from_dynamics = problem.is_goal and bool(start_equations(system))
@@ -62,6 +66,17 @@ def generate(program: Program, ctype: ComponentType, problem: Problem,
                          problem.outputs if problem.is_goal else None, problem.inputs, start,
                          start_from_dynamics)
     return source, plan, system
+
+
+def _refuse_delays(plan) -> None:
+    """A goal is one instant, which has no past for `delay` to read."""
+    for step in plan.steps:
+        equations = [step.equation] if hasattr(step, "equation") else getattr(
+            step, "equations", [])
+        for eq in equations:
+            if eq.template.has_delay:
+                raise error("a goal computes one instant, and this equation reads the past "
+                            "(`delay`): simulate it with `polesynth run`", eq.span)
 
 
 def driving_table(name: str, file: str, column: str):
@@ -100,6 +115,12 @@ def generate_bench(program: Program, ctype: ComponentType, inputs: list[str],
     inputs (see opening), recording the outputs, the inputs and the states."""
     opened = open_inputs(flatten(program, ctype), inputs, outputs)
     system = reduce_index(opened.system)
+    if system.delays:
+        node, span = system.delays[0]
+        raise error(f"the analyses take the model at an operating point, and `{expr_text(node)}` "
+                    "reads the past: a delay-differential equation has no finite linear model "
+                    "(A, B, C, D) nor a steady state found this way; simulate it with "
+                    "`polesynth run` (a family of runs for a parameter's effect)", span)
     sources = [source_variable(n) for n in opened.sources]
     record = list(dict.fromkeys(opened.outputs + opened.inputs + list(system.states) + sources))
     plan = plan_problem(system, DYNAMICS, record)

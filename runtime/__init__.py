@@ -3,6 +3,7 @@
 Generated modules import it as `from polesynth import runtime as rt`.
 """
 
+from .engine.history import History
 from .errors import ModelError
 from .sources import (corners, interp, interp_slope, pulse, ramp, ramp_slope, sawtooth, sine,
                       step, trapezoid, trapezoid_slope)
@@ -10,7 +11,7 @@ from .support import (BlockInfo, call_host, check, fsign, host, member_by_member
                       solve_block, tear_sensitivity)
 
 __all__ = [
-    "BlockInfo", "ModelError", "call_host", "check", "corners", "fsign", "host", "member_by_member",
+    "BlockInfo", "History", "ModelError", "call_host", "check", "corners", "fsign", "host", "member_by_member",
     "missing", "mode", "ramp", "ramp_slope", "sine", "solve_block", "step", "tear_sensitivity",
     "trapezoid", "interp", "interp_slope", "pulse", "sawtooth", "trapezoid_slope",
 ]

@@ -54,6 +54,7 @@ SIMULATION = {
     "CROSSINGS": "what each zero-crossing function watches: (as written, where)",
     "TIMED": "the crossings of relations of time and parameters: time events",
     "INTERP_POINTS": "(where, the points) of each `interp` whose points are parameters",
+    "DELAYS": "each delay(expr, T): (as written, where); bind(p).history keeps the run's past",
     "LEFTOVERS": "equations computed by other means, checked at every sample: (as written, where)",
     # its functions
     "parameters": "parameters(given) -> every parameter's value",
@@ -78,6 +79,7 @@ EVALUATE_MODES = {
     "initial": "the start instant's round: as `round`, with initial() true",
     "linear": "the outputs and d(der(x), outputs)/d(states, inputs) (a bench, where HAS_LINEAR)",
     "start": "the start equations: residuals, d/dx, scales",
+    "delays": "the delayed expressions now (where DELAYS): what the history evaluates",
     "all": "every variable, a dict",
 }
 
@@ -145,6 +147,11 @@ def has_events(model) -> bool:
     return bool(model.WHENS or model.CROSSINGS or model.DISCRETE_EQUATIONS)
 
 
+def has_delays(model) -> bool:
+    """Whether the model reads its past (`delay`): a run keeps its history, member by member."""
+    return bool(getattr(model, "DELAYS", ()))
+
+
 def calls_hosts(model) -> bool:
     """Whether a host function takes part (a Python function the spec names)."""
     return bool(model.HOSTS)
@@ -155,11 +162,15 @@ def calls_hosts(model) -> bool:
 MAX_NATIVE_VARIABLES = 20_000
 
 
-def native_refusal(hosts: bool, states: int, variables: int) -> str | None:
+def native_refusal(hosts: bool, states: int, variables: int, delays: bool = False
+                   ) -> str | None:
     """Why the native backend does not apply to a model (what the plan and the run say), or
     None where it does."""
     if hosts:
         return "a host function takes part (it has no expression to compile)"
+    if delays:
+        return ("`delay` reads the run's past, which the native backend's integrators do not "
+                "keep")
     if not states:
         return "a model without states has nothing to integrate"
     if variables > MAX_NATIVE_VARIABLES:

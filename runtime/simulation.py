@@ -192,8 +192,8 @@ def _run(model, given, began, progress, backend, overrides=None, times=None, mem
             # gave up on a model that the Python backend's integrators get through, succeeds)
             fallback = exc.message if isinstance(exc, IntegratorFailed) else \
                 f"the native run stopped ({exc.message})"
-    if model_api.has_events(model):
-        # events: every member on its own
+    if model_api.has_events(model) or model_api.has_delays(model):
+        # events, and a past to keep: every member on its own
         runs, logs = [], []
         for k in range(batch):
             try:
@@ -324,14 +324,18 @@ def _simulate_events(model, p, s: Settings, times, corners, progress):
     if model.HAS_JACOBIAN:
         loop.jacobian = lambda t, y: integrate.jacobian_matrix(
             evaluate(t, list(y), "jacobian"), n, 1)[:, :, 0]
+    history = getattr(evaluate, "history", None)
     states, end = with_events(loop, rhs, x0[:, 0], times, corners, s.method, s.step, s.rtol,
-                              s.atol, progress)
+                              s.atol, progress, history)
     if loop.terminated is not None:
         keep = times < end
         times = np.append(times[keep], end)
         states = np.vstack([states[keep], states[-1:]])
     states = states[:, :, None]
-    series = _record(model, model.bind(p), times, states, 1, lambda x: x[:, 0].tolist(),
+    recorder = model.bind(p)
+    if history is not None:  # the recording reads the past the run kept
+        recorder.history.share(history)
+    series = _record(model, recorder, times, states, 1, lambda x: x[:, 0].tolist(),
                      s.rtol, s.atol)
     log = [(t, text, place) for t, text, place in loop.log] + (
         [(end, TERMINATE + loop.terminated, None)] if loop.terminated is not None else [])

@@ -55,6 +55,8 @@ FUNCTIONS: dict[str, Builtin] = {
     # quotient truncated toward zero), mod(a, b) = a - floor(a/b)*b
     "integer": _one("floor", "floor", "math.floor", "floor"),
     "div": Builtin(2, 2, None, None, None, None),
+    # delay(expr, T): expr at time - T, from the run's history (the symbolic layer's `delay`)
+    "delay": Builtin(2, 2, None, None, None, None),
     "mod": Builtin(2, 2, None, None, None, None),
     # what the symbolic layer's inverses and the printer write besides
     "asinh": _one("asinh", "arcsinh", "math.asinh", "asinh", language=False),

@@ -15,7 +15,7 @@ from ..flat.symbolic import Source
 
 # Names the generated code uses itself; a spec name that equals one of them gets a suffix.
 _RESERVED = set(keyword.kwlist) | set(dir(builtins)) | {
-    "np", "rt", "p", "t", "x", "given", "system", "values", "inputs", "math",
+    "np", "rt", "p", "t", "x", "given", "system", "values", "inputs", "math", "delays",
 }
 
 _NUMPY_FUNCTIONS = vocabulary.numpy_spellings()  # sympy name -> np.<name>
@@ -47,10 +47,16 @@ class Names:
 class ModelPrinter(PythonCodePrinter):
     """Prints with numpy functions, so that every expression works on arrays of a batch."""
 
-    def __init__(self, names: Names, aliases: dict[str, str] | None = None):
+    def __init__(self, names: Names, aliases: dict[str, str] | None = None,
+                 delays: dict | None = None):
         super().__init__({"fully_qualified_modules": False, "allow_unknown_functions": True})
         self.names = names
         self.aliases = aliases if aliases is not None else {}  # spec name -> the code it reads
+        self.delays = delays or {}  # each delay(e, T) of the model -> its number
+
+    def _print_delay(self, e):
+        """delay(e, T) read from the run's history, which evaluates e at time - T."""
+        return f"delays.at({self.delays[e]}, t - ({self._print(e.args[1])}), t, x)"
 
     def _print_Symbol(self, s):
         if s.name == "time":

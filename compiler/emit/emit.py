@@ -165,6 +165,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         owners=owners,
         timed=[k for k, root in enumerate(roots) if root is not None],
         points=interp_points(plan),
+        delays=[(e.code(node.args[0]), e.code(node.args[1]), expr_text(node), place_of(span))
+                for node, span in system.delays],
         start_free=[states.index(n) for n in start.free] if start is not None else [],
         start_rows=list(start.rows) if start is not None else [],
         start_equations=[(eq.text, place_of(eq.span)) for eq in start.equations]
@@ -191,13 +193,15 @@ def _evaluate_env(e: Emitter, dynamic_steps, record: list[str], start_equations,
             reads |= {s.name for s in expr.free_symbols}
     for d in system.discrete_equations:
         reads |= {s.name for s in d.value.free_symbols}
+    for node, _ in system.delays:  # the history evaluates them
+        reads |= {s.name for s in node.free_symbols}
     computed_once = set(system.params) | {n for step in plan.steps if step.static
                                           for n in outputs_of(step)}
     once = {e.ident(n) for n in computed_once}
     # a name read that bind computed is one of those, or an alias of one
     read = {e.ident(n) for n in reads if n in computed_once or n in e.aliases}
     starts = {f"START_{b.number}" for b in _all_blocks(dynamic_steps)}
-    return sorted((read & once) | starts)
+    return sorted((read & once) | starts) + (["delays"] if system.delays else [])
 
 
 def parameter_lines(e: Emitter) -> list[tuple[str, str]]:

@@ -29,7 +29,8 @@ class Emitter:
             pre_name(n) for n in sorted(system.discrete)] + [INITIAL.name]
         self.names = Names(everything)
         self.aliases: dict[str, str] = {}  # spec name -> the identifier its uses read
-        self.printer = ModelPrinter(self.names, self.aliases)
+        self.printer = ModelPrinter(self.names, self.aliases,
+                                    {node: k for k, (node, _) in enumerate(system.delays)})
         self.hosts: dict[tuple, str] = {}
         self.blocks: list[str] = []  # module-level constants for the blocks
         self.subtask_counter = 0
@@ -45,6 +46,8 @@ class Emitter:
     def eq_code(self, eq: FlatEquation, key: tuple, expr_of) -> str:
         """An expression of an equation's template, printed once per type, named per instance."""
         template = eq.template
+        if template.has_delay:  # its delays are numbered in the model: printed in its names
+            return self.code(eq.rename(expr_of()))
         printer = self.placeholders.get(id(template))
         if printer is None:
             printer = self.placeholders[id(template)] = PlaceholderPrinter(template.symbols)

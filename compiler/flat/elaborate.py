@@ -150,9 +150,7 @@ class Elaborator:
     def number(self, e, const, env: dict[str, int]) -> float:
         """The value of a constant expression: numbers, consts (`const(name)`), `for` indices
         (`env`), arithmetic, and the functions that make sense on integers and constants."""
-        if isinstance(e, ast.Number):
-            return e.value
-        if isinstance(e, ast.Bool):
+        if isinstance(e, (ast.Number, ast.Bool)):  # a Boolean constant as 0 or 1
             return float(e.value)
         if isinstance(e, ast.Path):
             if len(e.parts) == 1 and not e.is_indexed:

@@ -17,7 +17,7 @@ from ...runtime.hosts import HostError, find_module, load_function
 from .connections import ConnectionSet
 from .elaborate import Variant, root_variant as elaborated
 from ..front.resolve import ComponentType, Program
-from .symbolic import der_name, symbol
+from .symbolic import delays_in, der_name, symbol
 from .templates import (ZERO, Assertion, DiscreteEquation, EquationTemplate, RelationTemplate,
                         TypeTemplates, WhenTemplate, build_templates, qualify, rename)
 
@@ -102,6 +102,8 @@ class System:
     # dependency order
     discrete_equations: list[DiscreteEquation] = field(default_factory=list)
     types: dict[str, str] = field(default_factory=dict)  # the Integer and Boolean names
+    # each delay(e, T) of the model once (its number is its place here), with where it stands
+    delays: list[tuple[sp.Expr, Span]] = field(default_factory=list)
     reduction: object = None  # what index reduction did (structure.Reduction), if anything
     # equations that bind their variables more often than there are variables, whatever is
     # differentiated (two voltage sources in parallel): for the planner's diagnostics
@@ -121,6 +123,12 @@ class System:
         for w in self.whens:
             exprs += [w.cond] + [v for kind, _, v, _ in w.actions if kind != "terminate"]
         return {s.name for expr in exprs if expr is not None for s in expr.free_symbols
+                if s.name in self.index}
+
+    def delay_reads(self) -> set[str]:
+        """The variables the delayed expressions read, which every evaluation computes: the
+        run's history evaluates them at past instants."""
+        return {s.name for node, _ in self.delays for s in node.args[0].free_symbols
                 if s.name in self.index}
 
     def recorded(self) -> list[str]:
@@ -262,9 +270,30 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
     system = System(root, program, params, variables, index, sorted(der_of), equations,
                     relations, asserts, inits, tears, root_variant, connections, unconnected,
                     state_hints, initial, whens=whens, discrete=discrete,
-                    discrete_equations=discrete_equations, types=types)
+                    discrete_equations=discrete_equations, types=types,
+                    delays=_delays(equations, discrete_equations, whens, params))
     _check_relations(system, import_hosts)
     return system
+
+
+def _delays(equations, discrete_equations, whens, params) -> list[tuple[sp.Expr, Span]]:
+    """Each delay(e, T) of the model once, where it first stands; its delay time T must be
+    known before the run (parameters and numbers)."""
+    found: dict[sp.Expr, Span] = {}
+    exprs = [(eq.residual(), eq.span) for eq in equations if eq.template.has_delay]
+    exprs += [(d.value, d.span) for d in discrete_equations]
+    for w in whens:
+        exprs += [(w.cond, w.span)] + [(v, span) for kind, _, v, span in w.actions
+                                       if kind != "terminate"]
+    for expr, span in exprs:
+        for node in delays_in(expr) if isinstance(expr, sp.Basic) else ():
+            moving = sorted(s.name for s in node.args[1].free_symbols if s.name not in params)
+            if moving:
+                raise error(f"the delay time of `delay(...)` is known before the run "
+                            f"(parameters and numbers), and `{moving[0]}` is not a parameter",
+                            span)
+            found.setdefault(node, span)
+    return list(found.items())
 
 
 def _one_definition(equations: list[DiscreteEquation], whens: list[WhenTemplate]) -> None:

@@ -62,6 +62,29 @@ def _unwatch(expr):
     return expr
 
 
+class delay(sp.Function):
+    """`delay(expr, T)`: expr's value at time - T, read from the run's history. It depends on
+    no value of the present instant: differentiated by any of them it is 0, and the planner
+    does not count expr's variables among the equation's unknowns (`delay_free`)."""
+
+    nargs = 2
+
+    def _eval_derivative(self, s):
+        return sp.S.Zero
+
+
+def delay_free(expr: sp.Expr) -> sp.Expr:
+    """`expr` with each delay(e, T) replaced by its delay time T: what it depends on now."""
+    if not expr.has(delay):
+        return expr
+    return expr.replace(lambda node: isinstance(node, delay), lambda node: node.args[1])
+
+
+def delays_in(expr: sp.Expr) -> list:
+    """The delay(e, T) calls of `expr`, each once, in a stable order."""
+    return sorted(expr.atoms(delay), key=sp.default_sort_key) if expr.has(delay) else []
+
+
 class Source(sp.Function):
     """A time source: kept as a call in expressions, evaluated by the runtime. Its derivatives
     matter where its argument is a variable of a loop block (`ramp(y, 0, 4)`): they are the
@@ -215,6 +238,8 @@ class ToSympy:
                                 (self(e.else_, bound), True))
         if isinstance(e, ast.ArrayLit):
             return sp.Tuple(*[self(a, bound) for a in e.items])
+        if isinstance(e, ast.Call) and e.func == "delay" and e.func not in self.functions:
+            return delay(self(e.args[0], bound), self(e.args[1], bound))
         if isinstance(e, ast.Call) and e.func == "table" and e.func not in self.functions:
             times, values = read_table(self.directory, e)
             return interp(self(e.args[0], bound), sp.Tuple(*times), sp.Tuple(*values))

@@ -19,7 +19,8 @@ from ..front import syntax as ast
 from ..front.resolve import ComponentType, Program, UnknownName, lookup
 from .connections import Joined, join
 from .elaborate import Variant
-from .symbolic import INITIAL, TIME, ToSympy, der_name, pre_name, solve_for, symbol
+from .symbolic import (INITIAL, TIME, ToSympy, delay, delay_free, der_name, pre_name, solve_for,
+                       symbol)
 
 
 def qualify(prefix: str, local: str) -> str:
@@ -62,6 +63,10 @@ class EquationTemplate:
 
     _partials: dict[tuple[str, str], sp.Expr] = field(default_factory=dict)
     _awkward: dict[str, bool] = field(default_factory=dict)
+    has_delay: bool = field(init=False)  # it reads delay(...): the past's values
+
+    def __post_init__(self):
+        self.has_delay = self.residual.has(delay)
 
     def solution(self, local: str) -> sp.Expr | None:
         if local not in self._solutions:
@@ -91,6 +96,11 @@ class EquationTemplate:
         variable u contributes d(residual)/du * der(u) (parameters are constant). Worked out once
         per template, so index reduction stays linear in the number of instances."""
         if "derivative" not in self._code:
+            if self.has_delay:
+                raise error("index reduction must differentiate this equation, and it reads "
+                            "`delay(...)`, whose derivative is the past's: give the constrained "
+                            "variables a state of their own, or move the delay out of the "
+                            "constraint", self.span)
             total = sp.diff(self.residual, TIME)
             for u in self.variables:
                 total += sp.diff(self.residual, symbol(u)) * symbol(der_name(u))
@@ -103,8 +113,9 @@ class EquationTemplate:
 
     @property
     def uses_time(self) -> bool:
+        """It changes with time by itself: it reads `time`, or the past (`delay`)."""
         if "time" not in self._code:
-            self._code["time"] = self.residual.has(TIME)
+            self._code["time"] = self.has_delay or self.residual.has(TIME)
         return self._code["time"]
 
     def code(self, key: tuple, expr_of, printer) -> str:
@@ -223,7 +234,9 @@ class TypeTemplates:
 
 
 def _variables_of(expr: sp.Expr, is_var) -> tuple[str, ...]:
-    return tuple(sorted(s.name for s in expr.free_symbols if is_var(s.name)))
+    """The unknowns of an expression: not those it reads only through delay(), which are the
+    past's."""
+    return tuple(sorted(s.name for s in delay_free(expr).free_symbols if is_var(s.name)))
 
 
 # A flow sum's template, by the signs of its terms.

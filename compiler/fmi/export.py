@@ -73,13 +73,18 @@ def export(file: str, component: str | None, path: str, kinds=("me", "cs"), lib=
 
 
 def _refuse_hosts(file: str, component: str | None, lib) -> None:
-    with compiling():  # before the bench is compiled: that would import the host modules
+    """What an FMU cannot carry, refused before the bench is compiled (that would import the
+    host modules): host functions, and delays (the FMU's C keeps no past)."""
+    with compiling():
         program, _ = load_program(file, lib)
         system = reduced_system(program, program.component(component), import_hosts=False)
     for relation in system.relations:
         raise error(f"this relation calls the host function `{relation.template.module}."
                     f"{relation.template.func}`, which an FMU cannot carry (it is Python): an "
                     "FMU holds the model's equations as C", relation.span)
+    for node, span in system.delays:
+        raise error("the model cannot be exported as an FMU yet: `delay` reads the run's past, "
+                    "which the FMU's C does not keep; run it with `polesynth run`", span)
 
 
 def _refuse_v3_discrete(model) -> None:

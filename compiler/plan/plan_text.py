@@ -68,6 +68,11 @@ def text(plan: Plan, system: System) -> str:
             lines.append(f"events: {_count(statements, '`when`')}, "
                          f"{_count(switches, 'relation')} of `if`s watched; a sweep with events "
                          "runs member by member")
+        if system.delays:
+            lines.append(f"delays: {_count(len(system.delays), '`delay`')}, read from the "
+                         "run's history (a delay-differential equation: member by member)")
+            for node, span in system.delays:
+                lines.append(f"{'':>8}{expr_text(node):<56}  {_place(span)}")
         lines.append(_backend_line(plan, system))
     if system.connections:
         lines.append(f"connections: {_count(len(system.connections), 'set')}, each its across "
@@ -113,7 +118,7 @@ def _backend_line(plan: Plan, system: System) -> str:
     tears = sum(len(s.tears) for s in plan.steps if isinstance(s, Block) and not s.static)
     why = native_refusal(any(isinstance(s, Call) for s in plan.steps),
                  len([n for n in plan.inputs if n not in system.discrete]),
-                 len(plan.computed()))
+                 len(plan.computed()), bool(system.delays))
     if why is not None:
         return f"backend: python: {why}"
     if method in FIXED_STEP_METHODS:

@@ -279,31 +279,55 @@ class EventLoop:
                          place, t)
 
 
-def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol, progress):
+def integrate(loop: EventLoop, rhs, x0, times, corners, method, step, rtol, atol, progress,
+              history=None):
     """The states at `times` (len(times), n) of one member, with its events; a run that
-    terminates fills the rest of the times with its last state, and returns where it ended."""
+    terminates fills the rest of the times with its last state, and returns where it ended.
+    A model with delays keeps its past in `history` (a History), step by step."""
+    if history is not None:
+        corners = history.corners(corners, float(times[0]), float(times[-1]))
+        if method not in integrators.FIXED and history.shortest is not None:
+            step = min(step or np.inf, history.shortest)
     try:
-        return _integrate(loop, rhs, x0, times, corners, method, step, rtol, atol, progress)
+        return _integrate(loop, rhs, x0, times, corners, method, step, rtol, atol, progress,
+                          history)
     finally:
         support.release_modes()  # the recording evaluates every branch as it is
 
 
-def _integrate(loop, rhs, x0, times, corners, method, step, rtol, atol, progress):
+def _integrate(loop, rhs, x0, times, corners, method, step, rtol, atol, progress, history):
     start, stop = float(times[0]), float(times[-1])
     n = len(x0)
     out = np.full((len(times), n), np.nan)
     edges, sampled_at = loop.schedule(corners, start, stop)
     t = since = start
     x = loop.start(start, x0, edges[0], sampled_at.get(start, ()))
+    if history is not None:
+        history.begin(start, x)
     out[0] = x
     filled = 1
     f = lambda t_, y: np.asarray(rhs(t_, y[:, None]), dtype=float)[:, 0]  # noqa: E731
-    for k, edge in enumerate(edges):
+
+    def reappear(at: float) -> None:
+        """A jump at `at` reappears each delay later: there the integration stops too."""
+        for later in history.later(at, stop) if history is not None else ():
+            if later not in edges:
+                bisect.insort(edges, later)
+
+    k = 0
+    while k < len(edges):
+        edge = edges[k]
         while t < edge and loop.terminated is None:
             t, x, filled = _until_event(loop, f, t, x, edge, times, out, filled, method, step,
-                                        rtol, atol, progress)
+                                        rtol, atol, progress, history)
+            if t < edge and history is not None:  # an event at t
+                reappear(t)
+                if edges[k] != edge:
+                    break  # it reappears before the edge: stop there first
         if loop.terminated is not None:
             break
+        if t < edge:
+            continue
         if edge < stop or edge in sampled_at:
             count = len(loop.log)
             x = loop.time_event(edge, x, since, edges[min(k + 1, len(edges) - 1)],
@@ -311,19 +335,25 @@ def _integrate(loop, rhs, x0, times, corners, method, step, rtol, atol, progress
             at = np.searchsorted(times, edge)
             if len(loop.log) > count and at < len(times) and times[at] == edge:
                 out[at] = x  # right-continuous: the value after the event
+            if history is not None and len(loop.log) > count:
+                history.jump(edge, x)
+                reappear(edge)
         since = edge
+        k += 1
     end = t
     if loop.terminated is not None:
         out[filled:] = x
     return out, end
 
 
-def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol, progress):
+def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol, progress,
+                 history=None):
     """Integrate from t toward `edge` until an event (handled here) or the edge: (t, x,
     rows filled). The branches of the `if`s stay as the last event left them until then."""
     g, before = loop.state(loop.after(t, edge), x)
     steps = _steps(f, t, x, edge, method, h, rtol, atol, loop.jacobian)
     for t_new, x_new, state_at in steps:
+        step_from = t
         # a step onto the edge is compared just before it: what changes on the edge is the
         # time event's
         end = loop.before(edge, t) if t_new == edge else t_new
@@ -345,11 +375,16 @@ def _until_event(loop, f, t, x, edge, times, out, filled, method, h, rtol, atol,
             filled = _fill(times, out, filled, t_event, state_at, progress, inclusive=False)
             loop.branch_switched(t_event, x_event, first)
             x_fired = loop.fire_logged(t_event, x_event, before)
+            if history is not None:
+                history.step(step_from, t_event, state_at)
+                history.jump(t_event, x_fired)
             if filled < len(times) and times[filled] == t_event:
                 out[filled] = x_fired
                 filled += 1
             return t_event, x_fired, filled
         filled = _fill(times, out, filled, t_new, state_at, progress, inclusive=True)
+        if history is not None:
+            history.step(step_from, t_new, state_at)
         t, x, g, before = t_new, x_new, last_side(g, g_new), c_new
     return t, x, filled
 

@@ -36,7 +36,7 @@ STEPS = 4096
 def static_reason(model) -> str | None:
     """reason() for a generated module."""
     return model_api.native_refusal(model_api.calls_hosts(model), len(model.STATES),
-                                    len(model.PLACES))
+                                    len(model.PLACES), model_api.has_delays(model))
 
 
 # each model's Native (or why it has none), traced once a process
