@@ -274,3 +274,20 @@ def test_a_manifest_that_is_no_study_is_refused_on_resume(spec, tmp_path):
     r = polesynth("run", spec, "--out", folder, "--resume")
     assert r.returncode == 1 and "holds no study to continue" in r.stderr
     assert "internal error" not in r.stderr
+
+
+def test_a_study_in_chunks_takes_the_run_settings(spec, tmp_path):
+    """--stop, --output, --rtol, ... apply to every chunk, and a results folder's study is one
+    of those settings: --resume with others is refused, naming them."""
+    folder = tmp_path / "short"
+    r = polesynth("run", spec, "--out", folder, "--chunk", "1000", "--set", "n=2000",
+                  "--stop", "2", "--output", "0.5", "--rtol", "1e-8")
+    assert r.returncode == 0, r.stderr
+    with np.load(folder / "summary.npz") as summary:
+        assert list(summary["time"]) == [0, 0.5, 1, 1.5, 2]
+        # every member starts at x = 1 and is at cos(2/tau)-ish at 2 s: the chunks ran to 2 s
+        assert summary["summary:x:mean"][0] == pytest.approx(1)
+    other = polesynth("run", spec, "--out", folder, "--chunk", "1000", "--stop", "3",
+                      "--output", "0.5", "--rtol", "1e-8", "--resume")
+    assert other.returncode == 1 and "holds a different study" in other.stderr
+    assert "settings" in other.stderr

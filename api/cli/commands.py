@@ -121,11 +121,7 @@ def run(args) -> int:
             raise error("--display: a study in chunks reports its summary in SI; run the "
                         "family here (without --out DIR, --workers or --scheduler) to see it "
                         "in display units")
-        if settings:
-            raise error(f"--{next(iter(settings))}: a study in chunks runs as its simulate "
-                        "block says; change the block, or run the family here (without --out "
-                        "DIR, --workers or --scheduler)")
-        return _study(args, model, values, folder)
+        return _study(args, model, values, folder, settings)
     try:
         with Progress(model.COMPONENT) as progress:
             results = simulate(model, values, progress, args.backend, settings)
@@ -232,14 +228,14 @@ def _check_study_flags(args, folder) -> None:
                     "write the study to a .npz or .csv file to plot it")
 
 
-def _study(args, model, values, folder) -> int:
+def _study(args, model, values, folder, settings) -> int:
     """A sweep or Monte-Carlo study in chunks: on Dask workers, or here; into a results
     folder, or gathered as one run's results."""
     try:
         with StudyProgress(model.COMPONENT) as progress:
             study = studies.run_study(model, values, args.chunk or studies.CHUNK, args.workers,
                                       args.scheduler, folder, args.resume, args.trajectories,
-                                      args.backend, progress, args.file)
+                                      args.backend, progress, args.file, settings)
         if study.results is not None:
             _write_outputs(args, study.results)
     except ModelError as exc:
@@ -249,8 +245,8 @@ def _study(args, model, values, folder) -> int:
     if study.results is not None:
         print(study.results.report())
     else:
-        print(studies.report(study, model.COMPONENT, studies.read_method(model, values),
-                            model.UNITS))
+        print(studies.report(study, model.COMPONENT,
+                             studies.read_method(model, values, settings), model.UNITS))
     for path in (args.out, args.plot):
         if path:
             print(f"wrote {path}" + ("/summary.npz" if path == folder else ""))

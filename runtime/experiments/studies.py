@@ -64,10 +64,12 @@ def module_from_source(source: str, name: str) -> types.ModuleType:
 
 
 def run_chunk(source: str, filename: str, given: dict, values: dict, labels: list[str],
-              monte_carlo: bool, backend: str | None):
-    """One chunk's run: (times, series, engine, fallback)."""
+              monte_carlo: bool, backend: str | None, settings: dict | None = None):
+    """One chunk's run: (times, series, engine, fallback); `settings` override the model's
+    `simulate` settings (a user's flags)."""
     model = module_from_source(source, filename)
-    results = run(model, given, backend=backend, members=Members(values, labels, monte_carlo))
+    results = run(model, given, backend=backend, settings=settings,
+                  members=Members(values, labels, monte_carlo))
     return results.times, results.series, results.backend, results.fallback
 
 
@@ -272,7 +274,10 @@ class Study:
 def run_study(model, given: dict, chunk: int = CHUNK, workers: int | None = None,
               scheduler: str | None = None, folder: str | None = None, resume: bool = False,
               trajectories: bool = False, backend: str | None = None, progress=None,
-              spec: str = "") -> Study:
+              spec: str = "", settings: dict | None = None) -> Study:
+    """The study of the model's sweeps, chunk by chunk; `settings` override its `simulate`
+    settings in every chunk (and are part of a results folder's key)."""
+    settings = dict(settings or {})
     began = clock.perf_counter()
     members = members_of(model, given)
     chunks = chunks_of(members.size, chunk)
@@ -282,11 +287,13 @@ def run_study(model, given: dict, chunk: int = CHUNK, workers: int | None = None
     if folder is not None:
         hosts = [module_digest(m, d) for m, d in model.HOSTS]
         key = hashlib.sha256(json.dumps([source, hosts, sorted(given.items()), members.size,
-                                         chunk, backend, trajectories]).encode()).hexdigest()[:24]
+                                         chunk, backend, trajectories, sorted(settings.items())]
+                                        ).encode()).hexdigest()[:24]
         # what the key is made of, each part on its own: a refused --resume says which differs
         parts = {"model": _digest(source), "host modules": _digest(json.dumps(hosts)),
                  "parameters set": sorted(given.items()), "members": members.size,
-                 "chunk size": chunk, "backend": backend, "trajectories": trajectories}
+                 "chunk size": chunk, "backend": backend, "trajectories": trajectories,
+                 "settings": sorted(settings.items())}
         store = Folder(folder, {"key": key, "spec": spec, "component": model.COMPONENT,
                                 "given": given, "members": members.size, "chunk": chunk,
                                 "record": names, "trajectories": trajectories,
@@ -328,14 +335,15 @@ def run_study(model, given: dict, chunk: int = CHUNK, workers: int | None = None
     run_all = _on_dask if (workers or scheduler) else _here
     try:
         run_all(model, source, given, tasks, members.monte_carlo, backend, workers, scheduler,
-                arrived, progress)
+                arrived, progress, settings)
     except BaseException:
         if store is not None:
             store.abandon()
         raise
     results = None
     if store is None:
-        results = results_of(model, times, series, members, began, read_method(model, given),
+        results = results_of(model, times, series, members, began,
+                             read_method(model, given, settings),
                              backend=state["engine"], fallback=state["fallback"])
     else:
         store.write_summary(_summary_arrays(summary, times, members))
@@ -343,8 +351,8 @@ def run_study(model, given: dict, chunk: int = CHUNK, workers: int | None = None
                  clock.perf_counter() - began, len(done))
 
 
-def read_method(model, given) -> str:
-    return read_settings(model, model.parameters(given)).method
+def read_method(model, given, settings: dict | None = None) -> str:
+    return read_settings(model, model.parameters(given), settings).method
 
 
 def _source(model) -> str:
@@ -352,17 +360,17 @@ def _source(model) -> str:
 
 
 def _here(model, source, given, tasks, monte_carlo, backend, workers, scheduler, arrived,
-          progress):
+          progress, settings):
     for c, values, labels in tasks:
-        results = run(model, given, backend=backend, members=Members(values, labels,
-                                                                     monte_carlo))
+        results = run(model, given, backend=backend, settings=settings,
+                      members=Members(values, labels, monte_carlo))
         arrived(c, results.times, results.series, results.backend, results.fallback)
         if progress is not None:
             progress.advance(c.stop - c.start)
 
 
 def _on_dask(model, source, given, tasks, monte_carlo, backend, workers, scheduler, arrived,
-             progress):
+             progress, settings):
     try:
         from dask.distributed import Client, LocalCluster, as_completed  # an optional extra
     except ImportError:
@@ -385,7 +393,7 @@ def _on_dask(model, source, given, tasks, monte_carlo, backend, workers, schedul
     try:
         shared = client.scatter(source, broadcast=True)
         futures = {client.submit(run_chunk, shared, model.__file__, given, values, labels,
-                                 monte_carlo, backend, pure=False): c
+                                 monte_carlo, backend, settings, pure=False): c
                    for c, values, labels in tasks}
         for future in as_completed(futures):
             c = futures[future]
