@@ -147,6 +147,12 @@ def has_events(model) -> bool:
     return bool(model.WHENS or model.CROSSINGS or model.DISCRETE_EQUATIONS)
 
 
+def derivative_places(model) -> dict:
+    """state -> where the step that computes its derivative is (file, line, column)."""
+    identifiers = {name: ident for ident, name in model.NAMES.items()}
+    return {s: model.PLACES.get(identifiers.get(f"der({s})")) for s in model.STATES}
+
+
 def has_delays(model) -> bool:
     """Whether the model reads its past (`delay`): a run keeps its history, member by member."""
     return bool(getattr(model, "DELAYS", ()))

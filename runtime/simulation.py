@@ -308,7 +308,8 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
 def _steady_start(model, rhs, x0, s: Settings, jacobian):
     """`init = steady`: the states where their derivatives are 0, from the `init` values."""
     try:
-        return steady_state(rhs, x0, s.start, model.STATES, s.atol, jacobian)
+        return steady_state(rhs, x0, s.start, model.STATES, s.atol, jacobian,
+                            places=model_api.derivative_places(model))
     except ModelError as exc:  # at the `init = steady` setting, unless it is the model's own
         place = exc.place or model.SETTING_PLACES.get("init")
         raise ModelError(exc.message, place, exc.time, exc.member) from None

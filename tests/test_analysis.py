@@ -489,3 +489,24 @@ def test_the_analyses_hold_a_discrete_variable_at_its_value_after_the_start(cli,
     assert "T = 318.15" in r.out  # Ta + P/G, the heater held on
     r = cli("steady", path, "--sweep", "P=[1000, 2000]")
     assert r.code == 0, r.err
+
+
+def test_a_missing_steady_state_points_at_the_equations(cli, write):
+    """der(v) = F + x^2 - 0.1 v has no root for F > 0; x feeds it, although d/dx is 0 at
+    x = 0: a structural dependence, so x is not held as a free state."""
+    path = write("push.spec", """
+component Push {
+    param F = 2;
+    var x, v, push;
+    init x = 0; init v = 0;
+    der(x) = v;
+    push = F + x*x;
+    der(v) = push - 0.1*v;
+    simulate { stop = 1; }
+}
+""")
+    r = cli("linearize", path)
+    assert r.code == 1
+    assert "left out of the steady state" not in r.err
+    assert "no steady state at this operating point" in r.err
+    assert "der(v) = 2 (its equation at " in r.err and "push.spec:7)" in r.err

@@ -15,11 +15,15 @@ def free_states(rhs, x0, t, jacobian=None) -> list[int]:
     """The states that no derivative but their own chain's depends on (a shaft's angle, a
     position under speed control): held where an analysis looks for a steady state, since
     they need not stand still for the others to. Found on the Jacobian at x0 (else finite
-    differences), iteratively: a state that feeds only held ones is held too."""
+    differences), iteratively: a state that feeds only held ones is held too. With the
+    model's Jacobian, a dependence is structural: an entry that is 0 at x0 only (d(x^2)/dx at
+    x = 0) still counts."""
     n = x0.shape[0]
     f0 = np.ravel(rhs(t, x0))
     if jacobian is not None:
-        matrix = integrate.jacobian_matrix(jacobian(t, x0), n, 1)[:, :, 0]
+        matrix = np.zeros((n, n))
+        for i, j in jacobian(t, x0):
+            matrix[i, j] = 1.0
     else:
         matrix = np.empty((n, n))
         for j in range(n):
@@ -36,12 +40,13 @@ def free_states(rhs, x0, t, jacobian=None) -> list[int]:
         keep -= set(held)
 
 
-def steady_state(rhs, x0, t, names, atol, jacobian=None, hold=()):
+def steady_state(rhs, x0, t, names, atol, jacobian=None, hold=(), places=None):
     """Solve der(x) = 0 for the states, from x0, by Newton with the model's Jacobian of the
     derivatives (else finite differences); the states of `hold` (indices) keep their values,
     and their derivatives need not be 0. A state has settled when its Newton step is below a
     thousandth of the integrator's `atol`: states that are 0 at rest (velocities) give no
-    relative scale of their own."""
+    relative scale of their own. `places` (state -> where its derivative is computed) lets a
+    failure point at the equations that keep the states from settling."""
     if hold:
         free = [k for k in range(x0.shape[0]) if k not in set(hold)]
         full = np.array(x0, dtype=float)
@@ -63,7 +68,7 @@ def steady_state(rhs, x0, t, names, atol, jacobian=None, hold=()):
                     for (i, j), v in jacobian(t_, whole(xs)).items() if i in free and j in free}
 
         solved = steady_state(reduced, full[free], t, [names[k] for k in free], atol,
-                              reduced_jacobian if jacobian is not None else None)
+                              reduced_jacobian if jacobian is not None else None, (), places)
         full[free] = solved
         return full
     n = x0.shape[0]
@@ -95,10 +100,11 @@ def steady_state(rhs, x0, t, names, atol, jacobian=None, hold=()):
         why = exc.message.replace("loop block steady state ", "")
         raise ModelError("init = steady: no steady state found: Newton's method "
                          + ("failed: " if why.startswith("the ") else "") + why
-                         + _unsettled(system, x0, names), None, t, exc.member) from None
+                         + _unsettled(system, x0, names, places or {}), None, t,
+                         exc.member) from None
 
 
-def _unsettled(system, x0, names) -> str:
+def _unsettled(system, x0, names, places) -> str:
     """What keeps the states from settling, where the start shows it: a derivative that no
     state moves (its row of the Jacobian is 0) and that is not 0 (a speed driven by a constant
     torque, an angle turning at a held speed); else the derivatives farthest from 0."""
@@ -107,15 +113,20 @@ def _unsettled(system, x0, names) -> str:
     f = np.array([float(np.ravel(v)[0]) for v in f])
     rows = np.array([[float(np.ravel(v)[0]) for v in row] for row in jacobian])
     stuck = [i for i in range(len(f)) if f[i] != 0 and not np.any(rows[i])]
+
+    def said(i) -> str:
+        place = places.get(names[i])
+        where = f" (its equation at {place[0]}:{place[1]})" if place else ""
+        return f"der({names[i]}) = {f[i]:.6g}{where}"
+
     if stuck:
-        said = ", ".join(f"der({names[i]}) = {f[i]:.6g}" for i in stuck[:4])
-        return (f"; no state moves {said} (its derivative depends on no state), so "
+        said_all = ", ".join(said(i) for i in stuck[:4])
+        return (f"; no state moves {said_all} (its derivative depends on no state), so "
                 f"{'it does' if len(stuck) == 1 else 'they do'} not settle")
     order = [i for i in np.argsort(-np.abs(f)) if f[i] != 0][:3]
     if not order:
         return ""
-    return "; the derivatives farthest from 0 at the start: " + ", ".join(
-        f"der({names[i]}) = {f[i]:.6g}" for i in order)
+    return "; the derivatives farthest from 0 at the start: " + ", ".join(map(said, order))
 
 
 def start_state(model, evaluate, x0, t, rtol, atol):

@@ -120,16 +120,17 @@ def _steady(model, evaluate, x, s):
     jacobian = (lambda t, xs: evaluate(t, list(np.ravel(xs)), "jacobian")) \
         if model.HAS_JACOBIAN else None
     discrete = list(model.DISCRETE)  # held at their values: only events change them
+    places = model_api.derivative_places(model)
     try:
         return steady_state(rhs, x.reshape(n, 1), s.start, model.STATES, s.atol,
-                            jacobian, discrete)[:, 0], []
+                            jacobian, discrete, places)[:, 0], []
     except ModelError:
         held = [k for k in free_states(rhs, x.reshape(n, 1), s.start, jacobian)
                 if k not in discrete]
         if not held:
             raise
     return steady_state(rhs, x.reshape(n, 1), s.start, model.STATES, s.atol, jacobian,
-                        sorted(held + discrete))[:, 0], held
+                        sorted(held + discrete), places)[:, 0], held
 
 
 @dataclass
