@@ -639,8 +639,9 @@ def test_cylinder_pushes_its_load_onto_the_end_stop(simulate):
 # ---- the catalogue ----------------------------------------------------------------------------
 
 LIBRARY_FILES = [LIBRARY / f"{name}.spec" for name in (
-    "electrical", "translational", "rotational", "thermal", "blocks", "machines")] + [
-    LIBRARY / "hydraulics" / "circuit.spec"]
+    "electrical", "translational", "rotational", "thermal", "blocks", "machines",
+    "powerconverters/DCDC", "powerconverters/DCDC/Control", "powerconverters/DCAC",
+    "powerconverters/ACDC")] + [LIBRARY / "hydraulics" / "circuit.spec"]
 
 
 @pytest.mark.parametrize("path", LIBRARY_FILES, ids=lambda p: p.stem)

@@ -11,8 +11,11 @@ import pytest
 
 from conftest import LIBRARY, values
 
-STANDARD = ("blocks", "electrical", "hydraulics", "machines", "rotational", "servovalve",
-            "thermal", "translational")
+# the standard library's packages, each with its file (a nested package in a folder)
+STANDARD = {name: name.replace(".", "/") + ".spec" for name in (
+    "blocks", "electrical", "hydraulics", "machines", "powerconverters",
+    "powerconverters.ACDC", "powerconverters.DCAC", "powerconverters.DCDC",
+    "powerconverters.DCDC.Control", "rotational", "servovalve", "thermal", "translational")}
 
 RC = """\
 import electrical;
@@ -184,7 +187,7 @@ def test_lib_lists_the_path_and_the_packages(cli, write, tmp_path, monkeypatch):
     one, env = str(tmp_path / "one"), str(tmp_path / "env")
     r = cli("lib", "--lib", one)
     assert r.code == 0, r.err
-    packages = {name: os.path.join(str(LIBRARY), f"{name}.spec") for name in STANDARD}
+    packages = {name: os.path.join(str(LIBRARY), file) for name, file in STANDARD.items()}
     packages.update({"electrical": os.path.join(one, "electrical.spec"),
                      "fluid.pipes": os.path.join(one, "fluid", "pipes.spec"),
                      "p": os.path.join(env, "p.spec")})
@@ -197,7 +200,7 @@ def test_lib_without_directories_lists_the_standard_library(cli, no_path):
     r = cli("lib")
     assert r.code == 0, r.err
     assert r.out == "".join(["library path:\n", f"{LIBRARY}\n", "packages:\n"] + [
-        f"{name}  {LIBRARY / (name + '.spec')}\n" for name in STANDARD])
+        f"{name}  {LIBRARY / file}\n" for name, file in STANDARD.items()])
 
 
 @pytest.mark.parametrize("command", ["check", "plan", "compile", "compute", "run", "linearize",
