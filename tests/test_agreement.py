@@ -25,10 +25,11 @@ def assert_agree(outcomes):
 
 
 # the MSL examples of tests/specs/msl whose reference runs take a second or less; `make agree`
-# runs them all
+# runs them all, and the library's specs of tests/specs/library on every backend (the
+# library's tests check them against their closed forms on the native one)
 FAST_MSL = ("ElasticBearing", "SlewRateLimiter")
-FINDINGS = [c for c in spec_cases(ROOT / "tests" / "specs")
-            if "/msl/" not in c.path or any(name in c.path for name in FAST_MSL)]
+FINDINGS = [c for c in spec_cases(ROOT / "tests" / "specs") if "/library/" not in c.path
+            and ("/msl/" not in c.path or any(name in c.path for name in FAST_MSL))]
 
 
 @pytest.mark.parametrize("case", FINDINGS, ids=lambda c: c.name)

@@ -511,4 +511,5 @@ def test_a_missing_steady_state_names_the_derivative_that_cannot_settle(cli, wri
     """)
     r = cli("run", path)
     assert r.code == 1
-    assert "no state moves der(v) = 2 (its derivative depends on no state)" in r.err
+    assert "no state moves der(v) = 2 (its equation at " in r.err
+    assert "push.spec:6) (its derivative depends on no state)" in r.err

@@ -246,3 +246,21 @@ def test_the_native_backend_carries_the_msl_switch_with_arc():
     assert [w for _, w, _ in native.events[0]] == [w for _, w, _ in python.events[0]]
     for name in ("switch2.i", "switch2.v"):
         assert np.max(np.abs(native[name] - python[name])) <= 1e-3 * np.max(np.abs(python[name]))
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_relation_on_a_state_that_leaves_zero_turns_where_it_leaves(backend):
+    r = run(HERE / "leaving_zero.spec", backend)
+    assert r.fallback is None
+    t = np.ravel(r.times)
+    assert np.ravel(r["n"]).tolist() == [1.0 if s > 0.5 else 0.0 for s in t]
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_no_crossing_against_a_sawtooth_is_lost(backend):
+    r = run(HERE / "pwm_sawtooth.spec", backend)
+    assert r.fallback is None
+    t = np.ravel(r.times)
+    # a.fire is on for the first 0.2 ms of every 1 ms: x is d*t at every whole period
+    whole = np.isclose(t * 1000, np.round(t * 1000), atol=1e-6)
+    assert np.ravel(r["x"])[whole] == pytest.approx(0.2 * t[whole], abs=1e-9)

@@ -168,9 +168,12 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
         g_before = np.where(np.sign(g_before) != np.sign(located.crossings),
                             located.crossings, g_before)
     g_all = evaluate(native.events_over(len(grid)), np.array(grid)[None, :], xs, zs, pp)[0]
-    # a crossing function exactly 0 where the stretch starts (after an event put it there)
-    # is on the side it moves to: else every stretch would end at once at a new "crossing"
-    g = np.where(g_before == 0, g_all[:, 0], g_before)
+    # a crossing function exactly 0 where the stretch starts crosses where it leaves 0 (a
+    # state held at 0 until a time event, then moving: the strict relation on it changes, as
+    # on the Python backend); where it only drifts within atol of 0 (a speed `reinit` to 0
+    # on a stop, moved by the round-off of the tears), it is on the side it drifts to: else
+    # the round-off would fire the event again
+    g = np.where((g_before == 0) & (np.abs(g_all[:, 0]) <= s.atol), g_all[:, 0], g_before)
     for j, tj in enumerate(grid):
         changed = [i for i in loop.watched if crossed(g[i], g_all[i, j])]
         if changed:
@@ -179,14 +182,28 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
             za = zs[:, j - 1] if j else z
             t_event, x_event, z_event, first = _locate(native, a, tj, xa, za, pp, g, changed,
                                                        loop.tolerance, crossed, s)
+            seen = _agreed(loop, t_event, x_event, g[first], first, crossed)
             loop.located = _Located.at(native, t_event, x_event, z_event, pp)
             # the conditions before the event: as at the start, since no watched relation
             # changed in between
             return _fire(loop, t_event, x_event, first, c_before, edge, params, keep,
-                         tears_at, held)
+                         tears_at, held, seen)
         keep(tj, xs[:, j], zs[:, j], pp)
         g = last_side(g, g_all[:, j])
     return grid[-1], xs[:, -1], zs[:, -1], modes
+
+
+def _agreed(loop, t, x, side, i, crossed) -> float:
+    """Where the Python model, which fires the event, sees crossing `i` (from `side`): the
+    located time t, or moved on within the location's tolerance; the two may evaluate a
+    source at the bracket's end with different round-off (a sawtooth at the end of its
+    period), and an event the Python model does not see there changes nothing, the crossing
+    then lost for good."""
+    for k in range(5):
+        at = t + k * loop.tolerance / 4
+        if crossed(side, loop.crossings(at, x)[i]):
+            return at
+    return t
 
 
 def _shorter(t, grid) -> list:
@@ -194,17 +211,17 @@ def _shorter(t, grid) -> list:
     return grid[:len(grid) // 2] if len(grid) > 1 else [t + (grid[0] - t) / 2]
 
 
-def _fire(loop, t, x, first, before, edge, params, keep, tears_at, held):
+def _fire(loop, t, x, first, before, edge, params, keep, tears_at, held, seen=None):
     """The event at t, of the `first` crossing: a branch's switch logged (once while the
     branches settle), the `when`s fired by the Python backend's event loop (`before`: their
-    conditions before it), the branches and the tears taken anew there. (t, x, z, modes)
-    after it."""
+    conditions before it) at `seen` (t, or where the Python model sees the crossing: see
+    _agreed), the branches and the tears taken anew there. (t, x, z, modes) after it."""
     text, _ = loop.model.CROSSINGS[first]
     again = loop.log and loop.log[-1][1] == text and \
         abs(loop.log[-1][0] - t) <= 10 * loop.tolerance  # branches settling
     if not again:
         loop.branch_switched(t, x, first)
-    x_new = loop.fire_logged(t, x, [bool(c) for c in before])
+    x_new = loop.fire_logged(t if seen is None else seen, x, [bool(c) for c in before])
     loop.failed = None  # the dynamics may have changed
     located = _located_here(loop, t, x_new)
     # the branches as the located point has them, where the firing left the states there
@@ -306,7 +323,7 @@ def _fixed_until_event(native, loop, t, x, z, modes, edge, times, params, keep, 
                 native, loop, s.method, starts[k], x_start[:, k], z_start[:, k], P, pp,
                 previous, tj, g, changed, crossed)
             return _fire(loop, t_event, x_event, first, before, edge, params, keep, tears_at,
-                         held)
+                         held, _agreed(loop, t_event, x_event, g[first], first, crossed))
         keep(tj, points_x[:, j], points_z[:, j], pp)
         g, previous = last_side(g, g_all[:, j]), tj
     return float(ends[-1]), xs[:, -1], zs[:, -1], modes
