@@ -144,8 +144,9 @@ def parse_inputs(items) -> dict[str, str]:
 
 
 def check_display(module, items, flag: str = "--display") -> dict:
-    """`--display NAME=UNIT` items: name -> (unit, size, zero), each NAME recorded and its unit's
-    dimension that of the display unit."""
+    """`--display NAME=UNIT` items: name -> (unit, size, zero), each NAME recorded (or a
+    parameter: a swept one is an axis of --plot3d) and its unit's dimension that of the
+    display unit."""
     out = {}
     for item in items:
         name, sep, unit = (part.strip() for part in item.partition("="))
@@ -154,7 +155,7 @@ def check_display(module, items, flag: str = "--display") -> dict:
         if unit not in DISPLAY_UNITS:
             raise error(f"{flag} {name}={unit}: `{unit}` is not a display unit; they are "
                         + " ".join(DISPLAY_UNITS) + did_you_mean(unit, DISPLAY_UNITS))
-        if name not in module.RECORD:
+        if name not in module.RECORD and name not in module.SETTABLE:
             raise error(f"{flag} {name}={unit}: `{name}` is not recorded by this run"
                         + did_you_mean(name, module.RECORD))
         si, size, zero = DISPLAY_UNITS[unit]

@@ -314,3 +314,19 @@ def test_an_input_may_not_set_aside_a_swept_parameter(cli, write, tmp_path):
     (tmp_path / "drive.csv").write_text(TABLE)
     r = cli("run", path, "--input", f"w={tmp_path / 'drive.csv'}:u")
     assert r.code == 1 and "sets aside the swept parameter `A`" in r.err
+
+
+def test_plot3d_shows_the_swept_parameter_in_its_display_unit(cli, write, tmp_path,
+                                                             monkeypatch):
+    from polesynth.runtime.engine import plots
+
+    drawn = {}
+    monkeypatch.setattr(plots, "_save", lambda fig, path: drawn.setdefault("fig", fig))
+    path = write("lag.spec", NO_BLOCK.replace("param T = 0.5;", "param T = 0.5 [s];").replace(
+        "    y = 2*x;\n", "    y = 2*x;\n    simulate { stop = 1; record = (x); "
+        "sweep T = [0.1, 0.3, 0.5]; }\n"))
+    r = cli("run", path, "--plot3d", tmp_path / "s.png", "--display", "T=ms")
+    assert r.code == 0, r.err
+    axis = drawn["fig"].axes[0]
+    assert axis.get_ylabel() == "T [ms]"
+    assert max(axis.get_ylim()) > 100  # up to 500 ms, not 0.5 s

@@ -103,15 +103,15 @@ def surfaces(results: Results, path: str) -> None:
     names = list(results.series)
     unit_of_time, seconds = time_unit(float(results.times[-1] - results.times[0]))
     fig = plt.figure(figsize=(8, 4.8 * len(names) + 0.6))
-    T, P = np.meshgrid(results.times / seconds, np.asarray(values_p, dtype=float)[order])
+    shown_p, unit_p = results.shown(name_p, np.asarray(values_p, dtype=float))
+    T, P = np.meshgrid(results.times / seconds, np.asarray(shown_p)[order])
     for k, name in enumerate(names):
         ax = fig.add_subplot(len(names), 1, k + 1, projection="3d")
         values, unit = results.shown(name, results.series[name])
         ax.plot_surface(T, P, np.asarray(values)[:, order].T, cmap="viridis", linewidth=0,
                         antialiased=True)
         ax.set_xlabel(f"time [{unit_of_time}]")
-        ax.set_ylabel(f"{name_p} [{results.units[name_p]}]" if name_p in results.units
-                      else name_p)
+        ax.set_ylabel(f"{name_p} [{unit_p}]" if unit_p else name_p)
         ax.set_zlabel(f"{name} [{unit}]" if unit else name)
     title = f"{results.component}: {results.title}" if results.title else results.component
     fig.suptitle(textwrap.fill(title, 90), fontsize="medium")
