@@ -243,3 +243,15 @@ def test_compute_solves_the_start_problem_first(cli, write):
     out = values(r.out)
     assert out["phi_b"] == pytest.approx(0.1)
     assert out["tau_b"] == pytest.approx(2 * (1 / 1.02) / 10)  # Jb times the acceleration of b
+
+
+def test_an_init_of_a_state_the_constraint_fixes_is_checked_without_states(cli, write):
+    """`p = 5` fixes the would-be state p: with no state left, the start still checks its
+    `init` against the constraint (it once met an internal error)."""
+    body = "component Fixed {{ var p, q; der(p) = q; p = 5; init p = {}; " \
+           "simulate {{ stop = 0.1; record = (p); }} }}\n"
+    r = cli("run", write("bad.spec", body.format(1)))
+    assert r.code == 1
+    assert "the start is over-determined and inconsistent: `init p`" in r.err
+    assert "internal error" not in r.err
+    assert cli("run", write("good.spec", body.format(5))).code == 0

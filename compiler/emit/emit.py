@@ -70,8 +70,9 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     budget = 10 * (len(dynamic.lines) + sum(f.count("\n") for f in e.functions)) + 1000
     if goal_outputs is None and system.states:
         jacobian_code = jacobian_body(e, dynamic_steps, list(system.states), budget)
-        if start is not None:
-            start_code = start_body(e, dynamic_steps, list(system.states), start, budget)
+    if goal_outputs is None and start is not None and start.equations:
+        # without states too: an `init` of a variable the equations fix is checked there
+        start_code = start_body(e, dynamic_steps, list(system.states), start, budget)
     if bench is not None:  # a static model's too: its outputs by its inputs
         linear_code = linear_body(e, dynamic_steps, list(system.states), bench.inputs,
                                   bench.outputs, budget)
