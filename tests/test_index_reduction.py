@@ -255,3 +255,12 @@ def test_an_init_of_a_state_the_constraint_fixes_is_checked_without_states(cli, 
     assert "the start is over-determined and inconsistent: `init p`" in r.err
     assert "internal error" not in r.err
     assert cli("run", write("good.spec", body.format(5))).code == 0
+
+
+def test_an_enclosing_init_replaces_the_instance_s_own(cli, write, tmp_path):
+    path = write("outer.spec", "component A { param x0 = 1; var x; der(x) = -x; init x = x0; }\n"
+                 "component Top { A a; init a.x = 2; simulate { stop = 1; output = 1; "
+                 "record = (a.x); } }\n")
+    out = tmp_path / "r.csv"
+    assert cli("run", path, "--out", out).code == 0
+    assert float(out.read_text().splitlines()[1].split(",")[1]) == 2.0

@@ -218,8 +218,8 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             asserts.append(Assertion(rename(a.cond, prefix),
                                       tuple(qualify(prefix, n) for n in a.variables),
                                       a.message, a.span))
-        for target, value, span in t.inits:
-            inits[prefix + target] = (rename(value, prefix), span)
+        for target, value, span in t.inits:  # an enclosing component's `init` wins
+            inits.setdefault(prefix + target, (rename(value, prefix), span))
         tears.update(prefix + n for n in t.tears)
         state_hints.update(prefix + n for n in t.state_hints)
         children = []
