@@ -264,3 +264,13 @@ def test_no_crossing_against_a_sawtooth_is_lost(backend):
     # a.fire is on for the first 0.2 ms of every 1 ms: x is d*t at every whole period
     whole = np.isclose(t * 1000, np.round(t * 1000), atol=1e-6)
     assert np.ravel(r["x"])[whole] == pytest.approx(0.2 * t[whole], abs=1e-9)
+
+
+def test_a_stretch_that_cannot_get_past_a_failure_ends_instead_of_halving_for_ever():
+    from conftest import limited
+
+    with limited(60):
+        native = run(HERE / "stiff_switch.spec", "native")
+    python = run(HERE / "stiff_switch.spec", "python")
+    assert native.fallback is not None and "does not get past" in native.fallback
+    assert np.ravel(native["p1"])[-1] == pytest.approx(np.ravel(python["p1"])[-1], rel=1e-6)

@@ -138,6 +138,9 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
     if loop.failed is not None and loop.failed <= t:
         loop.failed = None
     while loop.failed is not None and grid[-1] >= loop.failed:
+        if grid[-1] - t <= loop.tolerance:  # halving gets no closer: the failure is here
+            raise IntegratorFailed(f"the native integrator does not get past t = "
+                                   f"{loop.failed:g} s", None, t)
         grid = _shorter(t, grid)
     while True:
         width, count = grid[-1] - t, len(grid)
