@@ -639,9 +639,10 @@ def test_cylinder_pushes_its_load_onto_the_end_stop(simulate):
 # ---- the catalogue ----------------------------------------------------------------------------
 
 LIBRARY_FILES = [LIBRARY / f"{name}.spec" for name in (
-    "electrical", "translational", "rotational", "thermal", "blocks", "machines",
+    "electrical", "translational", "rotational", "thermal", "blocks", "machines", "heatflow",
     "powerconverters/DCDC", "powerconverters/DCDC/Control", "powerconverters/DCAC",
-    "powerconverters/ACDC")] + [LIBRARY / "hydraulics" / "circuit.spec"]
+    "powerconverters/ACDC")] + [LIBRARY / "hydraulics" / f"{name}.spec"
+                                for name in ("circuit", "datasheet")]
 
 
 @pytest.mark.parametrize("path", LIBRARY_FILES, ids=lambda p: p.stem)

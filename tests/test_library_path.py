@@ -13,7 +13,7 @@ from conftest import LIBRARY, values
 
 # the standard library's packages, each with its file (a nested package in a folder)
 STANDARD = {name: name.replace(".", "/") + ".spec" for name in (
-    "blocks", "electrical", "hydraulics", "machines", "powerconverters",
+    "blocks", "electrical", "heatflow", "hydraulics", "machines", "powerconverters",
     "powerconverters.ACDC", "powerconverters.DCAC", "powerconverters.DCDC",
     "powerconverters.DCDC.Control", "rotational", "servovalve", "thermal", "translational")}
 

@@ -10,3 +10,4 @@ import "hydraulics/resistor.spec";
 import "hydraulics/nozzle.spec";
 import "hydraulics/tee.spec";
 import "hydraulics/circuit.spec";
+import "hydraulics/datasheet.spec";
