@@ -274,3 +274,15 @@ def test_a_stretch_that_cannot_get_past_a_failure_ends_instead_of_halving_for_ev
     python = run(HERE / "stiff_switch.spec", "python")
     assert native.fallback is not None and "does not get past" in native.fallback
     assert np.ravel(native["p1"])[-1] == pytest.approx(np.ravel(python["p1"])[-1], rel=1e-6)
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+def test_a_tear_crossing_while_the_states_rest_is_located_in_time(backend):
+    import math
+    from scipy.optimize import brentq
+
+    r = run(HERE / "tear_crossing_at_rest.spec", backend)
+    assert r.fallback is None
+    # z = 15 where 15 + 0.1*sin(15) = 25*sin(pi*t/2); on from there to the end
+    t_on = brentq(lambda t: 25 * math.sin(math.pi * t / 2) - 15 - 0.1 * math.sin(15), 0.3, 0.5)
+    assert np.ravel(r["x"])[-1] == pytest.approx(1 - t_on, abs=1e-6)

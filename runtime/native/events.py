@@ -170,6 +170,9 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
         # and a crossing back and forth by round-off would stall the run)
         g_before = np.where(np.sign(g_before) != np.sign(located.crossings),
                             located.crossings, g_before)
+    # the tears at the samples solved anew: IDAS interpolates them with its states, and where
+    # the states rest (its steps long) a tear that moves is off there, its crossing late
+    zs = _tears_at(native, np.array(grid), xs, zs, pp)
     g_all = evaluate(native.events_over(len(grid)), np.array(grid)[None, :], xs, zs, pp)[0]
     # a crossing function exactly 0 where the stretch starts crosses where it leaves 0 (a
     # state held at 0 until a time event, then moving: the strict relation on it changes, as
@@ -194,6 +197,15 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
         keep(tj, xs[:, j], zs[:, j], pp)
         g = last_side(g, g_all[:, j])
     return grid[-1], xs[:, -1], zs[:, -1], modes
+
+
+def _tears_at(native, ts, xs, zs, pp):
+    """The tears at the samples (t, x), solved anew where Newton converges with the branches
+    held (past a crossing it may not: there IDAS's own stay)."""
+    if not len(zs):
+        return zs
+    solved_tears, solved = evaluate(native.tear_solver(len(ts)), ts[None, :], xs, zs, pp)
+    return np.where(solved.ravel()[None, :] != 0, solved_tears, zs)
 
 
 def _agreed(loop, t, x, side, i, crossed) -> float:
@@ -450,6 +462,7 @@ def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
             native, LOCATE_POINTS, s, width * _xdot(native, a, *at, pp)) if retry else locate,
             a, *at, np.concatenate([pp, [a, width]]),
             f"locating an event between t = {a:g} and {ts[-1]:g} s")
+        zs = _tears_at(native, ts, xs, zs, pp)  # as in _until_event
         return xs, zs, evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
 
     return _bracketed(a, b, (xa, za), points, g_a, changed, tolerance, crossed)
