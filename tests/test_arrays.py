@@ -186,3 +186,12 @@ def test_a_default_list_that_misfits_its_size_counts_only_where_it_is_used(cli, 
     assert r.code == 1
     assert "table.spec:4:20: error: `ys` has 3 elements, but 2 values are given" in r.err
     assert "bad.spec:2:21: note: the instance `t` gives `ys` no value of its own" in r.err
+
+
+def test_an_init_of_a_whole_array_of_one_element(cli, write):
+    """`init x = x0;` for arrays of size 1 (a const size that happens to be 1) takes x0[1]."""
+    path = write("one.spec", "component A { const n = 1; param x0[n] = 0.5; var x[n]; "
+                 "der(x[1]) = -x[1]; init x = x0; simulate { stop = 1; output = 1; } }\n")
+    r = cli("run", path)
+    assert r.code == 0, r.err
+    assert "x[1] = 0.18394" in r.out  # 0.5*exp(-1)

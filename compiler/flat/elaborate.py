@@ -520,9 +520,9 @@ class _Unroller(_Paths):
             elif isinstance(stmt, ast.Init):
                 target = self.path(stmt.target, env)
                 elements = self.whole(target)
+                array = elements != [target]  # a whole array, of one element too
                 for k, element in enumerate(elements, start=1):
-                    value = self.expr(stmt.value, env, (len(elements), k)
-                                      if len(elements) > 1 else None)
+                    value = self.expr(stmt.value, env, (len(elements), k) if array else None)
                     v.inits.append(ast.Init(element, value, stmt.span))
             elif isinstance(stmt, ast.Relation):
                 v.relations.append(replace(
