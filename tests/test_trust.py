@@ -286,3 +286,12 @@ def test_a_tear_crossing_while_the_states_rest_is_located_in_time(backend):
     # z = 15 where 15 + 0.1*sin(15) = 25*sin(pi*t/2); on from there to the end
     t_on = brentq(lambda t: 25 * math.sin(math.pi * t / 2) - 15 - 0.1 * math.sin(15), 0.3, 0.5)
     assert np.ravel(r["x"])[-1] == pytest.approx(1 - t_on, abs=1e-6)
+
+
+def test_a_state_reinit_onto_its_threshold_leaves_it_on_the_native_backend():
+    native = run(HERE / "reinit_onto_threshold.spec", "native")
+    python = run(HERE / "reinit_onto_threshold.spec", "python")
+    assert native.fallback is None and native.backend == "CVODES"
+    assert [len(e) for e in native.events] == [len(e) for e in python.events]
+    assert np.ravel(native["stopped"])[-1] == 0
+    assert np.ravel(native["s"])[-1] == pytest.approx(np.ravel(python["s"])[-1], rel=1e-4)

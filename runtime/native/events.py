@@ -376,14 +376,21 @@ def _bracketed(a, b, at, points, g_a, changed, tolerance, crossed):
     crossing functions there, each round narrowing the bracket to the first point where one
     crosses, until it is no longer than `tolerance`. (its time, the states and tears there,
     which crossing)."""
+    crossed_at_b = None  # the states and tears at b where a round saw the crossing there
     while True:
         ts = a + (b - a) * np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS
         ts[-1] = b
         xs, zs, g_all = points(a, ts, at)
         hit = next(((j, now[0]) for j in range(LOCATE_POINTS)
                     if (now := [i for i in changed if crossed(g_a[i], g_all[i, j])])), None)
-        if hit is None:  # no crossing before b on the finer points: the event is at b
-            return b, xs[:, -1], zs[:, -1], changed[0]
+        if hit is None:
+            # no crossing before b on the finer points: the event is at b. Where this round,
+            # integrated over a shorter way, put a crossing function exactly back onto 0 (a
+            # state `reinit` onto the threshold moves less than an ulp there), the states are
+            # those of the round that saw it cross at b
+            onto = crossed_at_b is not None and any(g_all[i, -1] == 0 for i in changed)
+            x_b, z_b = crossed_at_b if onto else (xs[:, -1], zs[:, -1])
+            return b, x_b, z_b, changed[0]
         j, first = hit
         lo = ts[j - 1] if j else a
         if ts[j] - lo <= tolerance or b - a <= tolerance:
@@ -391,6 +398,7 @@ def _bracketed(a, b, at, points, g_a, changed, tolerance, crossed):
         if j:
             at = (xs[:, j - 1], zs[:, j - 1])
         a, b = lo, float(ts[j])
+        crossed_at_b = (xs[:, j], zs[:, j])
 
 
 STRETCH = 1024  # samples a stretch of the native event loop integrates at most
