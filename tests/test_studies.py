@@ -183,6 +183,17 @@ def test_resume_refuses_a_study_whose_host_module_changed(tmp_path):
 # ---- a real cluster ----------------------------------------------------------------------------
 
 
+def _scheduler_address(file: Path, deadline: float) -> str:
+    """The address the scheduler writes into its file: the file appears before its contents
+    (Dask does not write it atomically), so it is read until it parses."""
+    while time.time() < deadline:
+        try:
+            return json.loads(file.read_text())["address"]
+        except (FileNotFoundError, json.JSONDecodeError, KeyError):
+            time.sleep(0.1)
+    raise TimeoutError(f"the Dask scheduler wrote no address into {file} within 60 s")
+
+
 @pytest.fixture
 def cluster(tmp_path):
     """A scheduler and two workers on 127.0.0.1, started as a user starts them."""
@@ -194,10 +205,7 @@ def cluster(tmp_path):
                                    str(file)], stdout=subprocess.DEVNULL,
                                   stderr=subprocess.DEVNULL, env=env)]
     try:
-        deadline = time.time() + 60
-        while not file.exists() and time.time() < deadline:
-            time.sleep(0.1)
-        address = json.loads(file.read_text())["address"]
+        address = _scheduler_address(file, time.time() + 60)
         for _ in range(2):
             processes.append(subprocess.Popen(
                 [str(BIN / "dask"), "worker", address, "--nworkers", "1", "--nthreads", "1",
