@@ -177,9 +177,11 @@ def _until_event(native, loop, t, x, z, modes, edge, times, params, keep, tears_
     # a crossing function exactly 0 where the stretch starts crosses where it leaves 0 (a
     # state held at 0 until a time event, then moving: the strict relation on it changes, as
     # on the Python backend); where it only drifts within atol of 0 (a speed `reinit` to 0
-    # on a stop, moved by the round-off of the tears), it is on the side it drifts to: else
-    # the round-off would fire the event again
-    g = np.where((g_before == 0) & (np.abs(g_all[:, 0]) <= s.atol), g_all[:, 0], g_before)
+    # on a stop, moved by the round-off of the tears), it is on the side it drifts to (else
+    # the round-off would fire the event again), and so at the run's start itself, where the
+    # start's branches were taken at the right limit, as the Python backend takes them
+    on_side = (np.abs(g_all[:, 0]) <= s.atol) | (t <= s.start)
+    g = np.where((g_before == 0) & on_side, g_all[:, 0], g_before)
     for j, tj in enumerate(grid):
         changed = [i for i in loop.watched if crossed(g[i], g_all[i, j])]
         if changed:
