@@ -283,12 +283,6 @@ def test_new_reserved_words(cli, write):
     assert "reserved word since version 3" in first(r)[2]
 
 
-def test_the_fmu_refuses_the_v3_discrete_features_by_name(cli, write, tmp_path):
-    r = cli("export", write("t.spec", THERMOSTAT), "--fmi", "2.0", "-o", tmp_path / "t.fmu")
-    assert r.code == 1
-    assert "cannot be exported as an FMU yet" in r.err and "discrete equations" in r.err
-
-
 ROOM = """
 import blocks;
 component Room {

@@ -135,6 +135,33 @@ def test_an_input_the_component_leaves_open(cli, write, tmp_path):
         assert np.allclose(result["y"], exact, rtol=1e-4, atol=1e-6), kind
 
 
+def test_a_relation_of_parameters_alone_in_a_default_and_an_init(cli, write, tmp_path):
+    # an `if` of parameters in a default that follows others and in an init: the FMU takes
+    # the branch its parameters give (it once read the relation as an event's mode before
+    # the start had captured any: always the else branch), also after the importer sets them
+    path = write("fill.spec", """
+    component Fill {
+        param p0 = 4e6;
+        param p_start = 8e6;
+        param V_start = (if p_start > p0 then 1 else 2);
+        var V, W;
+        der(V) = -1;
+        der(W) = 0;
+        init V = V_start;
+        init W = if p0 > 1e6 then 10 else 20;
+        simulate { stop = 1; output = 0.5; record = (V, W); }
+    }
+    """)
+    fmu = tmp_path / "fill.fmu"
+    assert cli("export", path, "--fmi", "2.0", "-o", fmu).code == 0
+    for kind in ("ModelExchange", "CoSimulation"):
+        for values, v0, w0 in (({}, 1, 10), ({"p_start": 1e6}, 2, 10), ({"p0": 1e5}, 1, 20)):
+            result = fmpy.simulate_fmu(str(fmu), fmi_type=kind, start_values=values,
+                                       output=["V", "W"], output_interval=0.5)
+            assert np.allclose(result["V"], v0 - result["time"], atol=1e-9), (kind, values)
+            assert np.allclose(result["W"], w0), (kind, values)
+
+
 def test_without_a_compiler_the_fmu_holds_the_sources(cli, tmp_path, monkeypatch):
     monkeypatch.setenv("PATH", str(tmp_path))
     monkeypatch.delenv("CC", raising=False)

@@ -5,9 +5,11 @@ generated module (the plan emitted; see opening: the variables the component lea
 undetermined are the FMU's inputs) is traced into CasADi expressions as the native backend
 traces it, the parameters too, and CasADi writes the model's functions as C (model.c). A C
 wrapper (fmi2.c.j2) implements the FMI 2.0 API on them: the loop blocks' tears solved
-by Newton's method at every evaluation, the `if` modes held between events, the start problem,
-and a Rosenbrock method for Co-Simulation. Where a C compiler is present, the binary for this
-platform is built; without one the FMU holds the sources only.
+by Newton's method at every evaluation, the `if` modes held between events, the event
+iteration of the `when`s and the discrete equations round by round as the runtime's event loop
+has it, the start problem, and a Rosenbrock method for Co-Simulation. Integer and Boolean
+parameters and discrete variables are the FMU's Integers and Booleans. Where a C compiler is
+present, the binary for this platform is built; without one the FMU holds the sources only.
 """
 
 from __future__ import annotations
@@ -50,7 +52,6 @@ def export(file: str, component: str | None, path: str, kinds=("me", "cs"), lib=
     """The FMU of `component` of `file` (packages also from the library directories `lib`)."""
     _refuse_hosts(file, component, lib)
     model = compile_bench(file, component, [], None, lib=lib).module
-    _refuse_v3_discrete(model)
     graph = _Graph(model)
     identifier = "".join(ch if ch.isalnum() or ch == "_" else "_" for ch in model.COMPONENT)
     work = tempfile.mkdtemp(prefix="polesynth-fmu-")
@@ -87,34 +88,20 @@ def _refuse_hosts(file: str, component: str | None, lib) -> None:
                     "which the FMU's C does not keep; run it with `polesynth run`", span)
 
 
-def _refuse_v3_discrete(model) -> None:
-    """The discrete part of language v3 that the FMU's C does not carry yet, refused by name
-    (never a silently different FMU): discrete equations, `elsewhen`, `when {...}` lists,
-    `when initial()`, `pre`/`edge`/`change` in `when` conditions, and Integer and Boolean
-    variables and parameters (an FMU declares each with its type)."""
-    features = []
-    if model.DISCRETE_EQUATIONS:
-        _, text, place = model.DISCRETE_EQUATIONS[0]
-        features.append(f"discrete equations (`{text}`, line {place[1]})")
-    statements = [statement for statement, _, _ in model.BRANCHES]
-    if any(branch for _, branch, _ in model.BRANCHES):
-        features.append("`elsewhen`")
-    if len(set(statements)) < len(statements):
-        features.append("`when {...}` lists of conditions")
-    rows = zip(model.WHENS, model.BRANCHES)
-    if any(at_start and sample is None for (_, _, sample, _), (_, _, at_start) in rows):
-        features.append("`when initial()`")
-    if any("pre(" in text for text, _, _, _ in model.WHENS):
-        features.append("`pre`, `edge` or `change` in a `when` condition")
-    if model.TYPES:
-        features.append("Integer and Boolean variables and parameters ("
-                        + ", ".join(f"`{n}`" for n in list(model.TYPES)[:3]) + ")")
-    if features:
-        raise error("the model cannot be exported as an FMU yet: the FMU's C does not carry "
-                    + "; ".join(features) + " (language v3); run it with `polesynth run`")
-
-
 # ---- the graph -----------------------------------------------------------------------------------
+
+
+class _Round:
+    """The `want` of a traced round of the event iteration: "round", and `want == "initial"`
+    (what initial() is in a round) the symbol of the C's flag instead of a constant."""
+
+    def __init__(self, initial):
+        self.initial = initial
+
+    def __eq__(self, other):
+        return self.initial if other == "initial" else other == "round"
+
+    __hash__ = None
 
 
 class _Graph:
@@ -143,7 +130,7 @@ class _Graph:
         self.settings = settings
         self.steady = settings.init == "steady"
 
-        t = ca.SX.sym("t")
+        t, initial = ca.SX.sym("t"), ca.SX.sym("initial")
         x = ca.SX.sym("x", len(model.STATES))
         theta = ca.SX.sym("theta", len(self.independent) + len(self.derived))
         u = ca.SX.sym("u", len(self.inputs))
@@ -157,19 +144,22 @@ class _Graph:
         given = {**independent, **{n: theta[len(self.independent) + k]
                                    for k, n in enumerate(self.derived)}, **bench_values}
         try:
+            trace.holding = False
             following = namespace["parameters"]({**independent, **bench_values})
             p = namespace["parameters"](given)
             x0 = namespace["initial_state"](p)
+            samples = namespace["samples"](p)
+            trace.holding = True
             bound = namespace["bind"](p)
             env = trace_module.bound_env(bound)
             derivatives, records = namespace["evaluate"](env, t, ca.vertsplit(x), "record")
-            crossings, conditions, actions = [], [], []
+            crossings, conditions, rounds = [], [], ([], [], [])
             if model_api.has_events(model):
                 trace.again = True
                 crossings, conditions = namespace["evaluate"](env, t, ca.vertsplit(x), "events")
-            if model.WHENS:
-                actions = namespace["evaluate"](env, t, ca.vertsplit(x), "actions")
-            samples = namespace["samples"](p)
+            if model.WHENS or model.DISCRETE_EQUATIONS:
+                trace.again = True
+                rounds = namespace["evaluate"](env, t, ca.vertsplit(x), _Round(initial))
             start = None
             if model.START_EQUATIONS and model.START_FREE:
                 trace.again = True
@@ -215,10 +205,19 @@ class _Graph:
             fn("f_x0", [ca.vertcat(*[sx(v) for v in x0]) if len(x0) else ca.SX(0, 1)]),
             fn("f_cond", [ca.vertcat(*[sx(c) for c in conditions]) if conditions
                           else ca.SX(0, 1)]),
-            fn("f_act", [ca.vertcat(*[sx(v) for values in actions for v in values])
-                         if any(len(v) for v in actions) else ca.SX(0, 1)]),
         ]
-        # what each value of f_act does: (its `when`, the state it sets, or -1: terminate)
+        # a round of the event iteration (model_api's "round"; initial() the flag `initial`,
+        # true in the start instant's): the discrete equations' values with the round's `pre`
+        # values (the states before it), the `when` conditions after them, the values the
+        # bodies assign
+        values, now, actions = rounds
+        out = [sx(v) for v in values] + [sx(c) for c in now] + \
+            [sx(v) for row in actions for v in row]
+        self.functions.append(ca.Function(
+            "f_round", args + [initial], [ca.densify(ca.vertcat(*out)) if out else ca.SX(0, 1)],
+            names + ["initial"], ["out0"], {"cse": True}))
+        # what each value the bodies assign (f_round's last) does: (its `when`, the state it
+        # sets, or -1: terminate)
         self.actions = [(k, target if kind != "terminate" else -1)
                         for k, (_, _, _, acts) in enumerate(model.WHENS)
                         for kind, target, _ in acts]
@@ -249,6 +248,27 @@ class _Graph:
         # affine in the tears, with the `if`s' branches held (as between events): one step
         self.linear = not trace.tears or not ca.depends_on(Jz, z)
         self.record = list(model.RECORD)
+        # f_out's values: the recorded ones, then the residuals and scales of the LEFTOVERS
+        self.nr = len(records)
+        self.typed = self.typed_variables(model)
+
+    def typed_variables(self, model) -> dict[str, tuple[str, int, int]]:
+        """The Integer and Boolean parameters and discrete variables: name -> (type, value
+        reference in its type's numbering, where its value is: k >= 0 theta[k], else
+        x[-1 - k]), parameters first."""
+        places = {n: k for k, n in enumerate(self.independent + self.derived)}
+        places.update({n: -1 - k for k, n in enumerate(model.STATES)})
+        out, counts = {}, {"Integer": 0, "Boolean": 0}
+        for name in sorted((n for n in model.TYPES if n in places),
+                           key=lambda n: (places[n] < 0, abs(places[n]))):
+            kind, place = model.TYPES[name], places[name]
+            if kind == "Integer" and place >= 0 and abs(self.theta_start[place]) > 2**31 - 1:
+                raise error(f"Integer parameter `{name}` = {self.theta_start[place]:.0f} does "
+                            "not fit an FMU's Integer (fmi2Integer, 32 bits): give it a "
+                            "smaller default")
+            out[name] = (kind, counts[kind], place)
+            counts[kind] += 1
+        return out
 
     def generate_c(self, folder: str, identifier: str, spec: str, model) -> None:
         ca = self.ca
@@ -274,7 +294,7 @@ class _Graph:
                 discrete=list(model.DISCRETE), nominals=_c_list(self.nominals),
                 continuous=[k for k in range(self.nx) if k not in set(model.DISCRETE)],
                 theta_size=len(self.independent) + len(self.derived),
-                nu=len(self.inputs), nr=len(self.record), nm=self.nm, ni=self.ni, ns=ns,
+                nu=len(self.inputs), nr=self.nr, nm=self.nm, ni=self.ni, ns=ns,
                 nf=ns + self.nz, na=self.nx + self.nz,
                 sz_arg=max(s[0] for s in sizes), sz_res=max(s[1] for s in sizes),
                 sz_iw=max(s[2] for s in sizes), sz_w=max(s[3] for s in sizes),
@@ -290,9 +310,30 @@ class _Graph:
                 start_free=", ".join(str(k) for k in self.start_free) or "0",
                 steady=int(self.steady), rtol=repr(self.settings.rtol),
                 atol=repr(self.settings.atol),
-                out_index=", ".join(str(k) for _, k in outputs) or "0", nout=len(outputs))
+                out_index=", ".join(str(k) for _, k in outputs) or "0", nout=len(outputs),
+                **self.tables(model))
         with open(os.path.join(folder, "fmi2.c"), "w") as f:
             f.write(text)
+
+    def tables(self, model) -> dict:
+        """What the C needs besides the functions and the sizes: for the event iteration the
+        state each discrete equation sets (in a round's order), each `when` row's statement
+        (numbered from 0), branch and whether it may fire at the start, and the texts its
+        errors name; where each Integer and Boolean is, by its value reference."""
+        statements = {s: k for k, s in enumerate(dict.fromkeys(s for s, _, _ in model.BRANCHES))}
+        return dict(
+            int_ref=[ref for kind, _, ref in self.typed.values() if kind == "Integer"],
+            bool_ref=[ref for kind, _, ref in self.typed.values() if kind == "Boolean"],
+            nde=len(model.DISCRETE_EQUATIONS),
+            eq_target=[index for index, _, _ in model.DISCRETE_EQUATIONS],
+            nstatements=len(statements),
+            w_statement=[statements[s] for s, _, _ in model.BRANCHES],
+            w_branch=[b for _, b, _ in model.BRANCHES],
+            w_at_start=[int(bool(a)) for _, _, a in model.BRANCHES],
+            when_text=[_c_string(text) for text, _, _, _ in model.WHENS],
+            when_place=[_c_string(f"{place[0]}:{place[1]}") if place else '""'
+                        for _, place, _, _ in model.WHENS],
+            state_name=[_c_string(n) for n in model.STATES])
 
     def output_columns(self, model) -> list[tuple[str, int]]:
         """The recorded outputs that are none of the states, derivatives and inputs: (name, its
@@ -306,6 +347,13 @@ class _Graph:
 def defaults_stop(model, p) -> float:
     raw = model.settings(p)
     return float(raw.get("stop", float(raw.get("start", 0.0)) + 1.0))
+
+
+def _c_string(text: str) -> str:
+    """A C string literal of `text` (its UTF-8 bytes; quotes, backslashes, `?` and the bytes
+    outside printable ASCII escaped)."""
+    return '"' + "".join(chr(b) if 32 <= b < 127 and chr(b) not in '"\\?' else f"\\{b:03o}"
+                         for b in text.encode()) + '"'
 
 
 def _c_list(values) -> str:
@@ -348,6 +396,12 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
     rows, index = [], {}
 
     def variable(name, vr, causality, variability, real, initial=None, description=None):
+        kind = "Real"
+        if name in graph.typed:  # its type's own value reference; a start, no unit
+            kind, vr, place = graph.typed[name]
+            value = graph.theta_start[place] if place >= 0 else None
+            real = "" if value is None else f' start="{int(value)}"' if kind == "Integer" \
+                else f' start="{"true" if value else "false"}"'
         index[name] = len(rows) + 1
         attributes = f'name={quoteattr(name)} valueReference="{vr}" causality="{causality}" ' \
                      f'variability="{variability}"'
@@ -356,7 +410,7 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
         text = description if description is not None else docs.get(name, "")
         if text:
             attributes += f" description={quoteattr(text)}"
-        rows.append(f"    <ScalarVariable {attributes}>\n      <Real{real}/>\n"
+        rows.append(f"    <ScalarVariable {attributes}>\n      <{kind}{real}/>\n"
                     "    </ScalarVariable>")
 
     def unit(name):
@@ -396,7 +450,7 @@ def model_description(model, graph: _Graph, identifier: str, kinds) -> str:
                        if k not in discrete]
     initial_rows = sorted(set(output_rows + derivative_rows + [
         index[s] for k, s in enumerate(model.STATES) if k not in discrete]))
-    used_units = sorted({units[n] for n in index if n in units})
+    used_units = sorted({units[n] for n in index if n in units and n not in graph.typed})
     p = model.parameters({})
     s = graph.settings
     title = model.TITLE

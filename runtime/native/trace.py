@@ -45,6 +45,10 @@ class Trace:
         self.modes: dict = {}          # watched relation as written -> its parameter
         self.mode_values: list = []    # each watched relation's expression, in that order
         self.again = False             # tracing the code a second time
+        # relations are held between events in the model's equations; in the parameters' and
+        # the start values' code (of parameters alone, no event moves them) they are taken as
+        # they are: held, they would read the modes before the start has captured any
+        self.holding = True
 
     # the runtime's functions, as the generated code calls them
     def solve_block(self, fn, env, start, info: BlockInfo, t, checks=None, floats=None):
@@ -72,6 +76,8 @@ class Trace:
     def mode(self, key, value):
         """A watched relation: a parameter of the graph, fixed between events as on the
         Python backend (its value at the last event)."""
+        if not self.holding:
+            return value
         if key not in self.modes:
             self.modes[key] = self.ca.SX.sym(f"mode{len(self.modes)}")
             self.mode_values.append(value)
