@@ -176,8 +176,8 @@ def test_switches_open_and_close_on_their_control(simulate):
         connect(closing.n, r1.p);
         connect(opening.n, r2.p);
         connect(r1.n, r2.n, source.n, g.p);
-        closing.control = step(time, 0.5);
-        opening.control = step(time, 0.5);
+        closing.control = time >= 0.5;
+        opening.control = time >= 0.5;
         simulate { stop = 1; output = 0.01; record = (r1.i, r2.i); }""")
     before, after = c["time"] < 0.5, c["time"] > 0.5
     assert close(c["r1.i"][before], 0, 1e-3) and close(c["r1.i"][after], 1, 1e-5)

@@ -242,22 +242,22 @@ component IdealGTOThyristor extends IdealSemiconductor {
     off = s < 0 or not fire;
 }
 
-/// An ideal switch that opens when its input `control` is 1: a resistance `Ron` closed, a
-/// conductance `Goff` open.
+/// An ideal switch that opens when its Boolean input `control` is true (the MSL's
+/// Ideal.IdealOpeningSwitch): a resistance `Ron` closed, a conductance `Goff` open.
 component IdealOpeningSwitch extends OnePort {
     param Ron = 1e-5 [Ohm] "resistance when closed";
     param Goff = 1e-5 [S] "conductance when open";
-    var control [1] "1: open, 0: closed (the input)";
-    i = (if control > 0.5 then Goff*v else v/Ron);
+    discrete Boolean control [1] "true: open, false: closed (the input)";
+    i = (if control then Goff*v else v/Ron);
 }
 
-/// An ideal switch that closes when its input `control` is 1: a conductance `Goff` open, a
-/// resistance `Ron` closed.
+/// An ideal switch that closes when its Boolean input `control` is true (the MSL's
+/// Ideal.IdealClosingSwitch): a conductance `Goff` open, a resistance `Ron` closed.
 component IdealClosingSwitch extends OnePort {
     param Ron = 1e-5 [Ohm] "resistance when closed";
     param Goff = 1e-5 [S] "conductance when open";
-    var control [1] "1: closed, 0: open (the input)";
-    i = (if control > 0.5 then v/Ron else Goff*v);
+    discrete Boolean control [1] "true: closed, false: open (the input)";
+    i = (if control then v/Ron else Goff*v);
 }
 
 /// An ideal two-way switch (the MSL's Ideal.IdealTwoWaySwitch): the Boolean `control` connects

@@ -1,15 +1,6 @@
 import electrical;
 import thermal;
-
-/// An on-off controller with hysteresis: `y` turns 0 where `u` rises above `reference +
-/// bandwidth/2` and 1 where it falls below `reference - bandwidth/2`.
-component OnOffController {
-    param bandwidth = 0.1;
-    var u "the measured value", reference;
-    discrete y = 1 "on (1) or off (0)";
-    when u > reference + bandwidth/2 { y := 0; }
-    when u < reference - bandwidth/2 { y := 1; }
-}
+import blocks;
 
 /// Modelica.Thermal.HeatTransfer.Examples.ControlledTemperature: a heating resistor held near
 /// a rising reference temperature by an on-off controller with hysteresis, which switches its
@@ -31,10 +22,10 @@ component ControlledTemperature {
     connect(idealSwitch.n, resistor.p);
     init heatCapacitor.T = TAmb;
 
-    OnOffController onOffController(bandwidth = TDif);
+    blocks.OnOffController onOffController(bandwidth = TDif);
     onOffController.reference = 25 + 25*ramp(time, 2, 8);   // degC
     onOffController.u = resistor.T - 273.15;                 // the sensor, in degC
-    idealSwitch.control = 1 - onOffController.y;             // open while off
+    idealSwitch.control = not onOffController.y;             // open while off
     simulate {
         start = 0;
         stop = 10;

@@ -75,7 +75,7 @@ component SwitchWithArc {
     connect(constantVoltage2.n, ground2.p);
     connect(switch2.n, inductor2.p);
     connect(constantVoltage2.p, switch2.p);
-    switch1.control = booleanPulse.y;
+    switch1.control = booleanPulse.y > 0.5;
     switch2.control = booleanPulse.y;
     init inductor1.i = 0;
     init inductor2.i = 0;
