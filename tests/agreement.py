@@ -203,7 +203,12 @@ def compare(reference: Run, run: Run, time_tolerance: float, atol: float = 0.0) 
     near = np.zeros(len(reference.times), dtype=bool)
     for k, ref_events in enumerate(reference.events or []):
         if run.events is not None:
-            events = run.events[k]
+            # events closer together than the time tolerance are one instant to it: where the
+            # Python backend meets a relation exactly at 0 (a speed at rest when a stuck mass
+            # breaks away) it fires again a round-off later, where the native loop takes the
+            # relation as it leaves 0 in the same instant
+            events, ref_events = (_instants(e, time_tolerance) for e in (run.events[k],
+                                                                          ref_events))
             if len(events) != len(ref_events):
                 return (f"member {k}: {len(events)} events, the reference {len(ref_events)}"
                         + _first_difference(events, ref_events, time_tolerance))
@@ -235,6 +240,15 @@ def compare(reference: Run, run: Run, time_tolerance: float, atol: float = 0.0) 
                     f"{values[i, k]:.6g} against {ref[i, k]:.6g} ({used[i, k]:.3g} of the "
                     "tube)" + (f", member {k}" if used.shape[1] > 1 else ""))
     return None
+
+
+def _instants(events, tolerance) -> list[float]:
+    """The events, each run of events within `tolerance` of its first one as that one."""
+    out: list[float] = []
+    for t in events:
+        if not out or t - out[-1] > tolerance:
+            out.append(t)
+    return out
 
 
 def _first_difference(events, ref_events, tolerance) -> str:
