@@ -35,6 +35,13 @@ class SpecPrinter(StrPrinter):
             out = f"(if {self._print(cond)} then {self._print(value)} else {out})"
         return out
 
+    def _print_Relational(self, expr):
+        if expr.rel_op in ("==", "!="):  # sympy's own text is Eq(a, b) and Ne(a, b)
+            level = PRECEDENCE["Relational"]
+            return f"{self.parenthesize(expr.lhs, level)} {expr.rel_op} " \
+                f"{self.parenthesize(expr.rhs, level)}"
+        return super()._print_Relational(expr)
+
     def _print_And(self, expr):
         return " and ".join(self.parenthesize(a, PRECEDENCE["And"]) for a in expr.args)
 

@@ -9,6 +9,7 @@ import pytest
 
 from conftest import SPECS
 from polesynth.compiler.flat.flatten import flatten
+from polesynth.compiler.flat.spec_text import expr_text
 from polesynth.compiler.front.resolve import load_program
 
 CIRCUIT = """
@@ -73,3 +74,19 @@ def test_a_modifier_reaches_the_instance_parameter(write, pins):
     system = system_of(write, CIRCUIT)
     assert "r.R" in system.params and "c.C" in system.params
     assert str(system.params["src.U"].value) == "U"
+
+
+def test_equalities_read_as_the_spec_writes_them(write):
+    # the plan, the event log and the messages show `a == b` and `a != b`, not sympy's Eq/Ne
+    system = system_of(write, """
+    component Modes {
+        discrete Integer mode;
+        discrete Boolean moving;
+        var v;
+        der(v) = 1;
+        moving = pre(mode) == 1 or v != 0;
+        when moving { mode := 1; }
+    }
+    """)
+    (equation,) = system.discrete_equations
+    assert expr_text(equation.value) in ("pre(mode) == 1 or v != 0", "v != 0 or pre(mode) == 1")
