@@ -5,11 +5,12 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 
 import numpy as np
 import pytest
 
-from conftest import ROOT, SPECS, values
+from conftest import ROOT, SPECS, read_csv, values
 from test_diagnostics import first
 
 CASES = ROOT / "tests" / "specs" / "servovalve_cases.spec"
@@ -286,3 +287,21 @@ def test_the_spool_rests_on_its_end_stop(cli, tmp_path):
     hits = data["events_time"][(data["events_member"] == 0)
                                & np.char.startswith(data["events_what"], "when")]
     assert len(hits) == 1 and 0.009 < hits[0] < 0.0095
+
+
+def test_the_datasheet_servovalve_fitted_to_the_papers(cli, tmp_path):
+    # docs/servovalve.md: the rated flow and the -90 deg frequency of the datasheet valve,
+    # fitted to a step of the paper's physical valve in the same circuit
+    paper = tmp_path / "paper.csv"
+    r = cli("run", SPECS / "servovalve" / "flow_step.spec", "--out", paper)
+    assert r.code == 0 and "on the Python backend" not in r.err, r.err
+    header, data = read_csv(paper)
+    steady_flow = data[-1, header.index("q")]
+    r = cli("fit", SPECS / "servovalve" / "datasheet_step.spec", "--data", paper, "--param",
+            "Q_r=1e-3:1e-4:1e-2", "--param", "f90=100:10:1000", "--param", "D=0.7:0.1:2")
+    assert r.code == 0, r.err
+    fitted = {m[1]: float(m[2]) for m in re.finditer(r"^  (\w+)\s+= (\S+)", r.out, re.M)}
+    # the valve's flow is linear in its current: at 0.05 A, the flow at 0.04 A over 0.8
+    assert fitted["Q_r"] == pytest.approx(steady_flow / 0.8, rel=0.01)
+    # the paper's valve lags 90 deg at 145.9 Hz under a +-8 V sine (docs/servovalve.md)
+    assert fitted["f90"] == pytest.approx(145.9, rel=0.1)
