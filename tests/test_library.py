@@ -74,7 +74,7 @@ def test_rl_circuit_and_sensors(simulate):
 def test_signal_sources_give_their_waveforms(simulate):
     c = simulate("""
         electrical.RampVoltage ramp(V = 2, duration = 0.4, offset = 1, startTime = 0.2);
-        electrical.PulseVoltage pulse(V = 3, width = 0.1, period = 0.25, startTime = 0.05);
+        electrical.PulseVoltage pulse(V = 3, width = 40, period = 0.25, startTime = 0.05);
         electrical.SineCurrent sine(I = 2, f = 2, phase = 0.5, startTime = 0.1);
         electrical.StepCurrent stepI(I = 4, offset = 1, startTime = 0.3);
         electrical.Resistor r1(R = 1);

@@ -18,8 +18,8 @@ fn exlin(x, maxexp) = if noEvent(x > maxexp) then exp(maxexp)*(1 + x - maxexp)
 component OnePort {
     var v [V] "voltage drop from p to n", i [A] "current from p to n", v_p [V] "potential of p",
         i_p [A] "current into p", v_n [V] "potential of n", i_n [A] "current into n";
-    pole p = (v_p, flow i_p);
-    pole n = (v_n, flow i_n);
+    pole p = (v_p, flow i_p) at left;
+    pole n = (v_n, flow i_n) at right;
     v = v_p - v_n;
     i = i_p;
     i_p + i_n = 0;
@@ -35,7 +35,7 @@ component ConditionalHeatPort extends OnePort {
     var LossPower [W] "loss power leaving the component via heatPort",
         T_heatPort [K] "temperature of the element", heatPort_T [K] "temperature of heatPort",
         heatPort_Q_flow [W] "heat flow into the element at heatPort";
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     T_heatPort = heatPort_T;
     0 = if useHeatPort then heatPort_Q_flow + LossPower else heatPort_T - T;
 }
@@ -46,10 +46,10 @@ component TwoPort {
     var v1 [V] "voltage drop of port 1", i1 [A] "current into p1", v2 [V] "voltage drop of port 2",
         i2 [A] "current into p2", v_p1 [V], i_p1 [A], v_n1 [V], i_n1 [A], v_p2 [V], i_p2 [A],
         v_n2 [V], i_n2 [A];
-    pole p1 = (v_p1, flow i_p1);
-    pole n1 = (v_n1, flow i_n1);
-    pole p2 = (v_p2, flow i_p2);
-    pole n2 = (v_n2, flow i_n2);
+    pole p1 = (v_p1, flow i_p1) at left;
+    pole n1 = (v_n1, flow i_n1) at left;
+    pole p2 = (v_p2, flow i_p2) at right;
+    pole n2 = (v_n2, flow i_n2) at right;
     v1 = v_p1 - v_n1;
     v2 = v_p2 - v_n2;
     i1 = i_p1;
@@ -160,7 +160,7 @@ component Transformer extends TwoPort {
 /// The reference potential, 0 V.
 component Ground {
     var v [V], i [A];
-    pole p = (v, flow i);
+    pole p = (v, flow i) at top;
     v = 0;
 }
 
@@ -172,7 +172,7 @@ component HeatingResistor extends OnePort {
     param alpha = 0 [1/K] "temperature coefficient of the resistance";
     var R [Ohm] "resistance", T [K] "temperature of the heat port",
         Q [W] "heat flow into the heat port";
-    pole heatPort = (T, flow Q);
+    pole heatPort = (T, flow Q) at bottom;
     R = R_ref*(1 + alpha*(T - T_ref));
     v = R*i;
     Q = -v*i;
@@ -275,10 +275,10 @@ component IdealTwoWaySwitch {
         s1 [1] "position on the characteristic of p--n1", s2 [1] "... of p--n2",
         LossPower [W] "loss power leaving the component via heatPort",
         T_heatPort [K] "temperature of the element", heatPort_T [K], heatPort_Q_flow [W];
-    pole p = (v_p, flow i_p);
-    pole n1 = (v_n1, flow i_n1);
-    pole n2 = (v_n2, flow i_n2);
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole p = (v_p, flow i_p) at left;
+    pole n1 = (v_n1, flow i_n1) at right;
+    pole n2 = (v_n2, flow i_n2) at right;
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     0 = i_p + i_n1 + i_n2;
     v_p - v_n1 = s1*(if control then unitVoltage else Ron*unitCurrent);
     i_n1 = -s1*(if control then Goff*unitVoltage else unitCurrent);
@@ -337,9 +337,9 @@ component OpenerWithArc extends IdealSwitchWithArc {
 component IdealOpAmp3Pin {
     var v_in [V] "voltage between the inputs", v_p [V], i_p [A], v_n [V], i_n [A],
         v_out [V] "output voltage against ground", i_out [A] "current into the output";
-    pole in_p = (v_p, flow i_p);
-    pole in_n = (v_n, flow i_n);
-    pole out = (v_out, flow i_out);
+    pole in_p = (v_p, flow i_p) at left;
+    pole in_n = (v_n, flow i_n) at left;
+    pole out = (v_out, flow i_out) at right;
     v_in = v_p - v_n;
     v_in = 0;
     i_p = 0;
@@ -351,9 +351,9 @@ component IdealOpAmp3Pin {
 component IdealOpAmp {
     var v_in [V] "voltage between the inputs", v_p [V], i_p [A], v_n [V], i_n [A],
         v_out [V] "output voltage against ground", i_out [A] "current into the output";
-    pole p = (v_p, flow i_p);
-    pole n = (v_n, flow i_n);
-    pole out = (v_out, flow i_out);
+    pole p = (v_p, flow i_p) at left;
+    pole n = (v_n, flow i_n) at left;
+    pole out = (v_out, flow i_out) at right;
     v_in = v_p - v_n;
     v_in = 0;
     i_p = 0;
@@ -371,11 +371,11 @@ component IdealOpAmpLimited {
         v_inn [V], i_inn [A], v_out [V] "output voltage against ground",
         i_out [A] "current into the output", v_max [V] "potential of VMax", i_max [A],
         v_min [V] "potential of VMin", i_min [A];
-    pole in_p = (v_inp, flow i_inp);
-    pole in_n = (v_inn, flow i_inn);
-    pole out = (v_out, flow i_out);
-    pole VMax = (v_max, flow i_max);
-    pole VMin = (v_min, flow i_min);
+    pole in_p = (v_inp, flow i_inp) at left;
+    pole in_n = (v_inn, flow i_inn) at left;
+    pole out = (v_out, flow i_out) at right;
+    pole VMax = (v_max, flow i_max) at top;
+    pole VMin = (v_min, flow i_min) at bottom;
     i_inp = 0;
     i_inn = 0;
     i_max = 0;
@@ -406,11 +406,11 @@ component OpAmpLimited {
         p_in [W] "input power", p_out [W] "output power", p_s [W] "supply power",
         i_s [A] "supply current", v_p [V], i_p [A], v_n [V], i_n [A], v_sp [V], i_sp [A],
         v_sn [V], i_sn [A];
-    pole in_p = (v_p, flow i_p);
-    pole in_n = (v_n, flow i_n);
-    pole out = (v_out, flow i_out);
-    pole s_p = (v_sp, flow i_sp);
-    pole s_n = (v_sn, flow i_sn);
+    pole in_p = (v_p, flow i_p) at left;
+    pole in_n = (v_n, flow i_n) at left;
+    pole out = (v_out, flow i_out) at right;
+    pole s_p = (v_sp, flow i_sp) at top;
+    pole s_n = (v_sn, flow i_sn) at bottom;
     vps = if useSupply then v_sp else Vps;
     vns = if useSupply then v_sn else Vns;
     0 = if useSupply then i_sp - i_s else v_sp - vps;
@@ -437,9 +437,9 @@ component LimitedOpAmp {
     param Vns = -15 [V] "negative supply (lower output limit)";
     var v_in [V] "voltage between the inputs", v_p [V], i_p [A], v_n [V], i_n [A],
         v_out [V] "output voltage against ground", i_out [A] "current into the output";
-    pole p = (v_p, flow i_p);
-    pole n = (v_n, flow i_n);
-    pole out = (v_out, flow i_out);
+    pole p = (v_p, flow i_p) at left;
+    pole n = (v_n, flow i_n) at left;
+    pole out = (v_out, flow i_out) at right;
     v_in = v_p - v_n;
     v_out = min(max(V0*v_in, Vns), Vps);
     i_p = 0;
@@ -471,7 +471,7 @@ component Diode extends OnePort {
     var vt_t [V] "temperature voltage", id [A] "diode current", aux [1], auxp [1],
         LossPower [W] "loss power leaving the component via heatPort",
         T_heatPort [K] "temperature of the element", heatPort_T [K], heatPort_Q_flow [W];
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     T_heatPort = heatPort_T;
     0 = if useHeatPort then heatPort_Q_flow + LossPower else heatPort_T - T;
     vt_t = k*T_heatPort/q;
@@ -612,14 +612,15 @@ component RampVoltage extends OnePort {
     v = offset + V*ramp(time, startTime, startTime + duration);
 }
 
-/// A pulse voltage: `offset + V` for `width` in every `period` from `startTime`, else `offset`.
+/// A pulse voltage (the MSL's Sources.PulseVoltage): `offset + V` for `width` percent of every
+/// `period` from `startTime`, else `offset`.
 component PulseVoltage extends OnePort {
-    param V = 1 [V] "height of the pulses";
-    param width = 0.5 [s] "duration of a pulse";
-    param period = 1 [s] "period of the pulses";
-    param offset = 0 [V] "voltage between the pulses";
-    param startTime = 0 [s] "start of the first pulse";
-    v = offset + V*pulse(time, width, period, startTime);
+    param V = 1 [V] "amplitude of the pulse";
+    param width = 50 [1] "width of the pulse in % of the period";
+    param period = 1 [s] "time for one period";
+    param offset = 0 [V] "voltage offset";
+    param startTime = 0 [s] "time offset";
+    v = offset + V*pulse(time, period*width/100, period, startTime);
 }
 
 /// A voltage through a table of `n` points in time, linear between them and held outside
@@ -858,7 +859,7 @@ component CurrentSensor extends OnePort {
 /// current.
 component PotentialSensor {
     var phi [V] "absolute potential (the output)", i [A] "current into the pin";
-    pole p = (phi, flow i);
+    pole p = (phi, flow i) at left;
     i = 0;
 }
 
@@ -869,10 +870,10 @@ component PowerSensor {
     var power [W] "instantaneous power (the output)", v [V] "voltage pv - nv",
         i [A] "current from pc to nc", v_pc [V], i_pc [A], v_nc [V], i_nc [A], v_pv [V],
         i_pv [A], v_nv [V], i_nv [A];
-    pole pc = (v_pc, flow i_pc);
-    pole nc = (v_nc, flow i_nc);
-    pole pv = (v_pv, flow i_pv);
-    pole nv = (v_nv, flow i_nv);
+    pole pc = (v_pc, flow i_pc) at left;
+    pole nc = (v_nc, flow i_nc) at right;
+    pole pv = (v_pv, flow i_pv) at top;
+    pole nv = (v_nv, flow i_nv) at bottom;
     v_pc = v_nc;
     i_pc + i_nc = 0;
     i = i_pc;
