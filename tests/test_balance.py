@@ -327,3 +327,30 @@ def test_the_servovalve_is_balanced(cli):
     assert r.code == 0, r.err
     c = counts(r)
     assert c["equations"] == c["unknowns"] == 157
+
+
+def test_an_option_takes_an_equation_away(cli, write):
+    # `0 = if useInput then 0 else u - u0`: with the option the equation is gone (not an
+    # extra `0 = 0`) and `u` is an input the user gives, as a Modelica conditional input
+    path = write("option.spec", """
+    component Src {
+        const Boolean useInput = false "the value from an input";
+        param u0 = 2;
+        var u "the input (with useInput)", y;
+        0 = if useInput then 0 else u - u0;
+        y = 3*u;
+    }
+    component Top {
+        Src a;
+        Src b(useInput = true);
+        b.u = time;
+        simulate { stop = 1; output = 0.5; record = (a.y, b.y); }
+    }
+    """)
+    r = cli("check", path)
+    assert r.code == 0 and "Top: 4 equations, 4 unknowns" in r.out, r.out + r.err
+    assert "not balanced" not in r.err
+    r = cli("check", path, "--component", "Src")
+    assert "Src: 2 equations, 2 unknowns" in r.out
+    r = cli("run", path)
+    assert r.code == 0 and "a.y = 6" in r.out and "b.y = 3" in r.out

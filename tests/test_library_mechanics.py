@@ -365,6 +365,8 @@ def test_rotational_speed_dependent_and_eddy_current_torques(results):
     # eddy current: 2*tau_nominal*wn/(1 + wn^2), wn = w/(w_nominal*(1 + alpha20*(T - TRef)))
     wn = w / 0.4
     assert close(c["eddyCold.tau"], 2 * 5 * wn / (1 + wn ** 2), 1e-8)
+    # useExcitationInput: the torque goes as the square of the excitation input
+    assert close(c["eddyInput.tau"], 2 * 5 * (0.5 + t) ** 2 * wn / (1 + wn ** 2), 1e-8)
     T = c["eddy.TheatPort"]
     wn = w / (0.4 * (1 + 0.004 * (T - 300)))
     assert close(c["eddy.tau"], 2 * 5 * wn / (1 + wn ** 2), 1e-8)

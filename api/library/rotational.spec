@@ -718,26 +718,29 @@ component QuadraticSpeedDependentTorque extends PartialTorque {
 /// 2*tau_nominal*excitation^2*w_normalized/(1 + w_normalized^2)`, braking, with `w_normalized =
 /// w/(w_nominal*(1 + alpha20*(TheatPort - TRef)))`, the most torque at the nominal speed; the
 /// losses `tau*w` leave through `heatPort` where `useHeatPort` (at whose temperature the
-/// nominal speed is taken), otherwise the temperature is `T`. The excitation is the parameter
-/// `constantExcitation` (the MSL's excitation input, `useExcitationInput`, is not offered).
+/// nominal speed is taken), otherwise the temperature is `T`. The excitation is the input
+/// `excitation` where `useExcitationInput`, else the parameter `constantExcitation`.
 component EddyCurrentTorque extends PartialTorque {
     param tau_nominal [N*m] "maximum torque (always braking)";
     param w_nominal [rad/s] "nominal speed (gives the maximum torque) at the reference temperature";
     param TRef = 293.15 [K] "reference temperature";
     param alpha20 = 0 [1/K] "temperature coefficient of the material";
-    param constantExcitation = 1 [1] "excitation (1 gives the maximum torque)";
+    const Boolean useExcitationInput = false "= true, if the excitation is an input";
+    param constantExcitation = 1 [1] "excitation (1 gives the maximum torque), without the input";
     param T = 293.15 [K] "fixed device temperature if useHeatPort = false";
     const Boolean useHeatPort = false "= true, if the losses leave through heatPort";
     var tau [N*m] "torque into the flange (= flange.tau)",
         w [rad/s] "angular velocity of the flange relative to the support (= der(phi))",
         w_normalized [1] "relative speed w/w_nominal", TheatPort [K] "temperature of the device",
+        excitation [1] "excitation (the input where useExcitationInput)",
         lossPower [W] "power turned into heat", heatPort_T [K] "temperature of the heat port",
         heatPort_Q [W] "heat flow into the heat port";
     pole heatPort = (heatPort_T, flow heatPort_Q);
     tau = tau_flange;
     w = der(phi);
     w_normalized = w/(w_nominal*(1 + alpha20*(TheatPort - TRef)));
-    tau = 2*tau_nominal*constantExcitation^2*w_normalized/(1 + w_normalized*w_normalized);
+    0 = if useExcitationInput then 0 else excitation - constantExcitation;
+    tau = 2*tau_nominal*excitation^2*w_normalized/(1 + w_normalized*w_normalized);
     lossPower = tau*w;
     TheatPort = heatPort_T;
     0 = if useHeatPort then heatPort_Q + lossPower else heatPort_T - T;

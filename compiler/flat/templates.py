@@ -326,6 +326,8 @@ def build_templates(program: Program, variant: Variant, reporter,
             equations.extend((ALIAS, pair, eq.span, "") for pair in pairs)
             continue
         template = template_of(eq, key, names)
+        if template.residual == 0 and _chosen_by_consts(eq):
+            continue  # `0 = if useInput then 0 else u - u0`: the option takes the equation away
         equations.append((template, tuple(_unslot(n, names) for n in template.symbols),
                           eq.span, ""))
     initial = []
@@ -373,6 +375,14 @@ def build_templates(program: Program, variant: Variant, reporter,
     return TypeTemplates(variant, params, dict(variant.vars), equations, relations, asserts,
                          inits, list(variant.tears), list(variant.state_hints), modifiers, joined,
                          initial, whens, discrete_equations)
+
+
+def _chosen_by_consts(eq: ast.Equation) -> bool:
+    """Whether an `if` of the equation as written took a branch (its condition of constants):
+    where that leaves `0 = 0`, the constants have taken the equation away, as a Modelica
+    option (`useExcitationInput`, `usePressureInput`) takes away the one that fixes an input."""
+    return any(isinstance(node, ast.IfExpr) for side in (eq.lhs, eq.rhs)
+               for node in ast.walk(side))
 
 
 def _when_templates(w: ast.When, number: int, convert) -> list[WhenTemplate]:

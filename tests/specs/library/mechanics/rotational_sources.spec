@@ -37,6 +37,7 @@ component RotationalSources {
                                       useHeatPort = true);
     thermal.HeatCapacitor heat(C = 2);
     rotational.EddyCurrentTorque eddyCold(tau_nominal = 5, w_nominal = 0.4);
+    rotational.EddyCurrentTorque eddyInput(tau_nominal = 5, w_nominal = 0.4, useExcitationInput = true);
     rotational.ConstantTorque constant(tau_constant = -1.5);
     connect(exact.flange, i1.flange_a);
     exact.phi_ref = 0.5*sin(w*time);
@@ -55,7 +56,8 @@ component RotationalSources {
     torqueFree.tau = 8;
     connect(drive.flange, linear.flange, linear2.flange, quad.flange, quad2.flange,
             sgnExp.flange, sgnSine.flange, sgnLin.flange, sgnCos.flange, eddy.flange,
-            eddyCold.flange, constant.flange);
+            eddyCold.flange, eddyInput.flange, constant.flange);
+    eddyInput.excitation = 0.5 + time;
     connect(eddy.heatPort, heat.port);
     drive.w_ref = 2*time - 1;
     init i2.w = 0;
@@ -76,6 +78,6 @@ component RotationalSources {
                   cspeed.phi, cspeed.w, i5.phi, i6.phi, i7.w, housing.w, i8.phi, drive.w,
                   linear.tau, linear2.tau, quad.tau, quad2.tau, sgnExp.tau, sgnSine.tau,
                   sgnLin.tau, sgnCos.tau, eddy.tau, eddy.lossPower, eddy.TheatPort, heat.T,
-                  eddyCold.tau, constant.tau, constant.w);
+                  eddyCold.tau, eddyInput.tau, constant.tau, constant.w);
     }
 }
