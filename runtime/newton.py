@@ -55,7 +55,7 @@ def solve(system, start, names, block, place, t, absolute=0.0, floats=None):
     try:
         return _newton(system, start, names, block, place, t, absolute, floats)
     except ModelError as failure:
-        if not failure.message.startswith(f"loop block {block} "):
+        if not failure.message.startswith((f"loop block {block} ", f"loop block {block}: ")):
             raise  # not the iteration's own failure
         x, reached = _homotopy(system, start, names, block, place, t, absolute)
         if x is not None:
@@ -303,5 +303,8 @@ def _fail(why, names, x, r, block, place, t):
     if isinstance(place, list):  # one place per residual: point at the worst one
         row = int(np.argmax(np.nan_to_num(np.abs(r[:, worst]), nan=np.inf))) if r.size else 0
         place = place[row] if place else None
-    raise ModelError(f"loop block {block} {why}: {values}; largest residual {residual:.3g}",
+    # a numbered block of the plan, or the start's or the steady state's problem, whose
+    # callers go on with the sentence ("... Newton's method for the Jacobian ...")
+    what = f"loop block {block}:" if isinstance(block, int) else f"loop block {block}"
+    raise ModelError(f"{what} {why}: {values}; largest residual {residual:.3g}",
                      place, t, worst if x.shape[1] > 1 else None)

@@ -401,3 +401,16 @@ def test_the_motors_speed_droops_when_the_load_comes_on(run):
     assert c["motor.n"][np.searchsorted(t, 0.999)] == pytest.approx(unloaded, rel=1e-4)
     assert c["motor.n"][-1] == pytest.approx(loaded, rel=1e-4)
     assert loaded < 0.8 * unloaded
+
+
+def test_heatflow_sources_take_their_inputs(run):
+    # usePressureInput, useTemperatureInput, useVolumeFlowInput, usePressureIncreaseInput:
+    # each option takes the constant's equation away and the input drives the source
+    c = run("heatflow_inputs")
+    t = c["time"]
+    assert close(c["inlet.p_port"], 1e5 + 1e4 * t, 1e-9)
+    assert close(c["inlet.T"], 300 + 10 * t, 1e-9)
+    assert close(c["fan.V_flow"], 0.01 * (1 + t), 1e-12)
+    assert close(c["pump.dp"], -500 * (1 + t), 1e-9)
+    # the pipe laminar below 0.1 m^3/s: V_flow = dp*V_flowLaminar/dpLaminar
+    assert close(c["pipe2.V_flow"], 500 * (1 + t) * 0.1 / 1e3, 1e-9)

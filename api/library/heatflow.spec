@@ -71,27 +71,34 @@ component TwoPort extends PartialTwoPort {
          else H_flow_a + H_flow_b + Q_flow);
 }
 
-/// An ambient of constant pressure and temperature (the MSL's Sources.Ambient with its constant
-/// values): the port at `constantAmbientPressure`; what flows in from it is at
-/// `constantAmbientTemperature`, what flows into it mixes into it.
+/// An ambient of given pressure and temperature (the MSL's Sources.Ambient): the port at
+/// `ambientPressure`; what flows in from it is at `ambientTemperature`, what flows into it mixes
+/// into it. Each is an input where `usePressureInput` (`useTemperatureInput`), else the
+/// parameter `constantAmbientPressure` (`constantAmbientTemperature`).
 component Ambient {
     param rho = 1 [kg/m^3] "density of the medium";
     param cp = 1 [J/(kg*K)] "specific heat capacity of the medium at constant pressure";
     param cv = 1 [J/(kg*K)] "specific heat capacity of the medium at constant volume";
     param lambda = 1 [W/(m*K)] "thermal conductivity of the medium";
     param nu = 1 [m^2/s] "kinematic viscosity of the medium";
-    param constantAmbientPressure = 0 [Pa] "ambient pressure";
-    param constantAmbientTemperature = 293.15 [K] "ambient temperature";
+    const Boolean usePressureInput = false "= true, if the pressure is an input";
+    param constantAmbientPressure = 0 [Pa] "ambient pressure, without the input";
+    const Boolean useTemperatureInput = false "= true, if the temperature is an input";
+    param constantAmbientTemperature = 293.15 [K] "ambient temperature, without the input";
     var p_port [Pa] "pressure at flowPort", m_flow_port [kg/s] "mass flow into flowPort",
         h_port [J/kg] "specific enthalpy at flowPort", H_flow_port [W] "enthalpy flow into flowPort",
         T_port [K] "temperature at flowPort", T [K] "temperature of the ambient",
-        h [J/kg] "specific enthalpy of the ambient";
+        h [J/kg] "specific enthalpy of the ambient",
+        ambientPressure [Pa] "the ambient pressure (the input where usePressureInput)",
+        ambientTemperature [K] "the ambient temperature (the input where useTemperatureInput)";
     pole flowPort = (p_port, flow m_flow_port, h_port, flow H_flow_port);
     T_port = h_port/cp;
     T = h/cp;
     H_flow_port = semiLinear(m_flow_port, h_port, h);
-    p_port = constantAmbientPressure;
-    T = constantAmbientTemperature;
+    0 = if usePressureInput then 0 else ambientPressure - constantAmbientPressure;
+    0 = if useTemperatureInput then 0 else ambientTemperature - constantAmbientTemperature;
+    p_port = ambientPressure;
+    T = ambientTemperature;
 }
 
 /// Sets the pressure level `p` of a closed circuit at its port (the MSL's
@@ -115,22 +122,30 @@ component AbsolutePressure {
     H_flow_port = 0;
 }
 
-/// A fan or pump that enforces the volume flow `constantVolumeFlow` from a to b whatever the
-/// pressure (the MSL's Sources.VolumeFlow with its constant value), without heat exchange;
-/// the mass `m` of medium it holds stores heat.
+/// A fan or pump that enforces the volume flow from a to b whatever the pressure (the MSL's
+/// Sources.VolumeFlow), without heat exchange: the input `volumeFlow` where
+/// `useVolumeFlowInput`, else the parameter `constantVolumeFlow`; the mass `m` of medium it
+/// holds stores heat.
 component VolumeFlow extends TwoPort {
-    param constantVolumeFlow = 1 [m^3/s] "volume flow rate";
+    const Boolean useVolumeFlowInput = false "= true, if the volume flow is an input";
+    param constantVolumeFlow = 1 [m^3/s] "volume flow rate, without the input";
+    var volumeFlow [m^3/s] "the volume flow (the input where useVolumeFlowInput)";
     Q_flow = 0;
-    V_flow = constantVolumeFlow;
+    0 = if useVolumeFlowInput then 0 else volumeFlow - constantVolumeFlow;
+    V_flow = volumeFlow;
 }
 
-/// A fan or pump that enforces the pressure increase `constantPressureIncrease` from a to b
-/// whatever the flow (the MSL's Sources.PressureIncrease with its constant value),
-/// `dp = -constantPressureIncrease`, without heat exchange.
+/// A fan or pump that enforces the pressure increase from a to b whatever the flow (the MSL's
+/// Sources.PressureIncrease), `dp = -pressureIncrease`, without heat exchange: the input
+/// `pressureIncrease` where `usePressureIncreaseInput`, else the parameter
+/// `constantPressureIncrease`.
 component PressureIncrease extends TwoPort {
-    param constantPressureIncrease = 1 [Pa] "pressure increase";
+    const Boolean usePressureIncreaseInput = false "= true, if the pressure increase is an input";
+    param constantPressureIncrease = 1 [Pa] "pressure increase, without the input";
+    var pressureIncrease [Pa] "the pressure increase (the input where usePressureIncreaseInput)";
     Q_flow = 0;
-    dp = -constantPressureIncrease;
+    0 = if usePressureIncreaseInput then 0 else pressureIncrease - constantPressureIncrease;
+    dp = -pressureIncrease;
 }
 
 /// The pipe's common part (the MSL's Components.Pipe with BaseClasses.SimpleFriction, without
