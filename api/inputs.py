@@ -11,7 +11,7 @@ import numpy as np
 
 from .compiler.diagnostics import Diagnostic, Span, SpecError, did_you_mean, error
 from .compiler.front.builtins import METHODS
-from .compiler.front.units import dimension_of_text
+from .compiler.front.units import DISPLAY_UNITS, dimension_of_text
 from .runtime import model_api
 from .runtime.errors import ModelError
 from .runtime.simulation import read_settings
@@ -116,18 +116,6 @@ def check_settings(module, settings: dict, flag) -> dict:
     except ModelError as exc:
         raise error(exc.message) from None
     return settings
-
-
-# the display units (`--display NAME=UNIT`): unit -> (the SI unit it measures, its size in it,
-# its zero in it): the value shown is (SI value - zero) / size
-DISPLAY_UNITS = {
-    "mm": ("m", 1e-3, 0.0), "um": ("m", 1e-6, 0.0), "km": ("m", 1e3, 0.0),
-    "ms": ("s", 1e-3, 0.0), "min": ("s", 60.0, 0.0), "h": ("s", 3600.0, 0.0),
-    "g": ("kg", 1e-3, 0.0), "bar": ("Pa", 1e5, 0.0), "kPa": ("Pa", 1e3, 0.0),
-    "MPa": ("Pa", 1e6, 0.0), "degC": ("K", 1.0, 273.15), "rpm": ("rad/s", math.pi / 30, 0.0),
-    "l/min": ("m^3/s", 1e-3 / 60, 0.0), "kW": ("W", 1e3, 0.0), "kN": ("N", 1e3, 0.0),
-    "deg": ("rad", math.pi / 180, 0.0),
-}
 
 
 def parse_inputs(items) -> dict[str, str]:

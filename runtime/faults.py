@@ -57,6 +57,9 @@ def model_fault(exc: BaseException, model) -> ModelError | None:
     if assigned and assigned.group(1) in model.PLACES:
         place = model.PLACES[assigned.group(1)]
         where = f" in the equation of `{names.get(assigned.group(1), assigned.group(1))}`"
+    elif assigned and assigned.group(1) in model.PARAMETER_PLACES:
+        place = model.PARAMETER_PLACES[assigned.group(1)]
+        where = f" in the default of `{names.get(assigned.group(1), assigned.group(1))}`"
     block = re.fullmatch(r"block_(\d+)(_floats)?", frame.f_code.co_name)
     info = model_api.block_info(model, int(block.group(1))) if block else None
     if info is not None:
@@ -79,6 +82,20 @@ def model_fault(exc: BaseException, model) -> ModelError | None:
         message += (f": Newton's method for the block starts at `{tear}` = 0, where the "
                     f"equation cannot be evaluated; give `{tear}` an `init` near its solution")
     return ModelError(message, place, time)
+
+
+class _Namespace:
+    """A generated module seen through its globals (vars() of it is they)."""
+
+    def __init__(self, namespace: dict):
+        self.__dict__ = namespace
+
+
+def fault_of(exc: BaseException, namespace: dict) -> BaseException:
+    """The ModelError of an arithmetic fault the generated module of `namespace` (its
+    globals) raised where no run catches it: its parameters' defaults (`1e200^2`); else
+    `exc` itself."""
+    return model_fault(exc, _Namespace(namespace)) or exc
 
 
 @contextmanager

@@ -30,6 +30,7 @@ SIMULATION = {
     "REQUIRED": "parameters without a value: name -> (where declared, where its instance "
                 "gives none)",
     "PARAMETER_NAMES": "identifier in the code -> parameter name",
+    "PARAMETER_PLACES": "identifier in the code -> where the parameter is declared",
     # its variables
     "STATES": "the states, in the order of x",
     "DISCRETE": "the states that are `discrete` variables (by index): only events change them",
@@ -115,6 +116,7 @@ GOAL = {
     "SETTABLE": SIMULATION["SETTABLE"],
     "CONSTANTS": SIMULATION["CONSTANTS"], "DERIVED": SIMULATION["DERIVED"],
     "REQUIRED": SIMULATION["REQUIRED"], "PARAMETER_NAMES": SIMULATION["PARAMETER_NAMES"],
+    "PARAMETER_PLACES": SIMULATION["PARAMETER_PLACES"],
     "STATES": SIMULATION["STATES"], "NAMES": SIMULATION["NAMES"],
     "PLACES": SIMULATION["PLACES"], "HOSTS": SIMULATION["HOSTS"],
     "parameters": SIMULATION["parameters"], "initial_state": SIMULATION["initial_state"],

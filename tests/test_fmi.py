@@ -162,15 +162,23 @@ def test_a_relation_of_parameters_alone_in_a_default_and_an_init(cli, write, tmp
             assert np.allclose(result["W"], w0), (kind, values)
 
 
-def test_without_a_compiler_the_fmu_holds_the_sources(cli, tmp_path, monkeypatch):
+def test_without_a_compiler_the_export_fails_unless_the_sources_are_asked(cli, tmp_path,
+                                                                          monkeypatch):
+    # never an FMU without its binary and exit 0, unless --source-only asks for the sources
     monkeypatch.setenv("PATH", str(tmp_path))
     monkeypatch.delenv("CC", raising=False)
     path = tmp_path / "decay.fmu"
     r = cli("export", SPECS / "examples" / "decay.spec", "--fmi", "2.0", "-o", path)
-    assert r.code == 0, r.err
-    assert "no C compiler found" in r.err and "holds the C sources only" in r.err
-    names = zipfile.ZipFile(path).namelist()
-    assert "sources/fmi2.c" in names and not any(n.startswith("binaries/") for n in names)
+    assert r.code == 1 and "no C compiler found" in r.err and "--source-only" in r.err
+    assert not path.exists()
+    for version, interface in (("2.0", "fmi2"), ("3.0", "fmi3")):
+        r = cli("export", SPECS / "examples" / "decay.spec", "--fmi", version, "-o", path,
+                "--source-only")
+        assert r.code == 0 and "the C sources only" in r.out, r.err
+        names = zipfile.ZipFile(path).namelist()
+        assert f"sources/{interface}.c" in names and "sources/core.c" not in names
+        assert not any(n.startswith("binaries/") for n in names)
+    assert "sources/buildDescription.xml" in names
 
 
 def test_a_host_function_cannot_be_exported(cli, write, tmp_path):
@@ -193,7 +201,7 @@ def test_a_host_function_cannot_be_exported(cli, write, tmp_path):
 def test_bad_export_arguments(cli, tmp_path):
     r = cli("export", SPECS / "examples" / "decay.spec", "--fmi", "2.0", "-o", tmp_path / "x.zip")
     assert r.code == 1 and "an FMU's file ends in .fmu" in r.err
-    r = cli("export", SPECS / "examples" / "decay.spec", "--fmi", "3.0", "-o", tmp_path / "x.fmu")
+    r = cli("export", SPECS / "examples" / "decay.spec", "--fmi", "1.0", "-o", tmp_path / "x.fmu")
     assert r.code == 2
 
 

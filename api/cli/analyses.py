@@ -399,12 +399,13 @@ def export(args) -> int:
         raise error(f"-o {args.output}: an FMU's file ends in .fmu")
     kinds = ("me", "cs") if args.kind == "both" else (args.kind,)
     try:
-        done = write_fmu(args.file, args.component, args.output, kinds, lib=args.lib)
+        done = write_fmu(args.file, args.component, args.output, kinds, lib=args.lib,
+                         fmi=args.fmi, source_only=args.source_only)
     except ModelError as exc:
         raise model_error(exc) from None
     what = {"me": "Model Exchange", "cs": "Co-Simulation"}
     counts = done.counts
-    print(f"wrote {args.output}: FMI 2.0, {' and '.join(what[k] for k in kinds)}; "
+    print(f"wrote {args.output}: FMI {args.fmi}, {' and '.join(what[k] for k in kinds)}; "
           f"{counts['parameters']} parameters ({counts['following']} following others "
           "until set), "
           f"{counts['inputs']} inputs, {counts['states']} states, {counts['tears']} tears, "
@@ -412,7 +413,6 @@ def export(args) -> int:
     if done.binary:
         print(f"  the binary for this platform: {done.binary}; the C sources in sources/")
     else:
-        print(f"polesynth: note: {done.why_not}: the FMU holds the C sources only (sources/); "
-              "build them with an FMU importer's tools or export again where a compiler is",
-              file=sys.stderr)
+        print("  the C sources only (sources/), as asked: build them with an FMU importer's "
+              "tools" + (" (sources/buildDescription.xml)" if args.fmi == "3.0" else ""))
     return 0

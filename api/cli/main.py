@@ -10,8 +10,8 @@ import sys
 import threading
 
 from ..compiler import __version__
-from ..compiler.diagnostics import SpecError, render
-from ..runtime.errors import clear_interrupt, interrupted, note_interrupt
+from ..compiler.diagnostics import Diagnostic, Span, SpecError, render
+from ..runtime.errors import ModelError, clear_interrupt, interrupted, note_interrupt
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -151,8 +151,10 @@ def _parser() -> argparse.ArgumentParser:
     fit.add_argument("--starts", type=int, default=1, metavar="N", help="start from N points "
                      "(the given one, then points spread within the bounds) and keep the best")
 
-    fmu = command("export", "export the component as an FMU (FMI 2.0) for other tools")
-    fmu.add_argument("--fmi", required=True, choices=("2.0",), help="the FMI version")
+    fmu = command("export", "export the component as an FMU (FMI 2.0 or 3.0) for other tools")
+    fmu.add_argument("--fmi", required=True, choices=("2.0", "3.0"), help="the FMI version")
+    fmu.add_argument("--source-only", action="store_true", help="the C sources without the "
+                     "binary (else an export that cannot build the binary fails)")
     fmu.add_argument("--kind", choices=("me", "cs", "both"), default="both",
                      help="Model Exchange, Co-Simulation or both (the default)")
     fmu.add_argument("-o", dest="output", required=True, metavar="model.fmu")
@@ -206,6 +208,9 @@ def _command(args) -> int:
             return 130
         for d in exc.diagnostics:
             print(render(d), file=sys.stderr)
+        return 1
+    except ModelError as exc:  # the model's own error, where no command placed it
+        print(render(Diagnostic("error", exc.describe(), Span.at(exc.place))), file=sys.stderr)
         return 1
     except BrokenPipeError:  # `polesynth plan ... | head`: the reader has what it wanted
         devnull = os.open(os.devnull, os.O_WRONLY)

@@ -122,6 +122,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         required={n: (place_of(p.span), place_of(p.instance))
                   for n, p in system.params.items() if p.value is None},
         param_idents=[(n, e.ident(n)) for n in used_params],
+        parameter_places=[(e.ident(n), place_of(e.system.params[n].span)) for n in used_params],
         states=[(s, e.ident(s)) for s in states],
         discrete=[k for k, s in enumerate(states) if s in system.discrete],
         derivatives=[e.ident(f"der({s})") for s in states],

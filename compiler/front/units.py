@@ -6,6 +6,7 @@ accepted (and `kg`), and a prefixed or foreign unit is an error that says what t
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from fractions import Fraction
@@ -367,3 +368,15 @@ def _literal(e) -> float | None:
     if isinstance(e, ast.Unary) and e.op == "-" and isinstance(e.operand, ast.Number):
         return -e.operand.value
     return None
+
+
+# the display units (`--display NAME=UNIT`): unit -> (the SI unit it measures, its size in it,
+# its zero in it): the value shown is (SI value - zero) / size
+DISPLAY_UNITS = {
+    "mm": ("m", 1e-3, 0.0), "um": ("m", 1e-6, 0.0), "km": ("m", 1e3, 0.0),
+    "ms": ("s", 1e-3, 0.0), "min": ("s", 60.0, 0.0), "h": ("s", 3600.0, 0.0),
+    "g": ("kg", 1e-3, 0.0), "bar": ("Pa", 1e5, 0.0), "kPa": ("Pa", 1e3, 0.0),
+    "MPa": ("Pa", 1e6, 0.0), "degC": ("K", 1.0, 273.15), "rpm": ("rad/s", math.pi / 30, 0.0),
+    "l/min": ("m^3/s", 1e-3 / 60, 0.0), "kW": ("W", 1e3, 0.0), "kN": ("N", 1e3, 0.0),
+    "deg": ("rad", math.pi / 180, 0.0),
+}
