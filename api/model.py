@@ -198,7 +198,16 @@ class Model:
         return (f"<div><b>{html.escape(self.module.COMPONENT)}</b> "
                 f"<small>{html.escape(self.path)}</small><pre>{html.escape(summary)}</pre>"
                 "<details><summary>parameters</summary><table><tr><th>name</th><th>default</th>"
-                f"<th>unit</th><th>doc</th></tr>{rows}</table></details></div>")
+                f"<th>unit</th><th>doc</th></tr>{rows}</table></details>"
+                # a notebook shows the richest repr only: the diagram goes into this one too
+                f"<details open><summary>scheme</summary>{self._repr_svg_()}</details></div>")
+
+    def _repr_svg_(self) -> str:
+        """In Jupyter: the component's scheme, as `polesynth diagram` draws it."""
+        # deferred: the diagram loads the spec with the compiler's front end, which a model
+        # run from the cache does not import
+        from polesynth.diagram.draw import diagram_svg
+        return diagram_svg(self.path, self.component, self.lib)
 
 
 def _number(value):

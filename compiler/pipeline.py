@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 from dataclasses import replace
 
-from .diagnostics import SpecError, did_you_mean, error
+from .diagnostics import Diagnostic, SpecError, did_you_mean, error
 from .emit.emit import emit_module
 from .flat.elaborate import root_variant
 from .flat.flatten import System, flatten
@@ -153,6 +153,28 @@ def checked_balance(program: Program, ctype: ComponentType) -> tuple[System, Bal
     component as written, and which unknowns are open and which equations extra."""
     system = checked_system(program, ctype)
     return system, balance(system)
+
+
+def check_findings(system: System, found: Balance) -> list[Diagnostic]:
+    """What `check` says of a system that checks out, besides its balance line: a warning for
+    each parameter without a value, the balance's report (a note), a note at each flow pole
+    connected to nothing."""
+    findings = [
+        Diagnostic(
+            "warning",
+            f"parameter `{p.name}` has no default and no value; give it one "
+            f"(where it is instantiated, or `--set {p.name}=...`) before a run",
+            p.span,
+            (("the instance gives it none", p.instance),) if p.instance else (),
+        )
+        for p in system.params.values() if p.value is None
+    ]
+    report = found.report()
+    if report is not None:
+        findings.append(report)
+    findings += [Diagnostic("note", f"flow pole `{name}` is connected to nothing: its flows "
+                            "are 0", span) for name, span in system.unconnected]
+    return findings
 
 
 def choose_problem(program: Program, ctype: ComponentType, goal: str | None) -> Problem:

@@ -12,6 +12,7 @@ from ..compiler.build import compile_model
 from ..compiler.diagnostics import Diagnostic, Span, SpecError, did_you_mean, error, render
 from ..compiler.front.resolve import ComponentType, Program, load_program
 from ..compiler import compiling
+from ..diagram.draw import scheme_panel
 from ..inputs import RUN_SETTINGS, check_display, check_sets, check_settings, parse_inputs
 from ..runtime.engine.plots import plot, surface_reason, surfaces
 from ..runtime.engine.results import publish, temporary_beside
@@ -112,6 +113,7 @@ def run(args) -> int:
     check_sets(model, values)
     check_settings(model, settings, lambda name: f"--{name} {_shown(getattr(args, name))}")
     panels = _plot_variables(args, model)
+    scheme = _plot_scheme(args)
     display = check_display(model, args.display)
     if args.display_csv and not display:
         raise error("--display-csv writes the displayed variables in their display units: give "
@@ -128,7 +130,7 @@ def run(args) -> int:
         results.display = display
         if args.plot3d and surface_reason(results):
             raise error(f"--plot3d {args.plot3d}: {surface_reason(results)}")
-        _write_outputs(args, results, panels)
+        _write_outputs(args, results, panels, scheme)
     except ModelError as exc:
         raise model_error(exc) from None
     if results.fallback is not None:
@@ -176,12 +178,22 @@ def _plot_variables(args, model) -> list[str] | None:
     return names
 
 
-def _write_outputs(args, results, panels=None) -> None:
+def _plot_scheme(args):
+    """--plot-scheme: the first panel of the plot, the model's scheme (api/diagram)."""
+    if not args.plot_scheme:
+        return None
+    if not args.plot:
+        raise error("--plot-scheme draws the scheme above the plot's panels: give --plot FILE "
+                    "too")
+    return scheme_panel(args.file, args.component, args.lib)
+
+
+def _write_outputs(args, results, panels=None, scheme=None) -> None:
     """The results (--out) and the plot (--plot), both or neither: each is written into a
     temporary file beside its place and moved there once both are written, so that a run
     whose plot cannot be written leaves no results file that looks like its output."""
     outputs = (("--out", args.out, lambda p: results.write(p, args.display_csv)),
-               ("--plot", args.plot, lambda p: plot(results, p, panels)),
+               ("--plot", args.plot, lambda p: plot(results, p, panels, scheme)),
                ("--plot3d", args.plot3d, lambda p: surfaces(results, p)))
     wanted = [(flag, path, write) for flag, path, write in outputs if path]
     written: list[tuple[str, str]] = []
@@ -237,7 +249,7 @@ def _study(args, model, values, folder, settings) -> int:
                                       args.scheduler, folder, args.resume, args.trajectories,
                                       args.backend, progress, args.file, settings)
         if study.results is not None:
-            _write_outputs(args, study.results)
+            _write_outputs(args, study.results, scheme=_plot_scheme(args))
     except ModelError as exc:
         raise model_error(exc) from None
     if study.fallback is not None:

@@ -62,6 +62,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--plot", metavar="FILE", help="write a plot as PNG (.png) or SVG (.svg)")
     run.add_argument("--plot-vars", metavar="A,B", help="the plot's panels: these recorded "
                      "variables, in this order (default: every recorded variable)")
+    run.add_argument("--plot-scheme", action="store_true", help="with --plot: the model's "
+                     "scheme (as `polesynth diagram` draws it) as the plot's first panel")
     run.add_argument("--input", action="append", default=[], metavar="NAME=FILE.csv[:COLUMN]",
                      help="drive NAME from a time table (linear between rows; the column "
                           "defaults to NAME); repeatable")
@@ -159,15 +161,42 @@ def _parser() -> argparse.ArgumentParser:
                      help="Model Exchange, Co-Simulation or both (the default)")
     fmu.add_argument("-o", dest="output", required=True, metavar="model.fmu")
 
+    draw = command("diagram", "draw the component's scheme: its instances, poles and "
+                   "connections, laid out automatically (docs/diagrams.md)")
+    draw.add_argument("-o", dest="output", metavar="scheme.svg", help="where to write it, .svg "
+                      "or .png (default: COMPONENT.svg in the current folder; - for the SVG on "
+                      "standard output)")
+    draw.add_argument("--depth", type=int, default=1, metavar="N", help="levels of instances "
+                      "drawn: 1 the component's own (the default), 2 their insides too, ...")
+    draw.add_argument("--expand", action="append", default=[], metavar="INSTANCE",
+                      help="draw this instance's inside within its box (`nf`, `sv.nf`); "
+                      "repeatable")
+    draw.add_argument("--plan", action="store_true", help="draw the plan over the scheme: the "
+                      "steps of each box, the loop blocks and their tears")
+    draw.add_argument("--goal", metavar="G", help="with --plan: the plan of this goal")
+
     lib = commands.add_parser("lib", help="list the library path and the packages on it",
                               description="list the library path and the packages on it")
     library_flag(lib)
+
+    fmt = commands.add_parser("format", help="lay a spec out canonically (to standard output)",
+                              description="lay a spec out canonically (to standard output)")
+    fmt.add_argument("file", metavar="FILE.spec")
+    fmt.add_argument("--check", action="store_true", help="change nothing; exit 1 and name "
+                     "the file if formatting would change it")
+    fmt.add_argument("--in-place", action="store_true", help="rewrite the file")
+    lsp = commands.add_parser("lsp", help="the language server, for editors (stdio)",
+                              description="the language server, for editors (stdio); needs "
+                              "pip install 'polesynth[lsp]'")
+    library_flag(lsp)
     return parser
 
 
 ANALYSES = ("linearize", "freqresp", "steady", "fit", "export")
 PLANNING = ("check", "plan", "compile")
 LIBRARY = ("lib",)
+DRAWING = ("diagram",)
+EDITING = ("format", "lsp")
 
 
 def _on_interrupt(signum, frame):
@@ -192,7 +221,8 @@ def _commands_of(command: str):
     """The module of a command, imported when it runs: `polesynth --help` and a run from the
     cache do not import the compiler's passes, an analysis's scipy or the FMU exporter."""
     name = "analyses" if command in ANALYSES else "planning" if command in PLANNING \
-        else "library" if command in LIBRARY else "commands"
+        else "library" if command in LIBRARY else "editing" if command in EDITING \
+        else "drawing" if command in DRAWING else "commands"
     return importlib.import_module(f".{name}", __package__)
 
 

@@ -6,10 +6,10 @@ from __future__ import annotations
 import sys
 from dataclasses import replace
 
-from ..compiler.diagnostics import Diagnostic, did_you_mean, error, render
+from ..compiler.diagnostics import did_you_mean, error, render
 from ..compiler import compiling
-from ..compiler.pipeline import (DYNAMICS, checked_balance, choose_problem, generate,
-                                 plan_problem, reduced_system)
+from ..compiler.pipeline import (DYNAMICS, check_findings, checked_balance, choose_problem,
+                                 generate, plan_problem, reduced_system)
 from ..compiler.plan import plan_text
 from .commands import front_end, report_warnings
 
@@ -22,25 +22,13 @@ def check(args) -> int:
     with compiling():
         system, balance = checked_balance(program, ctype)
     print(balance.line())
-    warnings = [
-        Diagnostic(
-            "warning",
-            f"parameter `{p.name}` has no default and no value; give it one "
-            f"(where it is instantiated, or `--set {p.name}=...`) before a run",
-            p.span,
-            (("the instance gives it none", p.instance),) if p.instance else (),
-        )
-        for p in system.params.values() if p.value is None
-    ]
-    report = balance.report()
+    findings = check_findings(system, balance)  # what the language server shows too
+    warnings = [d for d in findings if d.severity == "warning"]
     if args.strict and not balance.balanced:  # an error, with whatever else --strict refuses
-        warnings.insert(0, replace(report, severity="warning"))
+        warnings.insert(0, replace(balance.report(), severity="warning"))
     report_warnings(warnings, args.strict)
-    if report is not None:
-        print(render(report), file=sys.stderr)
-    for name, span in system.unconnected:
-        print(render(Diagnostic("note", f"flow pole `{name}` is connected to nothing: its flows "
-                                "are 0", span)), file=sys.stderr)
+    for note in (d for d in findings if d.severity != "warning"):
+        print(render(note), file=sys.stderr)
     print(f"{args.file}: component `{ctype.name}` checks out")
     return 0
 

@@ -46,8 +46,8 @@ component PartialTwoPort {
         dT [K] "temperature rise of the medium in the flow's direction",
         T_q [K] "temperature relevant for the heat exchange",
         h [J/kg] "specific enthalpy of the medium";
-    pole flowPort_a = (p_a, flow m_flow_a, h_a, flow H_flow_a);
-    pole flowPort_b = (p_b, flow m_flow_b, h_b, flow H_flow_b);
+    pole flowPort_a = (p_a, flow m_flow_a, h_a, flow H_flow_a) at left;
+    pole flowPort_b = (p_b, flow m_flow_b, h_b, flow H_flow_b) at right;
     assert tapT >= 0 and tapT <= 1 "tapT lies between 0 (the inlet) and 1 (the outlet)";
     dp = p_a - p_b;
     V_flow = m_flow_a/rho;
@@ -186,7 +186,7 @@ component PartialPipe extends TwoPort {
 component Pipe extends PartialPipe {
     const Boolean useHeatPort = false "= true, if the heat port is enabled";
     var heatPort_T [K] "temperature of the heat port", heatPort_Q_flow [W] "heat flow into the heat port";
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     heatPort_T = T_q;
     Q_flowHeatPort = (if useHeatPort then heatPort_Q_flow else 0);
 }
@@ -201,7 +201,7 @@ component IsolatedPipe extends PartialPipe {
 /// (the MSL's Components.HeatedPipe, its Pipe with `useHeatPort = true`).
 component HeatedPipe extends PartialPipe {
     var heatPort_T [K] "temperature of the heat port", heatPort_Q_flow [W] "heat flow into the heat port";
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     heatPort_T = T_q;
     Q_flowHeatPort = heatPort_Q_flow;
 }

@@ -18,9 +18,9 @@ component EMF {
     var v [V] "induced voltage", i [A] "current from p to n", v_p [V], i_p [A], v_n [V], i_n [A],
         phi [rad] "angle of the flange", w [rad/s] "angular velocity",
         tau [N*m] "torque into the flange";
-    pole p = (v_p, flow i_p);
-    pole n = (v_n, flow i_n);
-    pole flange = (phi, flow tau);
+    pole p = (v_p, flow i_p) at top;
+    pole n = (v_n, flow i_n) at bottom;
+    pole flange = (phi, flow tau) at right;
     v = v_p - v_n;
     i = i_p;
     i_p + i_n = 0;
@@ -92,10 +92,10 @@ component DC_PermanentMagnet {
         tauShaft [N*m] "shaft torque", Ta [K] "temperature of the armature heat port",
         Qa [W] "heat flow into the machine at the armature heat port";
     assert ViNominal > 0 "VaNominal has to be > Ra*IaNominal";
-    pole pin_ap = (v_ap, flow i_ap);
-    pole pin_an = (v_an, flow i_an);
-    pole flange = (phi, flow tau_flange);
-    pole heatPortArmature = (Ta, flow Qa);
+    pole pin_ap = (v_ap, flow i_ap) at top;
+    pole pin_an = (v_an, flow i_an) at top;
+    pole flange = (phi, flow tau_flange) at right;
+    pole heatPortArmature = (Ta, flow Qa) at bottom;
     electrical.Resistor ra(R = Ra, T_ref = TaRef, alpha = alphaRef, useHeatPort = useThermalPort,
                            T = TaOperational);
     electrical.Inductor la(L = La);
@@ -158,13 +158,13 @@ component DC_ElectricalExcited {
         Te [K] "temperature of the excitation heat port",
         Qe [W] "heat flow into the machine at the excitation heat port";
     assert ViNominal > 0 "VaNominal has to be > Ra*IaNominal";
-    pole pin_ap = (v_ap, flow i_ap);
-    pole pin_an = (v_an, flow i_an);
-    pole pin_ep = (v_ep, flow i_ep);
-    pole pin_en = (v_en, flow i_en);
-    pole flange = (phi, flow tau_flange);
-    pole heatPortArmature = (Ta, flow Qa);
-    pole heatPortExcitation = (Te, flow Qe);
+    pole pin_ap = (v_ap, flow i_ap) at top;
+    pole pin_an = (v_an, flow i_an) at top;
+    pole pin_ep = (v_ep, flow i_ep) at left;
+    pole pin_en = (v_en, flow i_en) at left;
+    pole flange = (phi, flow tau_flange) at right;
+    pole heatPortArmature = (Ta, flow Qa) at bottom;
+    pole heatPortExcitation = (Te, flow Qe) at bottom;
     electrical.Resistor ra(R = Ra, T_ref = TaRef, alpha = alphaRef, useHeatPort = useThermalPort,
                            T = TaOperational);
     electrical.Inductor la(L = La);
@@ -237,13 +237,13 @@ component DC_SeriesExcited {
         Tse [K] "temperature of the series excitation heat port",
         Qse [W] "heat flow into the machine at the series excitation heat port";
     assert ViNominal > 0 "VaNominal has to be > (Ra + Re)*IaNominal";
-    pole pin_ap = (v_ap, flow i_ap);
-    pole pin_an = (v_an, flow i_an);
-    pole pin_ep = (v_ep, flow i_ep);
-    pole pin_en = (v_en, flow i_en);
-    pole flange = (phi, flow tau_flange);
-    pole heatPortArmature = (Ta, flow Qa);
-    pole heatPortSeriesExcitation = (Tse, flow Qse);
+    pole pin_ap = (v_ap, flow i_ap) at top;
+    pole pin_an = (v_an, flow i_an) at top;
+    pole pin_ep = (v_ep, flow i_ep) at left;
+    pole pin_en = (v_en, flow i_en) at left;
+    pole flange = (phi, flow tau_flange) at right;
+    pole heatPortArmature = (Ta, flow Qa) at bottom;
+    pole heatPortSeriesExcitation = (Tse, flow Qse) at bottom;
     electrical.Resistor ra(R = Ra, T_ref = TaRef, alpha = alphaRef, useHeatPort = useThermalPort,
                            T = TaOperational);
     electrical.Inductor la(L = La);

@@ -9,8 +9,8 @@ component Inertia {
     var phi [rad] "angle", w [rad/s] "angular velocity", a [rad/s^2] "angular acceleration",
         phi_a [rad], tau_a [N*m] "torque into flange a", phi_b [rad],
         tau_b [N*m] "torque into flange b";
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     phi = phi_a;
     phi = phi_b;
     w = der(phi);
@@ -27,9 +27,9 @@ component IdealGear {
     param ratio = 1 "transmission ratio, flange_a to flange_b";
     var phi_a [rad] "angle of flange a", tau_a [N*m], phi_b [rad] "angle of flange b",
         tau_b [N*m], phi_s [rad] "angle of the support", tau_s [N*m] "torque into the support";
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
-    pole support = (phi_s, flow tau_s);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
+    pole support = (phi_s, flow tau_s) at bottom;
     phi_a - phi_s = ratio*(phi_b - phi_s);
     0 = ratio*tau_a + tau_b;
     0 = if useSupport then tau_s + tau_a + tau_b else phi_s;
@@ -40,8 +40,8 @@ component IdealGear {
 component PartialCompliant {
     var phi_rel [rad] "relative angle, flange_b - flange_a", tau [N*m] "torque in the element",
         phi_a [rad], tau_a [N*m], phi_b [rad], tau_b [N*m];
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     phi_rel = phi_b - phi_a;
     tau_b = tau;
     tau_a = -tau;
@@ -83,8 +83,8 @@ component Torque {
     const Boolean useSupport = true "= true, if the support flange is used, otherwise it is grounded at 0";
     var tau [N*m] "driving torque, the input", phi [rad] "angle of the flange", tau_flange [N*m],
         phi_s [rad] "angle of the support", tau_s [N*m] "torque into the support";
-    pole flange = (phi, flow tau_flange);
-    pole support = (phi_s, flow tau_s);
+    pole flange = (phi, flow tau_flange) at right;
+    pole support = (phi_s, flow tau_s) at bottom;
     tau_flange = -tau;
     0 = if useSupport then tau_s - tau else phi_s;
 }
@@ -132,7 +132,7 @@ component ElastoBacklash extends PartialCompliant {
 /// An angle and speed sensor: no torque.
 component SpeedSensor {
     var phi [rad] "angle", w [rad/s] "angular velocity, the output", tau [N*m];
-    pole flange = (phi, flow tau);
+    pole flange = (phi, flow tau) at left;
     w = der(phi);
     tau = 0;
 }
@@ -177,8 +177,8 @@ component PartialCompliantWithRelativeStates {
         tau [N*m] "torque between the flanges (= flange_b.tau)",
         phi_a [rad] "angle of flange a", tau_a [N*m] "torque into flange a",
         phi_b [rad] "angle of flange b", tau_b [N*m] "torque into flange b";
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     state phi_rel, w_rel;
     phi_rel = phi_b - phi_a;
     w_rel = der(phi_rel);
@@ -216,7 +216,7 @@ component PartialFriction {
     discrete Boolean startBackward [1] "= true, if w_relfric = 0 and start of backward sliding";
     discrete Boolean locked [1] "= true, if w_relfric = 0 and not sliding";
     discrete Integer mode = Unknown [1] "mode of friction (-1: backward sliding, 0: stuck, 1: forward sliding, 2: inactive, 3: unknown)";
-    pole heatPort = (heatPort_T, flow heatPort_Q);
+    pole heatPort = (heatPort_T, flow heatPort_Q) at bottom;
     // the MSL's `initial()` here is `pre(mode) == Unknown`, true in the first round of the
     // start only: no flag stays set from the start until the first event
     startForward = pre(mode) == Stuck and (sa > tau0_max/unitTorque or pre(startForward)
@@ -271,9 +271,9 @@ component Brake extends PartialFriction {
         phi_a [rad] "angle of flange a", tau_a [N*m] "torque into flange a",
         phi_b [rad] "angle of flange b", tau_b [N*m] "torque into flange b",
         phi_support [rad] "angle of the support", tau_support [N*m] "torque into the support";
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
-    pole support = (phi_support, flow tau_support);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
+    pole support = (phi_support, flow tau_support) at bottom;
     fn mu_pos(x) = (if nmu == 1 then mu_pos_mu[1] else interp(x, mu_pos_w, mu_pos_mu)
         + (mu_pos_mu[nmu] - mu_pos_mu[max(nmu - 1, 1)])/(mu_pos_w[nmu] - mu_pos_w[max(nmu - 1, 1)]
            + (if nmu == 1 then 1 else 0))*max(x - mu_pos_w[nmu], 0));
@@ -319,8 +319,8 @@ component Clutch extends PartialFriction {
         f_normalized [1] "normalized force signal 0..1, the input (the clutch is engaged if > 0)",
         phi_a [rad] "angle of flange a", tau_a [N*m] "torque into flange a",
         phi_b [rad] "angle of flange b", tau_b [N*m] "torque into flange b";
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     state phi_rel, w_rel;
     fn mu_pos(x) = (if nmu == 1 then mu_pos_mu[1] else interp(x, mu_pos_w, mu_pos_mu)
         + (mu_pos_mu[nmu] - mu_pos_mu[max(nmu - 1, 1)])/(mu_pos_w[nmu] - mu_pos_w[max(nmu - 1, 1)]
@@ -385,9 +385,9 @@ component OneWayClutch {
     discrete Boolean locked [1] "= true, if w_rel = 0 and not sliding";
     discrete Boolean stuck [1] "= true, if w_rel = 0 (locked or starting to slide forward)";
     discrete Integer mode = Unknown [1] "1: freewheeling (sliding forward), 0: stuck (3: unknown before the start)";
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
-    pole heatPort = (heatPort_T, flow heatPort_Q);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
+    pole heatPort = (heatPort_T, flow heatPort_Q) at bottom;
     state phi_rel, w_rel;
     fn mu_pos(x) = (if nmu == 1 then mu_pos_mu[1] else interp(x, mu_pos_w, mu_pos_mu)
         + (mu_pos_mu[nmu] - mu_pos_mu[max(nmu - 1, 1)])/(mu_pos_w[nmu] - mu_pos_w[max(nmu - 1, 1)]
@@ -446,10 +446,10 @@ component PartialElementaryRotationalToTranslational {
         s_flangeT [m] "position of the translational flange", f_flangeT [N] "force into it",
         phi_supportR [rad] "angle of the rotational support", tau_supportR [N*m] "torque into it",
         s_supportT [m] "position of the translational support", f_supportT [N] "force into it";
-    pole flangeR = (phi_flangeR, flow tau_flangeR);
-    pole flangeT = (s_flangeT, flow f_flangeT);
-    pole supportR = (phi_supportR, flow tau_supportR);
-    pole supportT = (s_supportT, flow f_supportT);
+    pole flangeR = (phi_flangeR, flow tau_flangeR) at left;
+    pole flangeT = (s_flangeT, flow f_flangeT) at right;
+    pole supportR = (phi_supportR, flow tau_supportR) at bottom;
+    pole supportT = (s_supportT, flow f_supportT) at bottom;
     0 = if useSupportR then tau_supportR + tau_flangeR else phi_supportR;
     0 = if useSupportT then f_supportT + f_flangeT else s_supportT;
 }
@@ -513,9 +513,9 @@ component InertiaWithStopAndFriction {
     discrete Boolean locked [1] "= true, if w = 0 and not sliding";
     discrete Integer mode = Unknown [1] "mode of friction (-1: backward sliding, 0: stuck, 1: forward sliding, 2: inactive, 3: unknown)";
     discrete Integer stopped [1] "mode of the stop (-1: hard stop at phi_min, 0: no stop, 1: hard stop at phi_max)";
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
-    pole heatPort = (heatPort_T, flow heatPort_Q);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
+    pole heatPort = (heatPort_T, flow heatPort_Q) at bottom;
     state phi, w;
     phi_a = phi;
     phi_b = phi;
@@ -578,8 +578,8 @@ component PartialElementaryOneFlangeAndSupport2 {
     const Boolean useSupport = false "= true, if the support flange is used, otherwise it is grounded at 0";
     var phi_flange [rad] "angle of the flange", tau_flange [N*m] "torque into the flange",
         phi_support [rad] "angle of the support", tau_support [N*m] "torque into the support";
-    pole flange = (phi_flange, flow tau_flange);
-    pole support = (phi_support, flow tau_support);
+    pole flange = (phi_flange, flow tau_flange) at right;
+    pole support = (phi_support, flow tau_support) at bottom;
     0 = if useSupport then tau_support + tau_flange else phi_support;
 }
 
@@ -643,8 +643,8 @@ component Torque2 {
     var tau [N*m] "torque driving the two flanges, the input", phi_a [rad] "angle of flange a",
         tau_a [N*m] "torque into flange a", phi_b [rad] "angle of flange b",
         tau_b [N*m] "torque into flange b";
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     tau_a = tau;
     tau_b = -tau;
 }
@@ -735,7 +735,7 @@ component EddyCurrentTorque extends PartialTorque {
         excitation [1] "excitation (the input where useExcitationInput)",
         lossPower [W] "power turned into heat", heatPort_T [K] "temperature of the heat port",
         heatPort_Q [W] "heat flow into the heat port";
-    pole heatPort = (heatPort_T, flow heatPort_Q);
+    pole heatPort = (heatPort_T, flow heatPort_Q) at bottom;
     tau = tau_flange;
     w = der(phi);
     w_normalized = w/(w_nominal*(1 + alpha20*(TheatPort - TRef)));
@@ -751,7 +751,7 @@ component EddyCurrentTorque extends PartialTorque {
 /// An angle sensor (the MSL's AngleSensor): `phi = flange.phi`, no torque.
 component AngleSensor {
     var phi [rad] "absolute angle of the flange, the output", tau [N*m] "torque into the flange";
-    pole flange = (phi, flow tau);
+    pole flange = (phi, flow tau) at left;
     tau = 0;
 }
 
@@ -760,7 +760,7 @@ component AngleSensor {
 component AccSensor {
     var phi [rad] "angle of the flange", w [rad/s] "absolute angular velocity",
         a [rad/s^2] "absolute angular acceleration, the output", tau [N*m] "torque into the flange";
-    pole flange = (phi, flow tau);
+    pole flange = (phi, flow tau) at left;
     w = der(phi);
     a = der(w);
     tau = 0;
@@ -771,8 +771,8 @@ component AccSensor {
 component TorqueSensor {
     var tau [N*m] "torque through the sensor (= flange_a.tau), the output", phi_a [rad],
         tau_a [N*m], phi_b [rad], tau_b [N*m];
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     phi_a = phi_b;
     tau_a = tau;
     0 = tau_a + tau_b;
@@ -783,8 +783,8 @@ component TorqueSensor {
 component PowerSensor {
     var power [W] "power flowing in at flange a, the output", phi_a [rad], tau_a [N*m],
         phi_b [rad], tau_b [N*m];
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     phi_a = phi_b;
     0 = tau_a + tau_b;
     power = tau_a*der(phi_a);
@@ -796,8 +796,8 @@ component MultiSensor {
     var power [W] "power flowing in at flange a", w [rad/s] "absolute angular velocity of flange a",
         tau [N*m] "torque through the sensor (= flange_a.tau)", phi_a [rad], tau_a [N*m],
         phi_b [rad], tau_b [N*m];
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     phi_a = phi_b;
     0 = tau_a + tau_b;
     w = der(phi_a);
@@ -810,8 +810,8 @@ component MultiSensor {
 component RelAngleSensor {
     var phi_rel [rad] "relative angle (= flange_b.phi - flange_a.phi), the output", phi_a [rad],
         tau_a [N*m], phi_b [rad], tau_b [N*m];
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     phi_rel = phi_b - phi_a;
     0 = tau_a + tau_b;
     0 = tau_a;
@@ -823,8 +823,8 @@ component RelSpeedSensor {
     var phi_rel [rad] "relative angle (= flange_b.phi - flange_a.phi)",
         w_rel [rad/s] "relative angular velocity (= der(phi_rel)), the output", phi_a [rad],
         tau_a [N*m], phi_b [rad], tau_b [N*m];
-    pole flange_a = (phi_a, flow tau_a);
-    pole flange_b = (phi_b, flow tau_b);
+    pole flange_a = (phi_a, flow tau_a) at left;
+    pole flange_b = (phi_b, flow tau_b) at right;
     phi_rel = phi_b - phi_a;
     w_rel = der(phi_rel);
     0 = tau_a + tau_b;

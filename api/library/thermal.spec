@@ -7,7 +7,7 @@ package thermal;
 component HeatCapacitor {
     param C = 1 [J/K] "heat capacity";
     var T [K] "temperature", Q [W] "heat flow rate into the capacitor";
-    pole port = (T, flow Q);
+    pole port = (T, flow Q) at bottom;
     C*der(T) = Q;
 }
 
@@ -15,8 +15,8 @@ component HeatCapacitor {
 component ThermalConductor {
     param G = 1 [W/K] "thermal conductance";
     var T_a [K], Q_a [W], T_b [K], Q_b [W], dT [K] "T_a - T_b", Q [W] "from a to b";
-    pole port_a = (T_a, flow Q_a);
-    pole port_b = (T_b, flow Q_b);
+    pole port_a = (T_a, flow Q_a) at left;
+    pole port_b = (T_b, flow Q_b) at right;
     dT = T_a - T_b;
     Q = Q_a;
     Q_a + Q_b = 0;
@@ -27,7 +27,7 @@ component ThermalConductor {
 component FixedTemperature {
     param T = 293.15 [K] "temperature of the port";
     var T_port [K], Q [W];
-    pole port = (T_port, flow Q);
+    pole port = (T_port, flow Q) at right;
     T_port = T;
 }
 
@@ -37,8 +37,8 @@ component Convection {
     param Gc = 1 [W/K] "convective thermal conductance";
     var T_s [K] "temperature of the solid", Q_s [W], T_f [K] "temperature of the fluid", Q_f [W],
         Q [W] "heat flow from the solid to the fluid";
-    pole solid = (T_s, flow Q_s);
-    pole fluid = (T_f, flow Q_f);
+    pole solid = (T_s, flow Q_s) at left;
+    pole fluid = (T_f, flow Q_f) at right;
     Q = Q_s;
     Q_s + Q_f = 0;
     Q = Gc*(T_s - T_f);
@@ -51,7 +51,7 @@ component FixedHeatFlow {
     param T_ref = 293.15 [K] "reference temperature";
     param alpha = 0 [1/K] "temperature coefficient of the heat flow";
     var T [K], Q [W];
-    pole port = (T, flow Q);
+    pole port = (T, flow Q) at right;
     Q = -Q_flow*(1 + alpha*(T - T_ref));
 }
 
@@ -61,14 +61,14 @@ component PrescribedHeatFlow {
     param T_ref = 293.15 [K] "reference temperature";
     param alpha = 0 [1/K] "temperature coefficient of the heat flow";
     var Q_flow [W] "heat flow into the port, the input", T [K], Q [W];
-    pole port = (T, flow Q);
+    pole port = (T, flow Q) at right;
     Q = -Q_flow*(1 + alpha*(T - T_ref));
 }
 
 /// A thermometer: the temperature of the port, no heat flow.
 component TemperatureSensor {
     var T [K] "temperature, the output", Q [W];
-    pole port = (T, flow Q);
+    pole port = (T, flow Q) at left;
     Q = 0;
 }
 
@@ -79,8 +79,8 @@ component Element1D {
     var T_a [K] "temperature of port_a", Q_a [W] "heat flow into port_a",
         T_b [K] "temperature of port_b", Q_b [W] "heat flow into port_b",
         dT [K] "T_a - T_b", Q_flow [W] "heat flow rate from port_a to port_b";
-    pole port_a = (T_a, flow Q_a);
-    pole port_b = (T_b, flow Q_b);
+    pole port_a = (T_a, flow Q_a) at left;
+    pole port_b = (T_b, flow Q_b) at right;
     dT = T_a - T_b;
     Q_a = Q_flow;
     Q_b = -Q_flow;
@@ -116,7 +116,7 @@ component ThermalCollector {
     pole port_a4 = (T_a4, flow Q_a4);
     pole port_a5 = (T_a5, flow Q_a5);
     pole port_a6 = (T_a6, flow Q_a6);
-    pole port_b = (T_b, flow Q_b);
+    pole port_b = (T_b, flow Q_b) at right;
     Q_b + Q_a1 + Q_a2 + Q_a3 + Q_a4 + Q_a5 + Q_a6 = 0;
     T_a1 = T_b;
     T_a2 = T_b;
@@ -130,7 +130,7 @@ component ThermalCollector {
 /// whatever heat keeps it there.
 component PrescribedTemperature {
     var T [K] "temperature of the port, the input", T_port [K], Q [W] "heat flow into the port";
-    pole port = (T_port, flow Q);
+    pole port = (T_port, flow Q) at right;
     T_port = T;
 }
 
@@ -138,8 +138,8 @@ component PrescribedTemperature {
 component RelTemperatureSensor {
     var T_rel [K] "temperature difference port_a - port_b, the output", T_a [K], Q_a [W],
         T_b [K], Q_b [W];
-    pole port_a = (T_a, flow Q_a);
-    pole port_b = (T_b, flow Q_b);
+    pole port_a = (T_a, flow Q_a) at left;
+    pole port_b = (T_b, flow Q_b) at right;
     T_rel = T_a - T_b;
     Q_a = 0;
     Q_b = 0;
@@ -150,8 +150,8 @@ component RelTemperatureSensor {
 component HeatFlowSensor {
     var Q_flow [W] "heat flow rate from port_a to port_b, the output", T_a [K], Q_a [W],
         T_b [K], Q_b [W];
-    pole port_a = (T_a, flow Q_a);
-    pole port_b = (T_b, flow Q_b);
+    pole port_a = (T_a, flow Q_a) at left;
+    pole port_b = (T_b, flow Q_b) at right;
     T_a = T_b;
     Q_a + Q_b = 0;
     Q_flow = Q_a;

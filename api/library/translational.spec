@@ -11,8 +11,8 @@ component Mass {
     var s [m] "position of the centre", v [m/s] "velocity", a [m/s^2] "acceleration",
         s_a [m] "position of flange a", f_a [N] "force into flange a",
         s_b [m] "position of flange b", f_b [N] "force into flange b";
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     s_a = s - L/2;
     s_b = s + L/2;
     v = der(s);
@@ -25,8 +25,8 @@ component Mass {
 component PartialCompliant {
     var s_rel [m] "relative position, flange_b - flange_a", f [N] "force in the element",
         s_a [m], f_a [N], s_b [m], f_b [N];
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     s_rel = s_b - s_a;
     f_b = f;
     f_a = -f;
@@ -96,8 +96,8 @@ component Force {
     const Boolean useSupport = true "= true, if the support flange is used, otherwise it is grounded at 0";
     var f [N] "driving force, the input", s [m] "position of the flange", f_flange [N],
         s_s [m] "position of the support", f_s [N] "force into the support";
-    pole flange = (s, flow f_flange);
-    pole support = (s_s, flow f_s);
+    pole flange = (s, flow f_flange) at right;
+    pole support = (s_s, flow f_s) at bottom;
     f_flange = -f;
     0 = if useSupport then f_s - f else s_s;
 }
@@ -106,14 +106,14 @@ component Force {
 /// MSL's `Force(useSupport = false)` under its old name, kept for one release.
 component ForceFixed {
     var f [N] "driving force, the input", s [m], f_flange [N];
-    pole flange = (s, flow f_flange);
+    pole flange = (s, flow f_flange) at right;
     f_flange = -f;
 }
 
 /// A position sensor: `s` of the flange, no force.
 component PositionSensor {
     var s [m] "position, the output", f [N];
-    pole flange = (s, flow f);
+    pole flange = (s, flow f) at left;
     f = 0;
 }
 
@@ -183,8 +183,8 @@ component PartialRigid {
     var s [m] "position of the centre", s_a [m] "position of flange a",
         f_a [N] "force into flange a", s_b [m] "position of flange b",
         f_b [N] "force into flange b";
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     s_a = s - L/2;
     s_b = s + L/2;
 }
@@ -203,8 +203,8 @@ component PartialCompliantWithRelativeStates {
         f [N] "force between the flanges (= flange_b.f)",
         s_a [m] "position of flange a", f_a [N] "force into flange a",
         s_b [m] "position of flange b", f_b [N] "force into flange b";
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     state s_rel;
     s_rel = s_b - s_a;
     v_rel = der(s_rel);
@@ -231,7 +231,7 @@ component ElastoGap extends PartialCompliantWithRelativeStates {
         ratio [1] "relative compression scaled to s_ref",
         lossPower [W] "power turned into heat", heatPort_T [K] "temperature of the heat port",
         heatPort_Q [W] "heat flow into the heat port";
-    pole heatPort = (heatPort_T, flow heatPort_Q);
+    pole heatPort = (heatPort_T, flow heatPort_Q) at bottom;
     contact = s_rel < s_rel0;
     ratio = (s_rel - s_rel0)/s_ref;
     f_c = (if contact then -f_ref*abs(ratio)^n else 0);
@@ -271,7 +271,7 @@ component PartialFriction {
     discrete Boolean startBackward [1] "= true, if v_relfric = 0 and start of backward sliding";
     discrete Boolean locked [1] "= true, if v_relfric = 0 and not sliding";
     discrete Integer mode = Unknown [1] "mode of friction (-1: backward sliding, 0: stuck, 1: forward sliding, 2: inactive, 3: unknown)";
-    pole heatPort = (heatPort_T, flow heatPort_Q);
+    pole heatPort = (heatPort_T, flow heatPort_Q) at bottom;
     // the MSL's `initial()` here is `pre(mode) == Unknown`, true in the first round of the
     // start only: no flag stays set from the start until the first event
     startForward = pre(mode) == Stuck and (sa > f0_max/unitForce or pre(startForward)
@@ -319,9 +319,9 @@ component SupportFriction extends PartialFriction {
         s_a [m] "position of flange a", f_a [N] "force into flange a",
         s_b [m] "position of flange b", f_b [N] "force into flange b",
         s_support [m] "position of the support", f_support [N] "force into the support";
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
-    pole support = (s_support, flow f_support);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
+    pole support = (s_support, flow f_support) at bottom;
     fn f_pos(x) = (if nf == 1 then f_pos_f[1] else interp(x, f_pos_v, f_pos_f)
         + (f_pos_f[nf] - f_pos_f[max(nf - 1, 1)])/(f_pos_v[nf] - f_pos_v[max(nf - 1, 1)]
            + (if nf == 1 then 1 else 0))*max(x - f_pos_v[nf], 0));
@@ -366,9 +366,9 @@ component Brake extends PartialFriction {
         s_a [m] "position of flange a", f_a [N] "force into flange a",
         s_b [m] "position of flange b", f_b [N] "force into flange b",
         s_support [m] "position of the support", f_support [N] "force into the support";
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
-    pole support = (s_support, flow f_support);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
+    pole support = (s_support, flow f_support) at bottom;
     fn mu_pos(x) = (if nmu == 1 then mu_pos_mu[1] else interp(x, mu_pos_v, mu_pos_mu)
         + (mu_pos_mu[nmu] - mu_pos_mu[max(nmu - 1, 1)])/(mu_pos_v[nmu] - mu_pos_v[max(nmu - 1, 1)]
            + (if nmu == 1 then 1 else 0))*max(x - mu_pos_v[nmu], 0));
@@ -432,7 +432,7 @@ component MassWithStopAndFriction extends PartialRigid {
     discrete Boolean locked [1] "= true, if v = 0 and not sliding";
     discrete Integer mode = Unknown [1] "mode of friction (-1: backward sliding, 0: stuck, 1: forward sliding, 2: inactive, 3: unknown)";
     discrete Integer stopped [1] "mode of the stop (-1: hard stop at smin, 0: no stop, 1: hard stop at smax)";
-    pole heatPort = (heatPort_T, flow heatPort_Q);
+    pole heatPort = (heatPort_T, flow heatPort_Q) at bottom;
     state s, v;
     // the MSL's `initial()` here is `pre(mode) == Unknown`, true in the first round of the
     // start only: no flag stays set from the start until the first event
@@ -494,8 +494,8 @@ component PartialElementaryOneFlangeAndSupport2 {
     var s [m] "distance between flange and support (= flange.s - support.s)",
         s_flange [m] "position of the flange", f_flange [N] "force into the flange",
         s_support [m] "position of the support", f_support [N] "force into the support";
-    pole flange = (s_flange, flow f_flange);
-    pole support = (s_support, flow f_support);
+    pole flange = (s_flange, flow f_flange) at right;
+    pole support = (s_support, flow f_support) at bottom;
     s = s_flange - s_support;
     0 = if useSupport then f_support + f_flange else s_support;
 }
@@ -558,8 +558,8 @@ component Accelerate extends PartialElementaryOneFlangeAndSupport2 {
 component Force2 {
     var f [N] "driving force, the input", s_a [m] "position of flange a",
         f_a [N] "force into flange a", s_b [m] "position of flange b", f_b [N] "force into flange b";
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     f_a = f;
     f_b = -f;
 }
@@ -633,7 +633,7 @@ component QuadraticSpeedDependentForce extends PartialForce {
 component SpeedSensor {
     var s [m] "position of the flange", v [m/s] "absolute velocity, the output",
         f [N] "force into the flange";
-    pole flange = (s, flow f);
+    pole flange = (s, flow f) at left;
     v = der(s);
     f = 0;
 }
@@ -642,7 +642,7 @@ component SpeedSensor {
 component AccSensor {
     var s [m] "position of the flange", v [m/s] "absolute velocity",
         a [m/s^2] "absolute acceleration, the output", f [N] "force into the flange";
-    pole flange = (s, flow f);
+    pole flange = (s, flow f) at left;
     v = der(s);
     a = der(v);
     f = 0;
@@ -653,8 +653,8 @@ component AccSensor {
 component ForceSensor {
     var f [N] "force through the sensor (= flange_a.f), the output", s_a [m], f_a [N], s_b [m],
         f_b [N];
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     s_a = s_b;
     f_a = f;
     0 = f_a + f_b;
@@ -664,8 +664,8 @@ component ForceSensor {
 /// flange_a.f*der(flange_a.s)`, the power that flows in at flange a.
 component PowerSensor {
     var power [W] "power flowing in at flange a, the output", s_a [m], f_a [N], s_b [m], f_b [N];
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     s_a = s_b;
     0 = f_a + f_b;
     power = f_a*der(s_a);
@@ -676,8 +676,8 @@ component PowerSensor {
 component MultiSensor {
     var power [W] "power flowing in at flange a", f [N] "force through the sensor (= flange_a.f)",
         v [m/s] "absolute velocity of the flanges", s_a [m], f_a [N], s_b [m], f_b [N];
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     s_a = s_b;
     0 = f_a + f_b;
     f = f_a;
@@ -690,8 +690,8 @@ component MultiSensor {
 component RelPositionSensor {
     var s_rel [m] "relative position (= flange_b.s - flange_a.s), the output", s_a [m], f_a [N],
         s_b [m], f_b [N];
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     s_rel = s_b - s_a;
     0 = f_a + f_b;
     0 = f_a;
@@ -703,8 +703,8 @@ component RelSpeedSensor {
     var s_rel [m] "relative position (= flange_b.s - flange_a.s)",
         v_rel [m/s] "relative velocity (= der(s_rel)), the output", s_a [m], f_a [N], s_b [m],
         f_b [N];
-    pole flange_a = (s_a, flow f_a);
-    pole flange_b = (s_b, flow f_b);
+    pole flange_a = (s_a, flow f_a) at left;
+    pole flange_b = (s_b, flow f_b) at right;
     s_rel = s_b - s_a;
     v_rel = der(s_rel);
     0 = f_a + f_b;

@@ -31,10 +31,16 @@ class LoadedFiles:
         return order
 
 
-def load(path: str, lib=()) -> LoadedFiles:
+def load(path: str, lib=(), read=None) -> LoadedFiles:
     """Parse `path` and its imports, packages from the library path that starts with the
-    directories `lib` (library.search_path). Raises SpecError listing every file's problems."""
+    directories `lib` (library.search_path). Raises SpecError listing every file's problems.
+    `read(path) -> SpecFile` reads and parses one file (default: from the disk; the language
+    server's reads its open documents' texts and keeps what it parsed)."""
     from .parser import read_and_parse  # builds the LALR tables: only when a spec is read
+
+    if read is None:
+        def read(display: str) -> ast.SpecFile:
+            return read_and_parse(display)[1]
 
     if any(ord(c) < 32 or ord(c) == 127 for c in path):
         raise error(f"cannot read {path!r}: its name holds a control character, which would "
@@ -55,7 +61,7 @@ def load(path: str, lib=()) -> LoadedFiles:
         real = os.path.realpath(display)
         by_real[real] = display
         try:
-            _, spec = read_and_parse(display)
+            spec = read(display)
         except SpecError as exc:
             reporter.extend(exc.diagnostics)
             files[display] = ast.SpecFile(display, (), (), ())

@@ -206,10 +206,12 @@ class _ToAst(Transformer):
         return (str(c[0]), unit, string[1:-1] if string else "", self.span(c[0]), size)
 
     def pole_decl(self, c):
-        members = c[2:]
+        members = [m for m in c[2:] if isinstance(m, tuple)]
+        side, problems = ast.pole_side(c[2 + len(members):], self.span)
+        self.errors.extend(problems)
         flows = tuple(flow for flow, _ in members)
         return ast.Pole(str(c[1]), tuple(path for _, path in members), self.doc(c[0].line),
-                        self.span(c[1]), flows if any(flows) else ())
+                        self.span(c[1]), flows if any(flows) else (), side)
 
     def pole_member(self, c):
         return (len(c) == 2, c[-1])

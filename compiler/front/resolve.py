@@ -267,11 +267,12 @@ def _check(program: Program, ctype: ComponentType, scope: _Scope, reporter: Repo
     TypeChecker(ctx).check()
 
 
-def load_program(path: str, lib=()) -> tuple[Program, Reporter]:
-    """Load (packages from the library path that starts with the directories `lib`), parse and
-    resolve; raise SpecError with every error found, keep the warnings."""
+def load_program(path: str, lib=(), read=None) -> tuple[Program, Reporter]:
+    """Load (packages from the library path that starts with the directories `lib`; each file
+    read by `read`, as `load` says), parse and resolve; raise SpecError with every error found,
+    keep the warnings."""
     reporter = Reporter()
-    files = load(path, lib)
+    files = load(path, lib, read)
     program = resolve(files, reporter)
     reporter.raise_if_errors()
     return program, reporter

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..diagnostics import Span
+from ..diagnostics import Diagnostic, Span
 
 # ---- expressions ----------------------------------------------------------------------------
 
@@ -286,6 +286,7 @@ class Pole:
     doc: str
     span: Span
     flows: tuple[bool, ...] = ()  # per member: a `flow` (through) quantity; empty: none
+    side: str = ""  # `at left`: where a diagram draws it (left, right, top, bottom); "" unsaid
 
     def is_flow(self, k: int) -> bool:
         return bool(self.flows) and self.flows[k]
@@ -293,6 +294,21 @@ class Pole:
     @property
     def has_flow(self) -> bool:
         return any(self.flows)
+
+
+POLE_SIDES = ("left", "right", "top", "bottom")
+
+
+def pole_side(words, span_of) -> tuple[str, list[Diagnostic]]:
+    """The side of a pole's `at left` from the words after its members (none, or two names:
+    `at` is no keyword), and the error where they say none of the four sides."""
+    if not words:
+        return "", []
+    at, side = map(str, words)
+    if at == "at" and side in POLE_SIDES:
+        return side, []
+    return "", [Diagnostic("error", "after a pole's members comes its side in a diagram, "
+                           "`at left`, `at right`, `at top` or `at bottom`", span_of(*words))]
 
 
 @dataclass(frozen=True)

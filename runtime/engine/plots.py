@@ -42,21 +42,32 @@ def time_unit(span: float) -> tuple[str, float]:
     return next((unit, seconds) for below, unit, seconds in TIME_UNITS if span < below)
 
 
-def plot(results: Results, path: str, names: list[str] | None = None) -> None:
-    _save(figure(results, names), path)
+def plot(results: Results, path: str, names: list[str] | None = None, scheme=None) -> None:
+    _save(figure(results, names, scheme), path)
 
 
-def figure(results: Results, names: list[str] | None = None):
+def figure(results: Results, names: list[str] | None = None, scheme=None):
     """The figure of a run: one panel per recorded variable (those of `names`, in that order,
-    where given), one curve per member; the time in ms, s, min or h by the run's length."""
+    where given), one curve per member; the time in ms, s, min or h by the run's length.
+    `scheme`: (a function that draws the model's scheme into an Axes, the picture's height
+    over its width) for a first panel above the others (`--plot-scheme`)."""
     plt = _pyplot()
 
     names = list(results.series) if names is None else list(names)
     times, series = results.with_event_rows()
     unit_of_time, seconds = time_unit(float(times[-1] - times[0]) if len(times) else 0.0)
     times = times / seconds
-    fig, axes = plt.subplots(len(names), 1, sharex=True, figsize=(8, 2.4 * len(names) + 0.6),
-                             squeeze=False)
+    top = min(max(8 * scheme[1], 1.5), 6.0) if scheme else 0.0
+    fig, axes = plt.subplots(len(names) + bool(scheme), 1, figsize=(8, 2.4 * len(names) + 0.6
+                                                                      + top), squeeze=False,
+                             gridspec_kw={"height_ratios": [top / 2.4] * bool(scheme)
+                                          + [1] * len(names)})
+    if scheme:
+        scheme[0](axes[0, 0])
+        axes = axes[1:]
+    for ax in axes[:-1, 0]:
+        ax.sharex(axes[-1, 0])
+        ax.tick_params(labelbottom=False)
     labels = results.members.labels
     for ax, name in zip(axes[:, 0], names):
         values, unit = results.shown(name, series[name])

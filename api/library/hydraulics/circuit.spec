@@ -137,8 +137,8 @@ component Pipeline {
     param R = 128*rho*nu*L/N/(pi*d^4) [kg/(m^4*s)] "laminar resistance of a segment";
     var p_a [Pa], q_a [m^3/s] "flow into port a", p_b [Pa], q_b [m^3/s] "flow into port b",
         p[N] [Pa] "pressure at each segment's inlet", q[N] [m^3/s] "flow through each segment";
-    pole a = (p_a, flow q_a);
-    pole b = (p_b, flow q_b);
+    pole a = (p_a, flow q_a) at left;
+    pole b = (p_b, flow q_b) at right;
     p_a = p[1];
     C*der(p[1]) = q_a - q[1];
     for k in 2:N { C*der(p[k]) = q[k - 1] - q[k]; }

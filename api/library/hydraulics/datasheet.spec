@@ -27,8 +27,8 @@ component Orifice {
     param dp_tr = 1e4 [Pa] "pressure drop below which the flow turns laminar";
     var p_a [Pa], q_a [m^3/s] "flow into port a", p_b [Pa], q_b [m^3/s] "flow into port b",
         dp [Pa] "pressure drop a -> b", q [m^3/s] "flow a -> b";
-    pole a = (p_a, flow q_a);
-    pole b = (p_b, flow q_b);
+    pole a = (p_a, flow q_a) at left;
+    pole b = (p_b, flow q_b) at right;
     dp = p_a - p_b;
     q = Cd*A*sqrt(2/rho)*signedRoot(dp, dp_tr);
     q_a = q;
@@ -138,8 +138,8 @@ component FixedDisplacementPump {
         phi [rad] "shaft angle", tau [N*m] "torque into the shaft's flange",
         w [rad/s] "shaft speed", n [1/s] "revolutions a second", dp [Pa] "pressure rise p_b - p_a",
         Q [m^3/s] "flow delivered from a to b";
-    pole a = (p_a, flow q_a);
-    pole b = (p_b, flow q_b);
+    pole a = (p_a, flow q_a) at left;
+    pole b = (p_b, flow q_b) at right;
     pole flange = (phi, flow tau);
     assert eta_v > 0 and eta_v <= 1 and eta_hm > 0 and eta_hm <= 1 "efficiencies lie in (0, 1]";
     w = der(phi);
@@ -163,8 +163,8 @@ component FixedDisplacementMotor {
         phi [rad] "shaft angle", tau [N*m] "torque into the shaft's flange",
         w [rad/s] "shaft speed", n [1/s] "revolutions a second", dp [Pa] "pressure drop p_a - p_b",
         Q [m^3/s] "flow through the motor from a to b", tau_m [N*m] "torque the motor drives its shaft with";
-    pole a = (p_a, flow q_a);
-    pole b = (p_b, flow q_b);
+    pole a = (p_a, flow q_a) at left;
+    pole b = (p_b, flow q_b) at right;
     pole flange = (phi, flow tau);
     assert eta_v > 0 and eta_v <= 1 and eta_hm > 0 and eta_hm <= 1 "efficiencies lie in (0, 1]";
     w = der(phi);
@@ -203,8 +203,8 @@ component CheckValve {
     param dqdp = 1e-8 [m^3/(s*Pa)] "flow-pressure gradient above the cracking pressure (60 l/min per bar)";
     var p_a [Pa], q_a [m^3/s] "flow into port a", p_b [Pa], q_b [m^3/s] "flow into port b",
         dp [Pa] "pressure difference a - b", q [m^3/s] "flow a to b";
-    pole a = (p_a, flow q_a);
-    pole b = (p_b, flow q_b);
+    pole a = (p_a, flow q_a) at left;
+    pole b = (p_b, flow q_b) at right;
     dp = p_a - p_b;
     q = dqdp*max(dp - p_crack, 0);
     q_a = q;

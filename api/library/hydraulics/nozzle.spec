@@ -17,8 +17,8 @@ component Nozzle {
         Ac [m^2]            "curtain area",
         Rq [kg/m^7]         "square (turbulent) resistance",
         RL [kg/(m^4*s)]     "linear (laminar) resistance";
-    pole a = (p_in, q);
-    pole b = (p_out, q);
+    pole a = (p_in, q) at left;
+    pole b = (p_out, q) at right;
 
     Oil oil;
     oil.p = p_in;

@@ -16,8 +16,8 @@ component Resistor {
         Ar [m^2]            "passage area",
         Rq [kg/m^7]         "square (turbulent) resistance",
         RL [kg/(m^4*s)]     "linear (laminar) resistance";
-    pole a = (p_in, q);
-    pole b = (p_out, q);
+    pole a = (p_in, q) at left;
+    pole b = (p_out, q) at right;
 
     Oil oil;
     oil.p = p_in;

@@ -21,11 +21,11 @@ component DiodeBridge2Pulse {
         vAC [V] "AC voltage", iAC [A] "AC current", powerAC [W] "AC power",
         vDC [V] "DC voltage", iDC [A] "DC current", powerDC [W] "DC power",
         LossPower [W] "loss power of the diodes", heatPort_T [K], heatPort_Q_flow [W];
-    pole ac_p = (v_acp, flow i_acp);
-    pole ac_n = (v_acn, flow i_acn);
-    pole dc_p = (v_dcp, flow i_dcp);
-    pole dc_n = (v_dcn, flow i_dcn);
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole ac_p = (v_acp, flow i_acp) at left;
+    pole ac_n = (v_acn, flow i_acn) at left;
+    pole dc_p = (v_dcp, flow i_dcp) at right;
+    pole dc_n = (v_dcn, flow i_dcn) at right;
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     electrical.IdealDiode diode_p1(useHeatPort = useHeatPort, T = T, Ron = RonDiode,
                                    Goff = GoffDiode, Vknee = VkneeDiode);
     electrical.IdealDiode diode_p2(useHeatPort = useHeatPort, T = T, Ron = RonDiode,

@@ -29,10 +29,10 @@ component SinglePhase2Level {
         vDC [V] "DC voltage", iDC [A] "DC current", powerDC [W] "DC power",
         powerAC [W] "AC power", LossPower [W] "loss power of the semiconductors",
         heatPort_T [K], heatPort_Q_flow [W];
-    pole dc_p = (v_p, flow i_p);
-    pole dc_n = (v_n, flow i_n);
-    pole ac = (vAC, flow iAC);
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole dc_p = (v_p, flow i_p) at left;
+    pole dc_n = (v_n, flow i_n) at left;
+    pole ac = (vAC, flow iAC) at right;
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     electrical.IdealGTOThyristor transistor_p(useHeatPort = useHeatPort, T = T,
         Ron = RonTransistor, Goff = GoffTransistor, Vknee = VkneeTransistor);
     electrical.IdealDiode diode_p(useHeatPort = useHeatPort, T = T, Ron = RonDiode,

@@ -34,11 +34,11 @@ component ChopperStepDown {
         powerDC1 [W] "DC power side 1", vDC2 [V] "DC voltage side 2",
         iDC2 [A] "DC current side 2", powerDC2 [W] "DC power side 2",
         LossPower [W] "loss power of the semiconductors", heatPort_T [K], heatPort_Q_flow [W];
-    pole dc_p1 = (v_p1, flow i_p1);
-    pole dc_n1 = (v_n1, flow i_n1);
-    pole dc_p2 = (v_p2, flow i_p2);
-    pole dc_n2 = (v_n2, flow i_n2);
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole dc_p1 = (v_p1, flow i_p1) at left;
+    pole dc_n1 = (v_n1, flow i_n1) at left;
+    pole dc_p2 = (v_p2, flow i_p2) at right;
+    pole dc_n2 = (v_n2, flow i_n2) at right;
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     electrical.IdealGTOThyristor transistor(useHeatPort = useHeatPort, T = T, Ron = RonTransistor,
                                             Goff = GoffTransistor, Vknee = VkneeTransistor);
     electrical.IdealDiode diode(useHeatPort = useHeatPort, T = T, Ron = RonDiode,
@@ -85,11 +85,11 @@ component ChopperStepUp {
         powerDC1 [W] "DC power side 1", vDC2 [V] "DC voltage side 2",
         iDC2 [A] "DC current side 2", powerDC2 [W] "DC power side 2",
         LossPower [W] "loss power of the semiconductors", heatPort_T [K], heatPort_Q_flow [W];
-    pole dc_p1 = (v_p1, flow i_p1);
-    pole dc_n1 = (v_n1, flow i_n1);
-    pole dc_p2 = (v_p2, flow i_p2);
-    pole dc_n2 = (v_n2, flow i_n2);
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole dc_p1 = (v_p1, flow i_p1) at left;
+    pole dc_n1 = (v_n1, flow i_n1) at left;
+    pole dc_p2 = (v_p2, flow i_p2) at right;
+    pole dc_n2 = (v_n2, flow i_n2) at right;
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     electrical.IdealGTOThyristor transistor(useHeatPort = useHeatPort, T = T, Ron = RonTransistor,
                                             Goff = GoffTransistor, Vknee = VkneeTransistor);
     electrical.IdealDiode diode(useHeatPort = useHeatPort, T = T, Ron = RonDiode,
@@ -137,11 +137,11 @@ component HBridge {
         powerDC1 [W] "DC power side 1", vDC2 [V] "DC voltage side 2",
         iDC2 [A] "DC current side 2", powerDC2 [W] "DC power side 2",
         LossPower [W] "loss power of the semiconductors", heatPort_T [K], heatPort_Q_flow [W];
-    pole dc_p1 = (v_p1, flow i_p1);
-    pole dc_n1 = (v_n1, flow i_n1);
-    pole dc_p2 = (v_p2, flow i_p2);
-    pole dc_n2 = (v_n2, flow i_n2);
-    pole heatPort = (heatPort_T, flow heatPort_Q_flow);
+    pole dc_p1 = (v_p1, flow i_p1) at left;
+    pole dc_n1 = (v_n1, flow i_n1) at left;
+    pole dc_p2 = (v_p2, flow i_p2) at right;
+    pole dc_n2 = (v_n2, flow i_n2) at right;
+    pole heatPort = (heatPort_T, flow heatPort_Q_flow) at bottom;
     powerconverters.DCAC.SinglePhase2Level inverter_p(
         RonTransistor = RonTransistor, GoffTransistor = GoffTransistor,
         VkneeTransistor = VkneeTransistor, RonDiode = RonDiode, GoffDiode = GoffDiode,
