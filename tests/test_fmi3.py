@@ -223,6 +223,10 @@ def test_terminate_in_co_simulation_as_the_standard_asks(cli, write, tmp_path):
         assert t == pytest.approx(0.4), attempt
         fmu.reset()
     fmu.freeInstance()
+    # its message, to the importer's logger as the run's summary line
+    said = []
+    fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", logger=lambda *a: said.append(a[-1]))
+    assert b"terminated at t = 0.451524 s: hit the ground" in said
     # in FMI 3.0: fmi3OK with terminateSimulation and the last successful time
     path = exported(cli, write, tmp_path, BALL, "ball", "3.0")
     fmu, vr, _ = instance(path, "3.0", "cs")

@@ -236,16 +236,16 @@ def test_a_worker_lost_mid_study_has_its_chunks_rerun(spec, single, cluster, tmp
     address, workers = cluster
     folder = tmp_path / "study"
     process = subprocess.Popen([str(BIN / "polesynth"), "run", str(spec), "--scheduler",
-                                address, "--chunk", "25", "--out", str(folder)],
+                                address, "--chunk", "100", "--out", str(folder)],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 60
-    while time.time() < deadline and len(list(folder.glob("chunk-*.npz"))) < 4:
+    while time.time() < deadline and len(list(folder.glob("chunk-*.npz"))) < 2:
         time.sleep(0.02)
     workers[0].kill()
-    assert len(list(folder.glob("chunk-*.npz"))) < 80  # mid-study
+    assert len(list(folder.glob("chunk-*.npz"))) < 20  # mid-study
     out, err = process.communicate(timeout=180)
     assert process.returncode == 0, err
-    assert len(list(folder.glob("chunk-*.npz"))) == 80
+    assert len(list(folder.glob("chunk-*.npz"))) == 20
     assert_summary_is(summary_of(folder), single)
 
 

@@ -2,7 +2,7 @@
 stdio): start to first diagnostics; diagnostics after a one-character change (95th percentile)
 on the servovalve and on a 10,000-equation spec written with `for`; hover and completion.
 
-    python benchmarks/lsp_latency.py [repeats]
+    python benchmarks/bench_lsp.py [repeats]
 """
 
 from __future__ import annotations

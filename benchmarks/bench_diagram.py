@@ -2,7 +2,7 @@
 (target 0.5 s), its nozzle-flapper inside too, and a generated circuit of 200 instances
 (target 3 s), with the layout's share measured in-process.
 
-    python benchmarks/diagram_speed.py
+    python benchmarks/bench_diagram.py
 """
 
 from __future__ import annotations
