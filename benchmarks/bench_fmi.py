@@ -1,6 +1,7 @@
-"""FMI export (docs/fmi.md): the time to export the servovalve's Fig. 4 as an FMU (tracing,
-CasADi's C, the C compiler), and FMPy's run of it, Model Exchange (FMPy's CVode) and
-Co-Simulation (the FMU's own ROS2), beside `polesynth run` of the same model in process.
+"""FMI export (docs/fmi.md): the time to export the servovalve's Fig. 4 as an FMU, FMI 2.0 and
+3.0 (tracing, CasADi's C, the C compiler), and FMPy's run of it, Model Exchange (FMPy's CVode)
+and Co-Simulation (the FMU's own ROS2), beside `polesynth run` of the same model in process;
+and a chain of 300 states (array_chain_spec), its export and its runs.
 
     .venv/bin/python benchmarks/bench_fmi.py
 """
@@ -11,6 +12,7 @@ import os
 import tempfile
 import time
 
+from chain_spec import array_chain_spec
 from common import ROOT, best_of, table
 
 FIG4 = ROOT / "specs" / "servovalve" / "fig4_step.spec"
@@ -44,8 +46,32 @@ def main() -> None:
                 path, fmi_type="CoSimulation", start_values={"Uamp": 8}, output=["sv.z"],
                 output_interval=1e-4, relative_tolerance=1e-6))):
         rows.append([label, f"{best_of(5, lambda: _timed(fn)) * 1000:.0f} ms"])
+    path3 = os.path.join(tempfile.mkdtemp(), "fig4_3.fmu")
+    rows.append(["export, FMI 3.0, the model compiled", f"{best_of(3, lambda: _timed(lambda: cli(['export', str(FIG4), '--fmi', '3.0', '-o', path3]))):.2f} s"])
+    for kind in ("ModelExchange", "CoSimulation"):
+        rows.append([f"FMPy, FMI 3.0, {kind}", f"{best_of(5, lambda: _timed(lambda: fmpy.simulate_fmu(path3, fmi_type=kind, start_values={'Uamp': 8}, output=['sv.z'], output_interval=1e-4, relative_tolerance=1e-6))) * 1000:.0f} ms"])
     print("Fig. 4 at 8 V (one curve, 601 samples), best of 5:")
     print(table(rows, ["what", "time"]))
+
+    folder = tempfile.mkdtemp()
+    chain = os.path.join(folder, "chain.spec")
+    with open(chain, "w") as f:
+        f.write(array_chain_spec(300))
+    fmu = os.path.join(folder, "chain.fmu")
+    began = time.perf_counter()
+    assert cli(["export", chain, "--fmi", "2.0", "-o", fmu]) == 0
+    rows = [["export (compile, trace, C, cc), cold", f"{time.perf_counter() - began:.1f} s"],
+            ["model.c", f"{_model_c_size(fmu) / 1e6:.1f} MB"]]
+    for kind in ("ModelExchange", "CoSimulation"):
+        rows.append([f"FMPy, {kind}, 1 ms", f"{_timed(lambda: fmpy.simulate_fmu(fmu, fmi_type=kind, output_interval=1e-4)):.2f} s"])
+    print("A chain of 300 first-order stages (300 states), FMI 2.0:")
+    print(table(rows, ["what", "figure"]))
+
+
+def _model_c_size(fmu: str) -> int:
+    import zipfile
+
+    return zipfile.ZipFile(fmu).getinfo("sources/model.c").file_size
 
 
 def _timed(fn) -> float:

@@ -44,6 +44,8 @@ VERSIONS = ("2.0", "3.0")
 IDENTIFIER_LIMIT = 64
 # the C compiler's time on the model's functions: beyond it the export says so
 COMPILE_SECONDS = 600
+# model.c up to this size is compiled with the optimizer
+OPTIMIZED_BYTES = 400_000
 
 
 class Exported:
@@ -158,6 +160,8 @@ def write_sources(graph: ModelGraph, folder: str, identifier: str, spec: str, mo
             sz_arg=max(s[0] for s in sizes), sz_res=max(s[1] for s in sizes),
             sz_iw=max(s[2] for s in sizes), sz_w=max(s[3] for s in sizes),
             big=max(1, graph.nx + graph.nz, ns + graph.nz),
+            function_names=[f.name() for f in graph.functions],
+            packed=max(f.nnz_out(k) for f in graph.functions for k in range(f.n_out())),
             guid=graph.guid, state_mark=graph.state_mark,
             theta_start=c_list(graph.theta_start), u_start=c_list(graph.u_start),
             z_start=c_list(graph.z_start),
@@ -202,14 +206,28 @@ def _build(sources: str, work: str, identifier: str, interface: str,
     suffix = {"linux": ".so", "darwin": ".dylib", "win": ".dll", "windows": ".dll"}[system]
     os.makedirs(os.path.join(work, "binaries", folder))
     target = os.path.join(work, "binaries", folder, identifier + suffix)
-    command = [cc, "-shared", "-fPIC", "-O2", "-fvisibility=hidden", "-o", target,
-               os.path.join(sources, f"{interface}.c"), os.path.join(sources, "model.c"),
-               "-lm"]
+    model_c = os.path.join(sources, "model.c")
+    # the optimizer's time grows faster than a function's length: the model's functions of a
+    # large model (a chain of 2,000 states: 1.2 MB, 42 s at -O2, 3.6 s at -O0) go without it
+    level = "-O2" if os.path.getsize(model_c) <= OPTIMIZED_BYTES else "-O0"
+    objects = [os.path.join(work, "interface.o"), os.path.join(work, "model.o")]
+    steps = [[cc, "-c", "-fPIC", "-O2", "-fvisibility=hidden", "-o", objects[0],
+              os.path.join(sources, f"{interface}.c")],
+             [cc, "-c", "-fPIC", level, "-fvisibility=hidden", "-o", objects[1], model_c],
+             [cc, "-shared", "-o", target, *objects, "-lm"]]
     try:
-        done = subprocess.run(command, capture_output=True, text=True, timeout=COMPILE_SECONDS)
+        for command in steps:
+            done = subprocess.run(command, capture_output=True, text=True,
+                                  timeout=COMPILE_SECONDS)
+            if done.returncode != 0:
+                break
     except subprocess.TimeoutExpired:
         shutil.rmtree(os.path.join(work, "binaries"))
         return None, f"the C compiler did not finish in {COMPILE_SECONDS} s"
+    finally:
+        for path in objects:
+            if os.path.exists(path):
+                os.remove(path)
     if done.returncode != 0 or not os.path.exists(target):
         shutil.rmtree(os.path.join(work, "binaries"))
         why = done.stderr.strip()[:2000] or f"it stopped with status {done.returncode}"

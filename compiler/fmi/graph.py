@@ -108,10 +108,12 @@ class ModelGraph:
         names = ["t", "x", "z", "theta", "u", "modes"]
         ode = ca.vertcat(*[sx(v) for v in derivatives]) if derivatives else ca.SX(0, 1)
         g = ca.vertcat(*trace.residuals) if trace.tears else ca.SX(0, 1)
-        Jz = ca.densify(ca.jacobian(g, z)) if trace.tears else ca.SX(0, 0)
+        Jz = ca.jacobian(g, z) if trace.tears else ca.SX(0, 0)
 
         def fn(name, outputs):
-            return ca.Function(name, args, [ca.densify(o) for o in outputs], names,
+            # the outputs as they are: a Jacobian's zeros are not written (the C spreads the
+            # nonzeros out by each output's sparsity)
+            return ca.Function(name, args, outputs, names,
                                [f"out{k}" for k in range(len(outputs))], {"cse": True})
 
         record = ca.vertcat(*[sx(v) for v in records]) if records else ca.SX(0, 1)
