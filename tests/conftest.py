@@ -116,3 +116,27 @@ def assert_in_tube(columns: dict, reference_name: str, until: float | None = Non
         pytest.skip("the reference results of shared/msl are not beside the project")
     errors = tube_errors(columns, reference, until)
     assert all(e <= 1 for e in errors.values()), errors
+
+
+def fmpy_simulate_logged(path, said: list, **kwargs):
+    """fmpy.simulate_fmu with the FMU's log messages appended to `said`. FMPy's native log
+    proxy keeps, for the whole process, the last Python logger it was given: this call's, gone
+    when it returns, and an FMU that logs later through FMPy's default callbacks would call it
+    (a crash). The proxy is given FMPy's own printing logger back, kept alive here."""
+    import ctypes
+
+    import fmpy
+    from fmpy.fmi1 import printLogMessage
+    from fmpy.fmi2 import defaultCallbacks, fmi2CallbackLoggerTYPE
+    from fmpy.logging import addLoggerProxy
+
+    try:
+        return fmpy.simulate_fmu(str(path), logger=lambda *args: said.append(args[-1]),
+                                 **kwargs)
+    finally:
+        _FMPY_PRINT.append(fmi2CallbackLoggerTYPE(printLogMessage))
+        defaultCallbacks.logger = _FMPY_PRINT[-1]
+        addLoggerProxy(ctypes.byref(defaultCallbacks))
+
+
+_FMPY_PRINT: list = []  # the loggers given back to FMPy's proxy: alive as long as the tests

@@ -43,7 +43,7 @@ def test_project_specs_agree(path):
 
 
 def test_a_generated_corpus_agrees(tmp_path):
-    for path in write_corpus(tmp_path, 16):
+    for path in write_corpus(tmp_path, 12):  # `make agree`: 40
         assert_agree(check_case(Case(str(path))))
 
 

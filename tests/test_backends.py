@@ -21,7 +21,7 @@ NATIVE = ["examples/decay.spec", "examples/integrators.spec", "examples/ladder.s
           "msl/Filter.spec", "msl/First.spec", "msl/Oscillator.spec",
           "servovalve/fig4_step.spec", "servovalve/fig5_pressure.spec",
           "servovalve/fig6_jump.spec", "servovalve/fig7_jump_pressure.spec",
-          "servovalve/drive_step.spec", "servovalve/drive_sweep.spec"]
+          "servovalve/drive_step.spec"]  # its sweep: in `make agree`
 # with events: the native event loop against the Python backend's
 EVENTS = ["msl/ControlledTemperature.spec", "msl/Rectifier.spec"]
 

@@ -6,13 +6,16 @@ from __future__ import annotations
 
 import ctypes
 import shutil
+import subprocess
+import sys
 import zipfile
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import numpy as np
 import pytest
 
-from conftest import read_csv
+from conftest import fmpy_simulate_logged, read_csv
 
 fmpy = pytest.importorskip("fmpy")
 from fmpy.fmi1 import FMICallException  # noqa: E402
@@ -225,7 +228,7 @@ def test_terminate_in_co_simulation_as_the_standard_asks(cli, write, tmp_path):
     fmu.freeInstance()
     # its message, to the importer's logger as the run's summary line
     said = []
-    fmpy.simulate_fmu(str(path), fmi_type="CoSimulation", logger=lambda *a: said.append(a[-1]))
+    fmpy_simulate_logged(path, said, fmi_type="CoSimulation")
     assert b"terminated at t = 0.451524 s: hit the ground" in said
     # in FMI 3.0: fmi3OK with terminateSimulation and the last successful time
     path = exported(cli, write, tmp_path, BALL, "ball", "3.0")
@@ -324,3 +327,13 @@ def test_an_export_writes_an_fmu_that_runs_or_refuses(cli, write, tmp_path):
         """), "--fmi", "3.0", "-o", tmp_path / "inf.fmu")
         assert r.code == 1 and says in r.err, r.err
         assert not (tmp_path / "inf.fmu").exists()
+
+
+def test_a_chattering_model_exports_in_bounded_time(tmp_path):
+    # the export's run for the scales stops at its bound of events (it took over 120 s)
+    spec = Path(__file__).parent / "specs" / "chattering_branch.spec"
+    done = subprocess.run([str(Path(sys.executable).parent / "polesynth"), "export", str(spec),
+                           "--fmi", "2.0", "-o", str(tmp_path / "c.fmu")], capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert validate_fmu(str(tmp_path / "c.fmu")) == []

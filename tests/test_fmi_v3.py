@@ -15,6 +15,8 @@ import zipfile
 import numpy as np
 import pytest
 
+from conftest import fmpy_simulate_logged
+
 fmpy = pytest.importorskip("fmpy")
 from fmpy.validation import validate_fmu  # noqa: E402
 
@@ -319,9 +321,8 @@ def test_the_fmu_stops_with_the_runs_error(cli, write, tmp_path, name):
     for kind in KINDS:
         said = []
         with pytest.raises(Exception):
-            fmpy.simulate_fmu(str(fmu), fmi_type=kind, start_values=values,
-                              logger=lambda *args: said.append(args[-1].decode()))
-        assert any(message in text for text in said), (kind, said)
+            fmpy_simulate_logged(fmu, said, fmi_type=kind, start_values=values)
+        assert any(message in text.decode() for text in said), (kind, said)
 
 
 def test_an_equation_beyond_the_unknowns_leaves_the_branches_alone(cli, write, tmp_path):

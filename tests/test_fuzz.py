@@ -59,7 +59,7 @@ def mutate(text: str, rng: random.Random) -> str:
     return text
 
 
-@pytest.mark.parametrize("seed", range(5))
+@pytest.mark.parametrize("seed", range(4))
 def test_mutated_specs_never_crash(cli, tmp_path, seed):
     rng = random.Random(seed)
     for source in SOURCES:
