@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..compiler.diagnostics import Reporter, did_you_mean, error
-from ..compiler.flat.connections import join
+from ..compiler.flat.connections import dimension_of, join
 from ..compiler.flat.elaborate import Variant, root_variant
 from ..compiler.front import syntax as ast
 from ..compiler.front.units import UNITS, dimension_of_text
@@ -145,22 +145,11 @@ def _domain(program, variant: Variant, pole) -> str:
     `(th1, Thd)` of rad and N*m rotational, a bundle of several domains a signal."""
     flows = [m for m, flow in zip(pole.members, pole.flows) if flow]
     if flows:
-        dim = _dimension(program, variant, flows[0])
+        dim = dimension_of(variant, program, flows[0])
         return next((domain for known, domain in _FLOW_DOMAINS if known == dim), "other")
     found = {domain for m in pole.members
-             for known, domain in _MEMBER_DOMAINS if known == _dimension(program, variant, m)}
+             for known, domain in _MEMBER_DOMAINS if known == dimension_of(variant, program, m)}
     return found.pop() if len(found) == 1 else "signal"
-
-
-def _dimension(program, variant: Variant, name: str):
-    *instances, var = name.split(".")
-    for inst in instances:
-        element = variant.instances.get(inst)
-        if element is None:
-            return None
-        variant = element.variant
-    decl = variant.vars.get(var)
-    return program.dim(decl) if decl is not None else None
 
 
 def _signal_links(variant: Variant) -> list[tuple[str, str]]:

@@ -108,8 +108,8 @@ def _compatible(resolved, joined: ConnectionSet, variant: Variant, program,
             ok = False
             continue
         for k in range(len(first.members)):
-            a = _dimension(variant, program, first_prefix + first.members[k])
-            b = _dimension(variant, program, prefix + pole.members[k])
+            a = dimension_of(variant, program, first_prefix + first.members[k])
+            b = dimension_of(variant, program, prefix + pole.members[k])
             if a is not None and b is not None and a != b:
                 reporter.error(
                     f"`{first_name}` and `{name}` cannot be connected: member {k + 1} is "
@@ -121,7 +121,8 @@ def _compatible(resolved, joined: ConnectionSet, variant: Variant, program,
     return ok
 
 
-def _dimension(variant: Variant, program, name: str):
+def dimension_of(variant: Variant, program, name: str):
+    """The dimension of the variable `name` (dotted through instances) of `variant`, or None."""
     *instances, var = name.split(".")
     for inst in instances:
         element = variant.instances.get(inst)

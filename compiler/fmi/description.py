@@ -116,6 +116,19 @@ def _attributes(v: Variable, vr: int) -> str:
     return text
 
 
+def _values(v: Variable, state: int | None) -> str:
+    """A variable's start, unit, nominal and (a derivative's) `derivative`: its state's index
+    (FMI 2.0) or value reference (FMI 3.0), `state`."""
+    text = _start(v)
+    if v.unit:
+        text += f" unit={quoteattr(v.unit)}"
+    if v.nominal is not None:
+        text += f' nominal="{v.nominal!r}"'
+    if v.derivative_of:
+        text += f' derivative="{state}"'
+    return text
+
+
 def _start(v: Variable) -> str:
     if v.start is None:
         return ""
@@ -134,13 +147,7 @@ def description_2(model, graph: ModelGraph, identifier: str, kinds) -> str:
     index = {v.name: k + 1 for k, v in enumerate(table)}
     rows = []
     for v in table:
-        extra = _start(v)
-        if v.unit:
-            extra += f" unit={quoteattr(v.unit)}"
-        if v.nominal is not None:
-            extra += f' nominal="{v.nominal!r}"'
-        if v.derivative_of:
-            extra += f' derivative="{index[v.derivative_of]}"'
+        extra = _values(v, index.get(v.derivative_of))
         rows.append(f"    <ScalarVariable {_attributes(v, v.vr)}>\n      <{v.type}{extra}/>\n"
                     "    </ScalarVariable>")
     capabilities = ' canGetAndSetFMUstate="true" canSerializeFMUstate="true" ' \
@@ -192,13 +199,7 @@ def description_3(model, graph: ModelGraph, identifier: str, kinds) -> str:
     rows = [f'    <Float64 name="time" valueReference="{time_vr}" causality="independent" '
             'variability="continuous" description="the simulation time"/>']
     for v in table:
-        extra = _start(v)
-        if v.unit:
-            extra += f" unit={quoteattr(v.unit)}"
-        if v.nominal is not None:
-            extra += f' nominal="{v.nominal!r}"'
-        if v.derivative_of:
-            extra += f' derivative="{vr_of[v.derivative_of]}"'
+        extra = _values(v, vr_of.get(v.derivative_of))
         rows.append(f"    <{tag[v.type]} {_attributes(v, vr_of[v.name])}{extra}/>")
     indicators = []
     for k, (text, place) in enumerate(model.CROSSINGS):
