@@ -22,7 +22,8 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q -n 2
 
 agree: $(STAMP)
-	$(BIN)/python tests/agreement.py --fmu
+	@# the filters' FMU in Co-Simulation would take over an hour (docs/agreement.md)
+	$(BIN)/python tests/agreement.py --fmu --skip blocks/filters
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

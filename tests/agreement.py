@@ -20,7 +20,7 @@ Python backend at rtol 1e-10. A run agrees when
 A backend that refuses a model (the plan's `backend:` line, a fallback the run reports) is a
 refusal, not a disagreement; where the reference fails, every backend must fail too.
 
-    python tests/agreement.py [--fmu] [--corpus N] [--only TEXT]    # `make agree`
+    python tests/agreement.py [--fmu] [--corpus N] [--only TEXT] [--skip TEXT]    # `make agree`
 """
 
 from __future__ import annotations
@@ -323,9 +323,12 @@ def main(argv=None) -> int:
     parser.add_argument("--fmu", action="store_true", help="also as an FMU (ME and CS)")
     parser.add_argument("--corpus", type=int, default=40, help="generated models (default 40)")
     parser.add_argument("--only", help="only the cases whose name contains this")
+    parser.add_argument("--skip", action="append", default=[],
+                        help="not the cases whose name contains this (repeatable)")
     args = parser.parse_args(argv)
     sys.path.insert(0, str(Path(__file__).parent))
-    cases = [c for c in all_cases(args.corpus) if not args.only or args.only in c.name]
+    cases = [c for c in all_cases(args.corpus) if (not args.only or args.only in c.name)
+             and not any(text in c.name for text in args.skip)]
     counts: dict[str, int] = {}
     began = clock.perf_counter()
     for case in cases:
