@@ -89,15 +89,12 @@ def instance(path, version, kind):
 
 
 def start(fmu, version, kind):
+    """Instantiated and in Initialization Mode (the kind is the instance's class)."""
+    fmu.instantiate()
     if version == "2.0":
-        fmu.instantiate()
         fmu.setupExperiment(startTime=0)
         fmu.enterInitializationMode()
-    elif kind == "me":
-        fmu.instantiate()
-        fmu.enterInitializationMode(startTime=0)
     else:
-        fmu.instantiate()
         fmu.enterInitializationMode(startTime=0)
 
 
@@ -141,10 +138,7 @@ def test_directional_derivatives_agree_with_differences(cli, write, tmp_path, ve
     set_real = fmu.setReal if version == "2.0" else fmu.setFloat64
     set_real([vr["u"]], [1.5])
     fmu.exitInitializationMode()
-    if version == "2.0":
-        fmu.enterContinuousTimeMode()
-    else:
-        fmu.enterContinuousTimeMode()
+    fmu.enterContinuousTimeMode()
     unknowns, knowns = [vr["der(y)"], vr["q"], vr["y"]], [vr["y"], vr["u"]]
 
     def values(y, u):
