@@ -219,13 +219,13 @@ def _plan_output(path: str, component: str | None, form: str, lib=()) -> str:
     # the cache does not need
     from polesynth.compiler.front.resolve import load_program
     from polesynth.compiler import compiling
-    from polesynth.compiler.pipeline import DYNAMICS, plan_problem, reduced_system
+    from polesynth.compiler.pipeline import DYNAMICS, planned_system
     from polesynth.compiler.plan import plan_text as plan_format
 
     with compiling():
         program, _ = load_program(path, lib)
-        system = reduced_system(program, program.component(component), import_hosts=False)
-        plan = plan_problem(system, DYNAMICS)
+        system, plan = planned_system(program, program.component(component), DYNAMICS,
+                                      import_hosts=False)
     if form == "json":
         return plan_format.to_json(plan, system)
     return plan_format.text(plan, system)

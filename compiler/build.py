@@ -64,15 +64,18 @@ class Compiled:
 
 def compile_model(file: str, component: str | None, mode: str, goal: str | None = None,
                   record: list[str] | None = None, needs_simulate: bool = True,
-                  lib=(), drives: dict[str, str] | None = None) -> Compiled:
+                  lib=(), drives: dict[str, str] | None = None,
+                  unroll: bool = False) -> Compiled:
     """The model module of `file` for `mode` ("run": the dynamics; "compute": the goal given,
     or the component's only goal), from the cache when none of its specs has changed;
     `record` replaces the `simulate` block's list; `needs_simulate=False` where the settings
     come from elsewhere (a run's `--stop`); `lib`, the library directories searched first;
-    `drives` (name -> "FILE.csv[:COLUMN]"), the variables `--input` drives from tables."""
-    if record is not None or drives:  # in the key, as the bench's inputs are
+    `drives` (name -> "FILE.csv[:COLUMN]"), the variables `--input` drives from tables;
+    `unroll`: every array equation element by element."""
+    if record is not None or drives or unroll:  # in the key, as the bench's inputs are
         goal = json.dumps({"record": None if record is None else list(record),
-                           "drives": {n: _table_of(n, t) for n, t in (drives or {}).items()}})
+                           "drives": {n: _table_of(n, t) for n, t in (drives or {}).items()},
+                           **({"unroll": True} if unroll else {})})
     lib = tuple(str(d) for d in lib or ())
     directories = library.search_path(lib)
     directory = cache.usable_directory()
@@ -136,7 +139,7 @@ def _source_of(file: str, component: str | None, mode: str, goal: str | None,
                 else pipeline.DYNAMICS
             given = json.loads(goal) if mode == "run" and goal else {}
             source, plan, _ = pipeline.generate(program, ctype, problem, given.get("record"),
-                                                given.get("drives"))
+                                                given.get("drives"), not given.get("unroll"))
     loaded = program.files
     tables = [file for file, _ in (json.loads(goal).get("drives", {}).values()
                                    if mode == "run" and goal else ())]

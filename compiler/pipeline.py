@@ -11,6 +11,7 @@ from dataclasses import replace
 
 from .diagnostics import Diagnostic, SpecError, did_you_mean, error
 from .emit.emit import emit_module
+from .flat.arrays import NotArrayForm
 from .flat.elaborate import root_variant
 from .flat.flatten import System, flatten
 from .flat.spec_text import expr_text
@@ -20,6 +21,7 @@ from .front.resolve import ComponentType, Program
 from .plan.balance import Balance, balance
 from .plan.goals import DYNAMICS, Problem, goal_problem, parse_goal
 from .plan.opening import drive_inputs, open_inputs, source_variable
+from .plan.array_plan import plan_with_arrays
 from .plan.planner import plan_dynamics, plan_goal
 from .plan.start import start_equations, start_problem
 from .structure.index_reduction import reduce_index
@@ -29,27 +31,46 @@ def plan_problem(system, problem: Problem, record: list[str] | None = None, want
     """The plan of a goal, or of the dynamics with `record` (default: the `simulate` block's)
     and the variables `wanted` at every evaluation besides."""
     if problem.is_goal:
+        if system.array_equations:
+            raise NotArrayForm("a goal computes its variables one by one")
         return plan_goal(system, problem.inputs, problem.outputs, problem.text, problem.span)
     if record is None:
         record = system.recorded()
     wanted = set(wanted) | {n for eq in start_equations(system) for n in eq.variables}
     wanted |= system.event_reads()  # computed at every event check
     wanted |= system.delay_reads()  # the history evaluates them at past instants
+    if system.array_equations:
+        return plan_with_arrays(system, record, sorted(wanted))
     return plan_dynamics(system, record, sorted(wanted))
 
 
 def generate(program: Program, ctype: ComponentType, problem: Problem,
-             record: list[str] | None = None, drives: dict | None = None):
+             record: list[str] | None = None, drives: dict | None = None,
+             keep_arrays: bool = True):
     """(source of the module, plan, system); `record` replaces the `simulate` block's list,
-    `drives` (name -> (table file, column): `--input`) drive variables from time tables."""
+    `drives` (name -> (table file, column): `--input`) drive variables from time tables.
+    Large regular `for` nests stay array equations where the model allows (`keep_arrays`);
+    where it does not, it is unrolled, and the plan says why."""
+    if keep_arrays:
+        try:
+            return _generate(program, ctype, problem, record, drives, True)
+        except NotArrayForm as why:
+            source, plan, system = _generate(program, ctype, problem, record, drives, False)
+            plan.warnings.append(Diagnostic(
+                "note", f"the arrays are unrolled, one equation an element: {why}", None))
+            return source, plan, system
+    return _generate(program, ctype, problem, record, drives, False)
+
+
+def _generate(program, ctype, problem, record, drives, keep_arrays: bool):
     # goals too are planned after index reduction: a goal sees the states its dynamics keep
     if drives:
-        flat = flatten(program, ctype)
+        flat = flatten(program, ctype, keep_arrays=keep_arrays)
         tables = {n: (lambda n=n, table=table: driving_table(n, *table))
                   for n, table in drives.items()}
-        system = reduce_index(drive_inputs(flat, tables))
+        system = _reduced(drive_inputs(flat, tables))
     else:
-        system = reduced_system(program, ctype)
+        system = reduced_system(program, ctype, keep_arrays=keep_arrays)
     if problem.is_goal:
         record = []
     elif record is None:
@@ -113,7 +134,7 @@ def generate_bench(program: Program, ctype: ComponentType, inputs: list[str],
                    outputs: list[str] | None):
     """(source of the test bench's module, plan, system): the component driven through its
     inputs (see opening), recording the outputs, the inputs and the states."""
-    opened = open_inputs(flatten(program, ctype), inputs, outputs)
+    opened = open_inputs(flatten(program, ctype, keep_arrays=False), inputs, outputs)
     system = reduce_index(opened.system)
     if system.delays:
         node, span = system.delays[0]
@@ -129,10 +150,32 @@ def generate_bench(program: Program, ctype: ComponentType, inputs: list[str],
     return source, plan, system
 
 
-def reduced_system(program: Program, ctype: ComponentType, import_hosts: bool = True):
+def reduced_system(program: Program, ctype: ComponentType, import_hosts: bool = True,
+                   keep_arrays: bool = True):
     """The flat system of a component with its index reduced: what every plan is made from.
     `import_hosts=False` for the commands that must not run a host module (check, plan)."""
-    return reduce_index(flatten(program, ctype, import_hosts=import_hosts))
+    return _reduced(flatten(program, ctype, import_hosts=import_hosts, keep_arrays=keep_arrays))
+
+
+def planned_system(program: Program, ctype: ComponentType, problem: Problem,
+                   import_hosts: bool = True):
+    """(the system, its plan of `problem`) for the commands that show a plan: with its arrays
+    kept whole where the model allows, else unrolled, the plan saying why."""
+    system = reduced_system(program, ctype, import_hosts)
+    try:
+        return system, plan_problem(system, problem)
+    except NotArrayForm as why:
+        system = reduced_system(program, ctype, import_hosts, keep_arrays=False)
+        plan = plan_problem(system, problem)
+        plan.warnings.append(Diagnostic(
+            "note", f"the arrays are unrolled, one equation an element: {why}", None))
+        return system, plan
+
+
+def _reduced(system: System) -> System:
+    """Index reduction sees the elements one by one: a system with array equations is planned
+    as it is, and unrolled where its plan needs more (NotArrayForm)."""
+    return system if system.array_equations else reduce_index(system)
 
 
 def checked_system(program: Program, ctype: ComponentType):

@@ -1,4 +1,6 @@
-"""The small helpers generated code calls: blocks, host functions, checks."""
+"""The small helpers generated code calls: blocks, host functions, checks, and the arrays kept
+whole (their boxes read and written as strided views of no copy, the state vector's part an
+array takes, der(x) joined from the scalar states and the arrays)."""
 
 from __future__ import annotations
 
@@ -225,3 +227,72 @@ def check(condition, message, place, t):
         failing = np.flatnonzero(~np.asarray(condition, dtype=bool))
         raise ModelError(f"assertion failed: {message}" if message else "assertion failed",
                          place, t, int(failing[0]) if np.ndim(condition) else None)
+
+
+# ---- the arrays kept whole ----------------------------------------------------------------
+
+
+def box(offset: int, counts: tuple[int, ...], strides: tuple[int, ...]) -> np.ndarray:
+    """The 0-based elements offset + sum(strides[l]*n_l), n_l over range(counts[l]), in the
+    order of a nest of loops (the last fastest)."""
+    out = np.full(counts, offset, dtype=np.int64)
+    for axis, (stride, n) in enumerate(zip(strides, counts)):
+        shape = [1] * len(counts)
+        shape[axis] = n
+        out = out + stride * np.arange(n, dtype=np.int64).reshape(shape)
+    return out.ravel()
+
+
+def _view(a: np.ndarray, where) -> np.ndarray:
+    offset, counts, strides = where
+    step = a.strides[0]
+    return np.lib.stride_tricks.as_strided(
+        a[offset:], shape=tuple(counts) + a.shape[1:],
+        strides=tuple(s * step for s in strides) + a.strides[1:])
+
+
+def take(a: np.ndarray, where) -> np.ndarray:
+    """The elements of a box, where = (offset, counts, strides), as a view of shape
+    counts (+ the batch's): no copy."""
+    return _view(a, where)
+
+
+def put(a: np.ndarray, where, value) -> None:
+    """Writes `value` (of the box's shape, or one for all) into the elements of a box."""
+    _view(a, where)[...] = value
+
+
+def part(x, start: int, n: int) -> np.ndarray:
+    """x[start:start + n] as an array (x an array of the states, or their list)."""
+    return np.asarray(x[start:start + n], dtype=float)
+
+
+def buffer(n: int, like) -> np.ndarray:
+    """n elements of the batch's shape, 0 until the code computes them."""
+    return np.zeros((n,) + np.shape(like[0] if len(like) else 0.0))
+
+
+def joined(scalars: list, arrays: list) -> np.ndarray:
+    """The scalar values, then the arrays' elements, as one array (n, batch...)."""
+    shape = np.broadcast_shapes(*[np.shape(v) for v in scalars],
+                                *[np.shape(a)[1:] for a in arrays])
+    parts = [np.broadcast_to(np.asarray(v, dtype=float), shape)[None] for v in scalars]
+    parts += [np.broadcast_to(a, (len(a),) + shape) for a in arrays]
+    return np.concatenate(parts) if parts else np.zeros((0,) + shape)
+
+
+def filled(n: int, value, elements: dict[int, object] | None = None) -> np.ndarray:
+    """n elements of `value`, those of `elements` (0-based -> value) as given."""
+    shape = np.shape(value)
+    for v in (elements or {}).values():
+        shape = np.broadcast_shapes(shape, np.shape(v))
+    out = np.empty((n,) + shape)
+    out[...] = value
+    for k, v in (elements or {}).items():
+        out[k] = v
+    return out
+
+
+def elements(name: str, n: int) -> list[str]:
+    """The names of an array's elements: `x[1]` to `x[n]`."""
+    return [f"{name}[{k}]" for k in range(1, n + 1)]

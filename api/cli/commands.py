@@ -106,7 +106,8 @@ def run(args) -> int:
                 if getattr(args, name) is not None}
     drives = parse_inputs(args.input)
     compiled = compile_model(args.file, args.component, "run", record=record,
-                             needs_simulate="stop" not in settings, drives=drives, lib=args.lib)
+                             needs_simulate="stop" not in settings, drives=drives, lib=args.lib,
+                             unroll=args.unroll)
     report_warnings(compiled.warnings, args.strict)
     model = compiled.module
     values = parse_sets(args.set)

@@ -77,6 +77,8 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("--backend", choices=("native", "python"),
                      help="native (compiled, the default where it applies) or python; "
                           "overrides the simulate block's `backend`")
+    run.add_argument("--unroll", action="store_true", help="every array equation element by "
+                     "element (large regular `for` loops are otherwise kept whole)")
     settings = run.add_argument_group("settings (each overrides the simulate block's)")
     for name, kind, what in (("start", float, "the start time [s]"),
                              ("stop", float, "the stop time [s] (then no simulate block is "

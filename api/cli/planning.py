@@ -9,7 +9,7 @@ from dataclasses import replace
 from ..compiler.diagnostics import did_you_mean, error, render
 from ..compiler import compiling
 from ..compiler.pipeline import (DYNAMICS, check_findings, checked_balance, choose_problem,
-                                 generate, plan_problem, reduced_system)
+                                 generate, planned_system)
 from ..compiler.plan import plan_text
 from .commands import front_end, report_warnings
 
@@ -40,8 +40,7 @@ def plan(args) -> int:
     program, ctype = front_end(args)
     problem = _plan_problem(program, ctype, args.goal)
     with compiling():
-        system = reduced_system(program, ctype, import_hosts=False)
-        the_plan = plan_problem(system, problem)
+        system, the_plan = planned_system(program, ctype, problem, import_hosts=False)
         if args.why_not:
             print(plan_text.why_not(system, the_plan, problem.inputs, _variable(system,
                                                                                  args.why_not)))

@@ -16,6 +16,7 @@ import jinja2
 import sympy as sp
 
 from .. import __version__
+from ..flat.arrays import NotArrayForm
 from ..flat.flatten import FlatEquation, System, parameter_order
 from ..flat.spec_text import expr_text
 from ..flat.symbolic import ToSympy
@@ -64,11 +65,15 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         static = Lines(1)
         write_steps(e, static_steps, static, in_time=False)
         dynamic = Lines(1)
+        if e.arrays is not None:
+            e.arrays.prologue(dynamic, [n for s in static_steps for n in outputs_of(s)])
         write_steps(e, dynamic_steps, dynamic, in_time=True)
     jacobian_code = start_code = linear_code = None
     # the derivatives' code may be ten times the model's own before differences are cheaper
     budget = 10 * (len(dynamic.lines) + sum(f.count("\n") for f in e.functions)) + 1000
-    if goal_outputs is None and system.states:
+    if e.arrays is not None and start is not None and start.equations:
+        raise NotArrayForm("the start problem sees the states one by one")
+    if goal_outputs is None and system.states and e.arrays is None:
         jacobian_code = jacobian_body(e, dynamic_steps, list(system.states), budget)
     if goal_outputs is None and start is not None and start.equations:
         # without states too: an `init` of a variable the equations fix is checked there
@@ -78,7 +83,8 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
                                   bench.outputs, budget)
     used_params = sorted(system.params)
     record = list(record or [])
-    record_codes = [e.ident(r) for r in record]
+    record_codes = [e.ident(r) if r in system.index or e.arrays is None
+                    else e.arrays.element_code(r) for r in record]
     for eq in plan.leftovers:  # their residuals and scales come after the recorded values
         record_codes.append(e.residual_code(eq))
         record_codes.append(e.scale_code(eq))
@@ -124,9 +130,16 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         param_idents=[(n, e.ident(n)) for n in used_params],
         parameter_places=[(e.ident(n), place_of(e.system.params[n].span)) for n in used_params],
         states=[(s, e.ident(s)) for s in states],
+        state_names=repr(states) if e.arrays is None else e.arrays.state_names(states),
+        unpack=_unpack(e, states),
         discrete=[k for k, s in enumerate(states) if s in system.discrete],
         derivatives=[e.ident(f"der({s})") for s in states],
+        derivatives_code=e.arrays.derivatives([e.ident(f"der({s})") for s in states])
+        if e.arrays is not None else "[" + ", ".join(e.ident(f"der({s})") for s in states) + "]",
         init_values=init_values,
+        initial_code=e.arrays.initial_state(init_values) if e.arrays is not None
+        else "[" + ", ".join(init_values) + "]",
+        array_indices=e.arrays.indices if e.arrays is not None else [],
         record=list(zip(record, record_codes[:len(record)])),
         record_codes=record_codes,
         leftovers=[(_leftover_text(eq), place_of(eq.span)) for eq in plan.leftovers],
@@ -176,6 +189,15 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     )
 
 
+def _unpack(e: Emitter, states: list[str]) -> str:
+    """evaluate's first line: the states' identifiers from x (the scalar states' part of it,
+    where arrays follow them)."""
+    if not states:
+        return ""
+    names = ", ".join(e.ident(s) for s in states) + ("," if len(states) == 1 else "")
+    return f"{names} = x" if e.arrays is None else f"{names} = x[:{len(states)}]"
+
+
 def _evaluate_env(e: Emitter, dynamic_steps, record: list[str], start_equations,
                   bench_outputs) -> list[str]:
     """What evaluate takes from bind, which computed it once: the parameters, the blocks'
@@ -197,6 +219,9 @@ def _evaluate_env(e: Emitter, dynamic_steps, record: list[str], start_equations,
         reads |= {s.name for s in d.value.free_symbols}
     for node, _ in system.delays:  # the history evaluates them
         reads |= {s.name for s in node.free_symbols}
+    if e.arrays is not None:  # elements computed once, stored into their arrays
+        reads |= {n for step in plan.steps if step.static for n in outputs_of(step)
+                  if e.arrays.element_code(n) is not None}
     computed_once = set(system.params) | {n for step in plan.steps if step.static
                                           for n in outputs_of(step)}
     once = {e.ident(n) for n in computed_once}

@@ -14,6 +14,7 @@ import sympy as sp
 from ..flat.flatten import FlatEquation, System
 from ..flat.symbolic import INITIAL, TIME, pre_name, symbol
 from ..plan.steps import Assign, Plan
+from .array_code import ArrayCode
 from .codeprint import ModelPrinter, Names, PlaceholderPrinter
 
 
@@ -39,6 +40,7 @@ class Emitter:
         self.placeholders: dict[int, PlaceholderPrinter] = {}
         self._taken: set[str] | None = None  # the spec names' identifiers, for fresh()
         self._solution_reads: dict[tuple[int, str], tuple[tuple[int, ...], bool]] = {}
+        self.arrays = ArrayCode(self) if system.arrays else None  # the arrays kept whole
 
     def code(self, expr: sp.Expr) -> str:
         return self.printer.doprint(expr)

@@ -11,7 +11,7 @@ plan's place calls it.
 from __future__ import annotations
 
 from ..flat.flatten import FlatEquation, System
-from ..plan.steps import Assign, Block, Call, Check, outputs_of
+from ..plan.steps import ArrayStep, Assign, Block, Call, Check, outputs_of
 from .derivatives import ForwardMode, sum_code
 from .emitter import Emitter
 from .floats import with_math
@@ -25,21 +25,38 @@ def write_steps(e: Emitter, steps, out: Lines, in_time: bool, nested: bool = Fal
         place = place_of(step.span)
         for name in outputs_of(step):
             e.places.setdefault(e.names[name], place)
-        if isinstance(step, Assign):
-            code = e.solution_code(step)
-            if not nested and code.isidentifier() and step.target not in e.keep:
-                e.aliases[step.target] = code
-                continue
-            out.line(f"{e.ident(step.target)} = {code}", comment_of(step.span))
-        elif isinstance(step, Call):
-            write_call(e, step, out, in_time)
-        elif isinstance(step, Block):
-            write_block(e, step, out, in_time, [c for c in steps if isinstance(c, Check)])
-        elif isinstance(step, Check):
-            a = step.assertion
-            t = "t" if in_time else "None"
-            out.line(f"rt.check({e.code(a.cond)}, {a.message!r}, {place_of(a.span)}, {t})",
-                     comment_of(a.span))
+        if e.arrays is not None and in_time and not nested:
+            _write_arrays(e, step, steps, out)
+            continue
+        _write_step(e, step, steps, out, in_time, nested)
+
+
+def _write_arrays(e: Emitter, step, steps, out: Lines) -> None:
+    """A step of a model with arrays kept whole: an array step's statement, or a plain one's
+    with the elements it computes stored into their arrays."""
+    if isinstance(step, ArrayStep):
+        e.arrays.write(step, out)
+        return
+    _write_step(e, step, steps, out, True, False)
+    e.arrays.store(outputs_of(step), out)
+
+
+def _write_step(e: Emitter, step, steps, out: Lines, in_time: bool, nested: bool) -> None:
+    if isinstance(step, Assign):
+        code = e.solution_code(step)
+        if not nested and code.isidentifier() and step.target not in e.keep:
+            e.aliases[step.target] = code
+            return
+        out.line(f"{e.ident(step.target)} = {code}", comment_of(step.span))
+    elif isinstance(step, Call):
+        write_call(e, step, out, in_time)
+    elif isinstance(step, Block):
+        write_block(e, step, out, in_time, [c for c in steps if isinstance(c, Check)])
+    elif isinstance(step, Check):
+        a = step.assertion
+        t = "t" if in_time else "None"
+        out.line(f"rt.check({e.code(a.cond)}, {a.message!r}, {place_of(a.span)}, {t})",
+                 comment_of(a.span))
 
 
 def host_ident(e: Emitter, relation) -> str:
@@ -162,6 +179,8 @@ def names_read(e: Emitter, step) -> set[str]:
     subtasks read, the names in an assertion's condition."""
     if isinstance(step, Assign):
         return e.solution_reads(step)
+    if isinstance(step, ArrayStep):
+        return e.arrays.reads(step)
     if isinstance(step, Block):
         out = set().union(*(e.solution_reads(s) for s in step.steps))
         return out.union(*(equation_names(eq) for eq in step.residuals))

@@ -17,6 +17,8 @@ import math
 from dataclasses import dataclass, field, replace
 
 from ..front import builtins, syntax as ast
+from .array_form import ARRAY_MIN, array_equations
+from .shapes import equation_shape
 from ...runtime.limits import beyond, how_many, limit
 from ..diagnostics import Reporter, Span
 from ..front.resolve import ComponentType, Program
@@ -76,6 +78,8 @@ class Variant:
     # array parameters whose default list does not fit the size their consts give: an error
     # only where nothing gives them a value instead (name -> (message, place of the default))
     bad_defaults: dict[str, tuple[str, Span]] = field(default_factory=dict)
+    array_equations: list = field(default_factory=list)  # array_form.ArrayEquation, kept whole
+    array_inits: dict[str, tuple[ast.Expr, Span]] = field(default_factory=dict)  # `init x = e;`
 
     def pole(self, name: str) -> tuple[str, PoleElement] | None:
         """(prefix, pole) of a concrete pole name: `("", p)` for an own pole `p`, `("s[3].",
@@ -98,9 +102,10 @@ class Variant:
 class Elaborator:
     """Makes the variants of a program's types, each once per set of constant values."""
 
-    def __init__(self, program: Program, reporter: Reporter):
+    def __init__(self, program: Program, reporter: Reporter, keep_arrays: bool = True):
         self.program = program
         self.reporter = reporter
+        self.keep_arrays = keep_arrays  # large regular `for` nests stay array equations
         self.variants: dict[tuple, Variant] = {}
         self._reported: set[tuple] = set()
         self.unrolled = 0  # elements and `for`/reduction iterations so far: ELEMENTS at most
@@ -225,17 +230,26 @@ class Elaborator:
         return found
 
 
-def root_variant(program: Program, root: ComponentType) -> Variant:
+def root_variant(program: Program, root: ComponentType, keep_arrays: bool = True) -> Variant:
     """The variant of the component a command works on (its constants at their defaults),
-    made once per program; SpecError with every problem of sizes and indices."""
-    if root.name not in program.variants:
+    made once per program and form; SpecError with every problem of sizes and indices."""
+    key = root.name if keep_arrays else (root.name, "unrolled")
+    if key not in program.variants:
         reporter = Reporter()
-        variant = Elaborator(program, reporter).variant(root)
+        variant = Elaborator(program, reporter, keep_arrays).variant(root)
         for message, span in dict.fromkeys(variant.bad_defaults.values()):
             reporter.error(message, span)
         reporter.raise_if_errors()
-        program.variants[root.name] = variant
-    return program.variants[root.name]
+        program.variants[key] = variant
+    return program.variants[key]
+
+
+def _reads_arrays(e, variant: Variant) -> bool:
+    """Whether an expression names an array or an element (an `init` value element by
+    element): otherwise one value for every element."""
+    if isinstance(e, ast.Path):
+        return e.is_indexed or e.parts[0] in variant.arrays
+    return any(_reads_arrays(c, variant) for c in ast.children(e))
 
 
 def _range_span(stmt: ast.For) -> Span:
@@ -509,7 +523,7 @@ class _Unroller(_Paths):
         try:
             if isinstance(stmt, ast.Equation):
                 eq = ast.Equation(self.expr(stmt.lhs, env), self.expr(stmt.rhs, env), stmt.span)
-                shape, names = _shape(eq)
+                shape, names = equation_shape(eq)
                 (v.initial_equations if initial else v.equations).append(
                     (eq, (id(stmt), shape), names))
             elif isinstance(stmt, ast.Initial):
@@ -521,6 +535,10 @@ class _Unroller(_Paths):
                 target = self.path(stmt.target, env)
                 elements = self.whole(target)
                 array = elements != [target]  # a whole array, of one element too
+                if array and len(elements) >= ARRAY_MIN and self.e.keep_arrays \
+                        and len(target.parts) == 1 and not _reads_arrays(stmt.value, v):
+                    v.array_inits[target.dotted] = (self.expr(stmt.value, env), stmt.span)
+                    return
                 for k, element in enumerate(elements, start=1):
                     value = self.expr(stmt.value, env, (len(elements), k) if array else None)
                     v.inits.append(ast.Init(element, value, stmt.span))
@@ -539,6 +557,11 @@ class _Unroller(_Paths):
             elif isinstance(stmt, ast.Connect):
                 v.connects.append(replace(stmt, poles=self.paths(stmt.poles, env)))
             elif isinstance(stmt, ast.For):
+                kept = array_equations(self, stmt, env) if self.e.keep_arrays and not initial \
+                    else None
+                if kept is not None:
+                    v.array_equations.extend(kept)
+                    return
                 lo = self.e.integer(stmt.lo, self.const, env, "a `for` bound")
                 hi = self.e.integer(stmt.hi, self.const, env, "a `for` bound")
                 reported = len(self.e.reporter.diagnostics)
@@ -572,29 +595,3 @@ class _Unroller(_Paths):
         sweeps = [replace(sw, target=self.path(sw.target, {}),
                           args=tuple(self.expr(a, {}) for a in sw.args)) for sw in sim.sweeps]
         return replace(sim, settings=tuple(settings), sweeps=tuple(sweeps))
-
-
-def _shape(eq: ast.Equation) -> tuple[tuple, tuple[str, ...]]:
-    """The structure of an unrolled equation with its names numbered by first occurrence (two
-    elements of a loop with the same shape share one symbolic template), and those names."""
-    slots: dict[str, int] = {}
-    out: list = []
-    stack = [eq.rhs, eq.lhs]
-    while stack:
-        node = stack.pop()
-        if isinstance(node, ast.Path):
-            out.append(slots.setdefault(node.dotted, len(slots)))
-        elif isinstance(node, (ast.Number, ast.Bool)):
-            out.append(("n", node.text) if isinstance(node, ast.Number) else node.value)
-        elif isinstance(node, ast.Call):
-            out.append(("c", node.func, len(node.args)))
-            stack.extend(reversed(node.args))
-        elif isinstance(node, (ast.Binary, ast.Unary)):
-            out.append(node.op)
-            stack.extend(reversed(ast.children(node)))
-        else:
-            out.append(type(node).__name__)
-            stack.extend(reversed(ast.children(node)))
-    return tuple(out), tuple(slots)
-
-

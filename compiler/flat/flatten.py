@@ -14,6 +14,7 @@ import sympy as sp
 from ..front import syntax as ast
 from ..diagnostics import Reporter, Span, error
 from ...runtime.hosts import HostError, find_module, load_function
+from .arrays import ArrayInfo, FlatArrayEquation, WholeArrays
 from .connections import ConnectionSet
 from .elaborate import Variant, root_variant as elaborated
 from ..front.resolve import ComponentType, Program
@@ -108,6 +109,22 @@ class System:
     # equations that bind their variables more often than there are variables, whatever is
     # differentiated (two voltage sources in parallel): for the planner's diagnostics
     overdetermined: tuple = ()
+    # the arrays kept whole (arrays.py), by name; their equations; `init x = e;` of them
+    arrays: dict[str, ArrayInfo] = field(default_factory=dict)
+    array_equations: list[FlatArrayEquation] = field(default_factory=list)
+    array_inits: dict[str, tuple[sp.Expr, Span]] = field(default_factory=dict)
+
+    @property
+    def state_arrays(self) -> list[ArrayInfo]:
+        """The arrays kept whole whose elements are states, in the order of x after the
+        other states."""
+        return [a for a in self.arrays.values() if a.state]
+
+    def all_states(self) -> list[str]:
+        """Every state's name in the order of x: the states, then each state array's
+        elements."""
+        return list(self.states) + [a.element(k) for a in self.state_arrays
+                                    for k in range(a.size)]
 
     @property
     def simulate(self) -> ast.Simulate | None:
@@ -142,12 +159,13 @@ class System:
         return list(self.states)
 
 
-def flatten(program: Program, root: ComponentType, import_hosts: bool = True) -> System:
+def flatten(program: Program, root: ComponentType, import_hosts: bool = True,
+            keep_arrays: bool = True) -> System:
     """The flat system of `root`. Host modules are imported (their top level runs) only with
     `import_hosts`; without it, only their existence is checked, as inspecting a spec must not
-    run its code."""
+    run its code. `keep_arrays=False` unrolls every array equation."""
     reporter = Reporter()
-    root_variant = elaborated(program, root)
+    root_variant = elaborated(program, root, keep_arrays)
     templates: dict[int, TypeTemplates] = {}
     shared: dict[tuple, EquationTemplate] = {}
 
@@ -173,6 +191,7 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
     der_of: set[str] = set()
     connections: list[tuple[str, ConnectionSet]] = []
     unconnected: list[tuple[str, Span]] = []
+    whole = WholeArrays()
 
     # (variant, prefix, values given from outside: param path -> (value in qualified names,
     #  span), the span of the instance declaration)
@@ -180,6 +199,7 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
     while stack:
         variant, prefix, given, instance_span = stack.pop()
         t = of(variant)
+        kept = whole.add(t, prefix, qualify, rename)
         for name, p in t.params.items():
             q = prefix + name
             value = given[name][0] if name in given else (
@@ -187,6 +207,8 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             params[q] = FlatParam(q, p.kind, value, p.unit, p.doc, p.span,
                                   instance_span if value is None else None, p.type)
         for name, v in t.variables.items():
+            if kept and name.partition("[")[0] in kept:
+                continue  # an element of an array kept whole: a variable where it is named
             q = prefix + name
             index[q] = len(variables)
             variables.append(FlatVar(q, v.unit.text if v.unit else None, v.doc, v.span))
@@ -200,7 +222,8 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
         for eq, names, span, origin in t.equations + t.initial:
             names = tuple(qualify(prefix, n) for n in (names or eq.symbols))
             for name in names:
-                if name.startswith("der(") and origin != "initial":
+                if name.startswith("der(") and origin != "initial" \
+                        and whole.element(name) is None:
                     der_of.add(name[4:-1])
             (initial if origin == "initial" else equations).append(
                 FlatEquation(eq, names, (), span, origin))  # ids filled in below
@@ -218,7 +241,8 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
             asserts.append(Assertion(rename(a.cond, prefix),
                                       tuple(qualify(prefix, n) for n in a.variables),
                                       a.message, a.span))
-        for target, value, span in t.inits:  # an enclosing component's `init` wins
+        for target, value, span in t.inits + list(whole.element_inits(t, kept)):
+            # an enclosing component's `init` wins
             inits.setdefault(prefix + target, (rename(value, prefix), span))
         tears.update(prefix + n for n in t.tears)
         state_hints.update(prefix + n for n in t.state_hints)
@@ -244,12 +268,15 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
                                                   f"flow pole {name} of the component run"))
     reporter.raise_if_errors()
 
+    der_of = {s for s in der_of if whole.element(s) is None}  # named before its array was seen
     for state in sorted(der_of):
         d = der_name(state)
         index[d] = len(variables)
         base = variables[index[state]]
         unit = f"({base.unit})/s" if base.unit else None
         variables.append(FlatVar(d, unit, f"time derivative of {state}", base.span))
+    whole.name_elements([n for e in equations + initial for n in e.names]
+                        + [n for a in asserts for n in a.variables], variables, index, FlatVar)
     for e in initial:
         for n in e.names:
             if n.startswith("der(") and n not in index:
@@ -271,7 +298,9 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True) ->
                     relations, asserts, inits, tears, root_variant, connections, unconnected,
                     state_hints, initial, whens=whens, discrete=discrete,
                     discrete_equations=discrete_equations, types=types,
-                    delays=_delays(equations, discrete_equations, whens, params))
+                    delays=_delays(equations, discrete_equations, whens, params),
+                    arrays=whole.arrays, array_equations=whole.equations,
+                    array_inits=whole.inits)
     _check_relations(system, import_hosts)
     return system
 

@@ -17,6 +17,7 @@ from ..diagnostics import Span, error
 from ..front import builtins
 from ..front import syntax as ast
 from ..front.resolve import ComponentType, Program, UnknownName, lookup
+from .arrays import ArrayTemplate, array_template
 from .connections import Joined, join
 from .elaborate import Variant
 from .symbolic import (INITIAL, TIME, ToSympy, delay, delay_free, der_name, pre_name, solve_for,
@@ -227,6 +228,8 @@ class TypeTemplates:
     initial: list[tuple[EquationTemplate, tuple[str, ...], Span, str]]  # `initial { ... }`
     whens: list[WhenTemplate]
     discrete_equations: list[DiscreteEquation] = field(default_factory=list)
+    arrays: list[ArrayTemplate] = field(default_factory=list)  # the array equations
+    array_inits: list[tuple[str, sp.Expr, Span]] = field(default_factory=list)  # of whole arrays
 
     @property
     def ctype(self) -> ComponentType:
@@ -374,7 +377,10 @@ def build_templates(program: Program, variant: Variant, reporter,
             equations.append((ZERO, (der_name(name),), var.span, f"discrete {name}"))
     return TypeTemplates(variant, params, dict(variant.vars), equations, relations, asserts,
                          inits, list(variant.tears), list(variant.state_hints), modifiers, joined,
-                         initial, whens, discrete_equations)
+                         initial, whens, discrete_equations,
+                         [array_template(eq, convert) for eq in variant.array_equations],
+                         [(name, convert(value), span)
+                          for name, (value, span) in variant.array_inits.items()])
 
 
 def _chosen_by_consts(eq: ast.Equation) -> bool:

@@ -105,7 +105,8 @@ def _refuse_hosts(file: str, component: str | None, lib) -> None:
     host modules): host functions, and delays (the FMU's C keeps no past)."""
     with compiling():
         program, _ = load_program(file, lib)
-        system = reduced_system(program, program.component(component), import_hosts=False)
+        system = reduced_system(program, program.component(component), import_hosts=False,
+                                keep_arrays=False)
     for relation in system.relations:
         raise error(f"this relation calls the host function `{relation.template.module}."
                     f"{relation.template.func}`, which an FMU cannot carry (it is Python): an "

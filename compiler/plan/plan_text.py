@@ -12,8 +12,9 @@ from ..flat.flatten import System
 from ..flat.spec_text import equation_text, expr_text, residual_text
 from .balance import balance
 from .events import equation_crossings
+from .array_plan import array_step_text
 from .planner import prune, step_inputs, synthesize
-from .steps import Assign, Block, Call, Check, Plan, outputs_of
+from .steps import ArrayStep, Assign, Block, Call, Check, Plan, outputs_of
 
 
 def _place(span) -> str:
@@ -45,7 +46,7 @@ def text(plan: Plan, system: System) -> str:
         states = [n for n in plan.inputs if n not in system.discrete]
         discrete = [n for n in plan.inputs if n in system.discrete]
         lines.append(f"given: time, {_count(len(states), 'state')} "
-                     f"({', '.join(states) or 'none'}), "
+                     f"({_states_text(system) or 'none'}), "
                      + (f"{len(discrete)} discrete ({', '.join(discrete)}), " if discrete else "")
                      + f"{_count(len(system.params), 'parameter')}")
     else:
@@ -104,8 +105,19 @@ def _steps(steps, lines, prefix, system: System) -> None:
         elif isinstance(step, Check):
             body = f"check {expr_text(step.assertion.cond)}"
             lines.append(f"{number:>6}  {body:<{width}}  {_place(step.span)}{static}")
+        elif isinstance(step, ArrayStep):
+            body, loops = array_step_text(step)
+            lines.append(f"{number:>6}  {body:<{width}}  {_place(step.span)}  "
+                         f"({_count(step.equation.size, 'element')}{loops})")
         else:
             _block(step, number, lines, static)
+
+
+def _states_text(system: System) -> str:
+    """The states, the elements of a state array as one range: `x[1:1000]`."""
+    names = [n for n in system.states if n not in system.discrete]
+    names += [f"{a.name}[1:{a.size}]" for a in system.state_arrays]
+    return ", ".join(names)
 
 
 def _backend_line(plan: Plan, system: System) -> str:
@@ -170,6 +182,10 @@ def _step_json(step):
     if isinstance(step, Check):
         return {"kind": "check", "condition": expr_text(step.assertion.cond),
                 "message": step.assertion.message, **base}
+    if isinstance(step, ArrayStep):
+        body, loops = array_step_text(step)
+        return {"kind": "array", "assign": body, "elements": step.equation.size,
+                "loops": [list(loop) for loop in step.equation.template.loops], **base}
     return {
         "kind": "block", "number": step.number, "unknowns": list(step.unknowns),
         "tears": list(step.tears), "no_start": list(step.no_start), "linear": step.linear,
@@ -186,7 +202,7 @@ def to_json(plan: Plan, system: System) -> str:
         "problem": plan.problem,
         "inputs": list(plan.inputs),
         "targets": list(plan.targets),
-        "states": list(system.states),
+        "states": system.all_states(),
         "balance": balance(system).as_json(),
         "connections": [{"poles": [prefix + p for p in joined.poles],
                          "place": _span_json(joined.span)}
@@ -231,6 +247,8 @@ def _dot_label(number: int, step) -> tuple[str, ...]:
         return (f"{number}: " + _short(f"check {expr_text(step.assertion.cond)}"),)
     if isinstance(step, Call):
         return (f"{number}: " + _short(_call_text(step)),)
+    if isinstance(step, ArrayStep):
+        return (f"{number}: " + _short(array_step_text(step)[0]),)
     return (f"{number}: " + _short(f"{step.target} := {expr_text(step.expr)}"),)
 
 

@@ -19,7 +19,7 @@ from ..structure.blt import block_order
 from ..diagnostics import Diagnostic, SpecError
 from ..flat.flatten import System
 from ..flat.spec_text import equation_text
-from .steps import Assign, Block, Call, Check, Plan, outputs_of
+from .steps import ArrayStep, Assign, Block, Call, Check, Plan, outputs_of
 from ..flat.symbolic import TIME
 from ..structure.matching import maximum_matching
 from ..structure.tearing import tear_block
@@ -264,6 +264,8 @@ def step_inputs(step, system: System) -> set[int]:
     if isinstance(step, Block):
         own = {index[n] for n in step.unknowns}
         return {v for e in step.equations for v in e.variables} - own
+    if isinstance(step, ArrayStep):
+        return {index[n] for n in step.equation.scalar_names() if n in index}
     if isinstance(step, Call):
         out = {index[n] for n in step.relation.inputs if n in index}
         for sub in step.subplans:

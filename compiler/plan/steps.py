@@ -8,6 +8,7 @@ from functools import cached_property
 import sympy as sp
 
 from ..diagnostics import Diagnostic, Span
+from ..flat.arrays import FlatArrayEquation
 from ..flat.flatten import FlatEquation, FlatRelation
 from ..flat.templates import Assertion
 
@@ -99,7 +100,25 @@ class Check:
         return self.assertion.span
 
 
-Step = Assign | Call | Block | Check
+@dataclass(frozen=True)
+class ArrayStep:
+    """An array equation solved for one of its accesses, over its whole box at once."""
+
+    equation: FlatArrayEquation
+    target: int  # the access it computes
+    static: bool = False
+
+    @property
+    def expr(self) -> sp.Expr:
+        """The solution, in qualified names, the accesses as `@k`."""
+        return self.equation.solution(self.target)
+
+    @property
+    def span(self) -> Span:
+        return self.equation.span
+
+
+Step = Assign | Call | Block | Check | ArrayStep
 
 
 @dataclass

@@ -11,7 +11,7 @@ import builtins
 import math
 import types
 
-from .. import model_api, vocabulary
+from .. import model_api, support, vocabulary
 from ..errors import ModelError
 from ..support import BlockInfo
 
@@ -150,7 +150,24 @@ def traced_runtime(trace: Trace, ca) -> types.SimpleNamespace:
         moves = -ca.solve(matrix(by_tears), matrix(by_states))
         return [[moves[k, j] for j in range(moves.shape[1])] for k in range(moves.shape[0])]
 
+    def part(x, start, n):  # the states arrive as a list of symbols
+        return ca.vertcat(*x[start:start + n])
+
+    def joined(scalars, arrays):  # der(x) as the list the tracer takes
+        return list(scalars) + [e for a in arrays for e in ca.vertsplit(a)]
+
+    def take(a, where):
+        return a[support.box(*where)]
+
+    def put(a, where, value):
+        elements = support.box(*where)
+        value = ca.SX(value)  # a number for all of them, or one an element
+        a[elements] = value if value.shape[0] == len(elements) else ca.repmat(value,
+                                                                              len(elements))
+
     return types.SimpleNamespace(
+        elements=support.elements, part=part, joined=joined, take=take, put=put,
+        buffer=lambda n, like: ca.SX.zeros(n, 1),
         tear_sensitivity=tear_sensitivity,
         BlockInfo=BlockInfo, ModelError=ModelError, step=step, ramp=ramp, trapezoid=trapezoid,
         pulse=pulse, sawtooth=sawtooth, sine=sine, interp=interp,
