@@ -22,8 +22,7 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q -n 2
 
 agree: $(STAMP)
-	@# the filters' FMU in Co-Simulation would take over an hour (docs/agreement.md)
-	$(BIN)/python tests/agreement.py --fmu --skip blocks/filters
+	$(BIN)/python tests/agreement.py --fmu
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/run_all.py

@@ -254,3 +254,61 @@ def test_a_discrete_variable_is_declared_discrete_not_a_state(cli, write, tmp_pa
                                    output=["bounces"], relative_tolerance=1e-8)
         # the first bounce at sqrt(2/g) = 0.4515 s, the second 0.8*2*0.4515 s later
         assert result["bounces"][-1] == 2
+
+
+def in_tube(ours, result, columns):
+    """How far each column of an FMPy result is off `polesynth run`'s, in tubes of
+    shared/msl/README.md (at most 1 agrees)."""
+    used = {}
+    for column in columns:
+        reference = ours[column][:, 0]
+        tube = np.maximum(1e-3 * np.max(np.abs(reference)), 2e-3 * np.abs(reference))
+        off = np.abs(np.interp(ours.times, result["time"], result[column]) - reference)
+        used[column] = float(np.max(off / tube))
+    return used
+
+
+def test_co_simulation_keeps_a_stiff_line_on_its_quasi_steady_pressure(cli, tmp_path):
+    # the 0.1 l line between pump, relief valve and check valve is a stiff state (7 us) that
+    # follows the accumulator's slow charging: the FMU's stiffly accurate solver ends its
+    # steps on the line's quasi-steady pressure (ROS2 ended them up to 30 Pa off it, and the
+    # check valve's flow 1.75 tubes off at t = 5.86 s)
+    spec = SPECS / "examples" / "pump_accumulator.spec"
+    fmu = tmp_path / "pump.fmu"
+    r = cli("export", spec, "--fmi", "2.0", "-o", fmu)
+    assert r.code == 0, r.err
+    ours = polesynth_run(spec)
+    result = fmpy.simulate_fmu(str(fmu), fmi_type="CoSimulation",
+                               output=["check.q", "line.p", "accumulator.p"],
+                               output_interval=0.01)
+    used = in_tube(ours, result, ["check.q", "line.p", "accumulator.p"])
+    assert max(used.values()) < 0.5, used
+
+
+def test_co_simulation_factors_the_iteration_matrix_by_its_sparsity(cli, write, tmp_path):
+    # a ring of 40 stages around a hub that feeds each of them and follows their mean: the
+    # solver's LU keeps to the Jacobian's pattern, in an order that eliminates the hub late
+    # (first, it would fill the whole matrix)
+    path = write("ring.spec", """
+    /// A ring of first-order stages around a hub that feeds each and follows their mean.
+    component Ring {
+        const N = 40;
+        param tau = 1e-3 [s];
+        var hub, x[N];
+        der(hub) = (1 - hub)/tau + (sum(x[k] for k in 1:N)/N - hub)/(5*tau);
+        der(x[1]) = (x[N] - x[1])/tau + (hub - x[1])/(3*tau);
+        for k in 2:N { der(x[k]) = (x[k - 1] - x[k])/tau + (hub - x[k])/(3*tau); }
+        simulate { stop = 2e-2; output = 1e-4; record = (hub, x[1], x[20], x[40]); }
+    }
+    """)
+    fmu = tmp_path / "ring.fmu"
+    r = cli("export", path, "--fmi", "2.0", "-o", fmu)
+    assert r.code == 0, r.err
+    source = zipfile.ZipFile(fmu).read("sources/fmi2.c").decode()
+    factors = int(source.split("#define NLU ")[1].split()[0])
+    assert 161 < factors < 41 * 41 / 4  # df/dx's 161 nonzeros and their fill, not dense
+    ours = polesynth_run(path)
+    result = fmpy.simulate_fmu(str(fmu), fmi_type="CoSimulation", output=list(ours.series),
+                               output_interval=1e-4, relative_tolerance=1e-8)
+    used = in_tube(ours, result, list(ours.series))
+    assert max(used.values()) < 0.05, used

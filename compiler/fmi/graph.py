@@ -5,6 +5,7 @@ rows, where each Integer and Boolean is, the scales)."""
 
 from __future__ import annotations
 
+import heapq
 import uuid
 
 import numpy as np
@@ -17,6 +18,9 @@ from ..diagnostics import SpecError, error
 
 # the events the run that finds the scales may have (a chattering model stops there)
 SCALE_EVENTS = 2000
+# the Co-Simulation solver's iteration matrix is factored by its pattern unless its factors
+# would fill more than this share of the dense matrix, where the dense LU is as fast
+SPARSE_SHARE = 0.4
 
 
 class _Round:
@@ -228,7 +232,12 @@ class ModelGraph:
                             for _, _, _, acts in model.WHENS for kind, target, _ in acts],
             when_place=[c_string(f"{place[0]}:{place[1]}") if place else '""'
                         for _, place, _, _ in model.WHENS],
-            state_name=[c_string(n) for n in model.STATES])
+            state_name=[c_string(n) for n in model.STATES],
+            **iteration_matrix_lu(self.jacobian_sparsity(), self.nx))
+
+    def jacobian_sparsity(self):
+        """The pattern of d der(x)/dx, f_jac's first output, as CasADi packs its nonzeros."""
+        return next(f for f in self.functions if f.name() == "f_jac").sparsity_out(0)
 
     def output_columns(self, model) -> list[tuple[str, int]]:
         """The recorded outputs that are none of the states, derivatives and inputs: (name, its
@@ -237,6 +246,59 @@ class ModelGraph:
         return [(n, self.record.index(n)) for n in model.OUTPUTS
                 if n not in states and not (n.startswith("der(") and n[4:-1] in states)
                 and n not in self.inputs]
+
+
+def iteration_matrix_lu(sparsity, n: int) -> dict:
+    """The pattern of the LU factors of the Co-Simulation solver's iteration matrix
+    W = I/(h gamma) - df/dx, for core.c.j2's sparse LU (sparse_factor), which eliminates in a
+    fixed order without pivoting: a minimum degree order of the pattern of W + W' (eliminating
+    a state makes its neighbours one another's, the fill; the state of fewest neighbours goes
+    first, as AMD approximates it), each row of the factors in that order with its columns
+    ascending, and where each nonzero of df/dx (CasADi's order) goes. nlu 0 (the dense LU)
+    where the factors would fill more than SPARSE_SHARE of the dense matrix."""
+    dense = dict(nlu=0, njac=sparsity.nnz(), lu_order=[], lu_start=[], lu_col=[], lu_diag=[],
+                 jac_at=[])
+    neighbours: list[set[int]] = [set() for _ in range(n)]
+    for r, c in zip(sparsity.row(), sparsity.get_col()):
+        if r != c:
+            neighbours[r].add(c)
+            neighbours[c].add(r)
+    if n + sum(len(around) for around in neighbours) > SPARSE_SHARE * n * n:
+        return dense  # before the elimination, whose cost grows with the square of the degrees
+    heap = [(len(around), k) for k, around in enumerate(neighbours)]
+    heapq.heapify(heap)
+    order, later, filled, eliminated = [], [frozenset()] * n, n, [False] * n
+    while heap:
+        degree, k = heapq.heappop(heap)
+        if eliminated[k] or degree != len(neighbours[k]):
+            continue  # eliminated, or an entry of an older degree
+        eliminated[k] = True
+        order.append(k)
+        later[k] = around = frozenset(neighbours[k])
+        filled += 2 * len(around)
+        if filled > SPARSE_SHARE * n * n:
+            return dense
+        for j in around:
+            neighbours[j] |= around
+            neighbours[j] -= {j, k}
+            heapq.heappush(heap, (len(neighbours[j]), j))
+        neighbours[k] = set()
+    place = {k: i for i, k in enumerate(order)}
+    rows = [{i} for i in range(n)]
+    for i, k in enumerate(order):
+        for j in later[k]:
+            rows[i].add(place[j])  # U's row i
+            rows[place[j]].add(i)  # L's column i
+    start, columns, diagonal, at = [0], [], [], {}
+    for i, row in enumerate(rows):
+        for j in sorted(row):
+            at[i, j] = len(columns)
+            columns.append(j)
+        diagonal.append(at[i, i])
+        start.append(len(columns))
+    jac_at = [at[place[r], place[c]] for r, c in zip(sparsity.row(), sparsity.get_col())]
+    return dict(nlu=len(columns), njac=sparsity.nnz(), lu_order=order, lu_start=start,
+                lu_col=columns, lu_diag=diagonal, jac_at=jac_at)
 
 
 def defaults_stop(model, p) -> float:
