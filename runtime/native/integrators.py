@@ -21,6 +21,13 @@ ACCURACY = 2
 NONLINEAR = 0.01
 # the steps SUNDIALS takes toward one sample at most
 MAX_STEPS = 100_000
+# from this many states on, SUNDIALS solves its Newton iteration's linear systems by GMRES on
+# the Jacobian's products with vectors (CasADi's forward mode), not by factoring the Jacobian:
+# CasADi's sparse LU (CSparse) takes 3.6 s a factorization at 10,648 states of a 3-D heat block
+# (98 s a run) where GMRES takes 0.25 s the whole run; 1-D chains factor cheaply, but at this
+# size their products are as cheap as a factorization
+KRYLOV_STATES = 5_000
+MAX_KRYLOV = 100  # GMRES iterations at most before SUNDIALS shortens the step
 # Newton steps on the tears at each stage of a fixed step, from the stage before
 NEWTON_STEPS = 3
 
@@ -88,6 +95,11 @@ def integrator(native: Native, t0: float, grid, s, dae=None, start=None,
             "disable_internal_warnings": True}  # a failure is ours to report, once
     if s.step is not None:
         opts["max_step_size"] = s.step
+    if native.dae["x"].shape[0] >= KRYLOV_STATES:
+        # (CasADi makes a linear solver all the same: CSparse's is made in 4 s at 97,336
+        # states, its default QR in 57 s)
+        opts.update({"newton_scheme": "gmres", "use_preconditioner": False,
+                     "max_krylov": MAX_KRYLOV, "linear_solver": "csparse"})
     if native.tear_names:
         # the error test on the states, as the Python backend's integrators do it (an
         # algebraic variable that starts moving fast would otherwise stall the first

@@ -1,0 +1,179 @@
+"""Arrays kept whole: a large regular `for` nest stays one array equation through the plan and
+the code, and gives what the same model unrolled gives, and the closed forms."""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import ROOT, read_csv
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from heat_spec import heat_block_spec  # noqa: E402
+
+CHAIN = """
+    /// A chain of first-order stages: x[k] is the chance of k events of a Poisson process.
+    component Chain {
+        const N = 1000;
+        param tau = 1e-3 [s];
+        var x[N], last;
+        der(x[1]) = (1 - x[1])/tau;
+        for k in 2:N { der(x[k]) = (x[k - 1] - x[k])/tau; }
+        last = x[N];
+        init x = 0;
+        simulate { stop = 5e-3; method = bdf; rtol = 1e-8; atol = 1e-12; output = 1e-3;
+                   record = (x[1], x[3], x[8], last); }
+    }
+"""
+
+
+def poisson_tail(k: int, m: np.ndarray) -> np.ndarray:
+    """P(at least k events) of a Poisson process of mean m."""
+    return 1 - np.exp(-m) * sum(m ** j / math.factorial(j) for j in range(k))
+
+
+def columns(header_data):
+    header, data = header_data
+    return {name: data[:, k] for k, name in enumerate(header)}
+
+
+def results(cli, path, *more):
+    out = path.parent / f"{path.stem}{''.join(more).replace('-', '_')}.csv"
+    result = cli("run", path, "--out", out, *more)
+    assert result.code == 0, result.err
+    return columns(read_csv(out)), result
+
+
+def test_a_chain_is_one_array_step_in_the_plan(cli, write):
+    path = write("chain.spec", CHAIN)
+    plan = cli("plan", path)
+    assert plan.code == 0, plan.err
+    assert "1000 states (x[1:1000])" in plan.out
+    assert "der(x[2:1000]) := (x[1:999] - x[2:1000])/tau" in plan.out
+    assert "(999 elements)" in plan.out
+    steps = json.loads(cli("plan", path, "--format", "json").out)["steps"]
+    assert [s["kind"] for s in steps].count("array") == 1
+    assert next(s for s in steps if s["kind"] == "array")["elements"] == 999
+
+
+@pytest.mark.parametrize("backend", ["native", "python"])
+def test_a_chain_kept_whole_meets_its_closed_form_and_its_unrolled_self(cli, write, backend):
+    path = write("chain.spec", CHAIN)
+    kept, _ = results(cli, path, "--backend", backend)
+    unrolled, _ = results(cli, path, "--backend", backend, "--unroll")
+    m = kept["time"] / 1e-3
+    for k in (1, 3, 8):
+        assert np.allclose(kept[f"x[{k}]"], poisson_tail(k, m), atol=1e-6)
+        assert np.allclose(kept[f"x[{k}]"], unrolled[f"x[{k}]"], atol=1e-7)
+    assert np.allclose(kept["last"], 0, atol=1e-12)  # the 1000th stage has not stirred yet
+
+
+def heat_exact(x, t, L=0.1, conductivity=200, rho_c=2.4e6, q=1e5, T0=293.15):
+    """The block's temperature, uniform over y and z: the separable series of the 1-D heat
+    equation with u(0) = T0 and the flux q into x = L."""
+    alpha = conductivity / rho_c
+    b = (2 * np.arange(400) + 1) * np.pi / (2 * L)
+    series = ((-1.0) ** np.arange(400) * np.sin(b * x) / b ** 2 * np.exp(-alpha * b ** 2 * t))
+    return T0 + q * x / conductivity - 2 * q / (conductivity * L) * series.sum()
+
+
+@pytest.mark.parametrize("backend", ["native", "python"])
+def test_a_heat_block_meets_the_separable_solution(cli, tmp_path, backend):
+    n = 10
+    path = tmp_path / "heat.spec"
+    path.write_text(heat_block_spec(n).replace("record = (T[1], T[N*N*N])",
+                                               "record = (T[1], T[555], T[N*N*N])"))
+    plan = cli("plan", path)
+    assert "1000 states (T[1:1000])" in plan.out and "10 steps" in plan.out
+    got, _ = results(cli, path, "--backend", backend)
+    h = 0.1 / n
+    for name, x in (("T[1]", h / 2), ("T[555]", 5.5 * h), ("T[1000]", 0.1 - h / 2)):
+        for t, value in zip(got["time"][3::3], got[name][3::3]):
+            # a finite volume of 10 cells: off by O(h^2), 0.014 K of a 44 K rise at x = L
+            assert value == pytest.approx(heat_exact(x, t), abs=0.03), (name, t)
+
+
+def test_the_code_of_an_array_equation_does_not_grow_with_its_elements(cli, tmp_path):
+    sizes = []
+    for n in (10, 40):
+        path = tmp_path / f"heat{n}.spec"
+        path.write_text(heat_block_spec(n))
+        module = tmp_path / f"heat{n}.py"
+        assert cli("compile", path, "-o", module).code == 0
+        sizes.append(len(module.read_text()))
+    assert abs(sizes[1] - sizes[0]) < 200  # the digits of the boxes, no line an element
+
+
+def test_a_pipeline_kept_whole_holds_what_is_pumped_into_it(cli, write):
+    path = write("line.spec", """
+        import hydraulics;
+
+        /// A line of 120 segments: a constant flow pumped into it from the start.
+        component Line {
+            hydraulics.FlowSource pump(Q = 2e-5);
+            hydraulics.Tank tank(p0 = 1e5);
+            hydraulics.Pipeline pipe(N = 120, L = 2, d = 0.004, p_start = 1e5);
+            connect(pump.port, pipe.a);
+            connect(pipe.b, tank.port);
+            simulate { stop = 1e-3; method = bdf; rtol = 1e-8; output = 1e-4;
+                       record = (pipe.p, pipe.q_b); }
+        }
+    """)
+    plan = cli("plan", path).out
+    assert "der(pipe.p[2:120]) := (pipe.q[1:119] - pipe.q[2:120])/pipe.C" in plan
+    kept, _ = results(cli, path)
+    unrolled, _ = results(cli, path, "--unroll")
+    pressures = np.array([kept[f"pipe.p[{k}]"] for k in range(1, 121)])
+    assert np.allclose(pressures, [unrolled[f"pipe.p[{k}]"] for k in range(1, 121)], rtol=1e-9)
+    # the wave has not reached the tank (2 m at 1281 m/s): the line holds all that was pumped
+    capacitance = 2 / 120 * np.pi * 0.004 ** 2 / 4 / 1.4e9
+    stored = capacitance * (pressures - 1e5).sum(axis=0)
+    assert stored == pytest.approx(2e-5 * kept["time"], rel=1e-6, abs=1e-15)
+    assert np.abs(kept["pipe.q_b"]).max() < 1e-20
+
+
+def test_a_model_the_array_form_cannot_plan_is_unrolled_and_says_why(cli, write):
+    # a pressure source fixes the first segment's pressure, a state: index reduction, which
+    # sees the elements one by one
+    path = write("fixed.spec", """
+        import hydraulics;
+
+        /// A line between two pressures.
+        component Fixed {
+            hydraulics.PressureSource inlet(p0 = 2e5);
+            hydraulics.Tank tank(p0 = 1e5);
+            hydraulics.Pipeline pipe(N = 120, L = 2, d = 0.004, p_start = 2e5);
+            connect(inlet.port, pipe.a);
+            connect(pipe.b, tank.port);
+            simulate { stop = 5e-4; method = bdf; output = 1e-4; record = (pipe.p[60], pipe.q_b); }
+        }
+    """)
+    plan = cli("plan", path)
+    assert plan.code == 0
+    assert "the arrays are unrolled, one equation an element" in plan.err
+    assert "der(pipe.p[2:120])" not in plan.out
+    got, result = results(cli, path)
+    assert "the arrays are unrolled" in result.err
+    # the tank's pressure travels up the line from its end: not yet half way at 0.5 ms
+    assert np.allclose(got["pipe.p[60]"], 2e5, rtol=1e-6)
+    assert got["pipe.q_b"][-1] < 0  # out of its end into the tank
+
+
+def test_an_index_out_of_range_in_a_large_loop_is_an_error_at_its_place(cli, write):
+    path = write("bad.spec", """
+        component Bad {
+            const N = 500;
+            var x[N];
+            for k in 1:N { der(x[k]) = -x[k + 1]; }
+            simulate { stop = 1; }
+        }
+    """)
+    result = cli("check", path)
+    assert result.code == 1
+    assert "bad.spec:4:35: error: index 501 is out of range: `x` has indices 1 to 500 " \
+           "(at k = 500)" in result.err
