@@ -1,0 +1,75 @@
+"""Large models with their arrays kept whole, end to end (a fresh process, an empty cache): the
+3-D heat block of N^3 cells (`heat_spec.py`) over its time L^2/alpha with BDF on the native
+backend, and the library's Pipeline of many segments; the size of the generated module, the
+time and the peak memory of `polesynth run`."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from common import table
+from heat_spec import heat_block_spec
+
+POLESYNTH = Path(sys.executable).parent / "polesynth"
+
+PIPELINE = """import hydraulics;
+
+/// A line of {n} segments: a constant flow pumped into it from the start, for 1 ms.
+component Line {{
+    hydraulics.FlowSource pump(Q = 2e-5);
+    hydraulics.Tank tank(p0 = 1e5);
+    hydraulics.Pipeline pipe(N = {n}, L = 2, d = 0.004, p_start = 1e5);
+    connect(pump.port, pipe.a);
+    connect(pipe.b, tank.port);
+    simulate {{ stop = 1e-3; method = bdf; rtol = 1e-8; output = 1e-4;
+               record = (pipe.p[1], pipe.q_b); }}
+}}
+"""
+
+
+def measured(path: Path, folder: Path) -> tuple[float, float, int]:
+    """(seconds, peak GiB of `polesynth run`, bytes of the generated module)."""
+    env = {**os.environ, "POLESYNTH_CACHE": str(folder / f"cache-{path.stem}")}
+    t0 = time.perf_counter()
+    done = subprocess.run(["/usr/bin/time", "-f", "%M", str(POLESYNTH), "run", str(path),
+                           "--backend", "native", "--out", str(path.with_suffix(".csv"))],
+                          env=env, capture_output=True, text=True)
+    seconds = time.perf_counter() - t0
+    if done.returncode != 0:
+        raise SystemExit(done.stderr)
+    peak = int(re.findall(r"^(\d+)$", done.stderr, re.M)[-1]) / 2 ** 20
+    module = folder / f"{path.stem}.py"
+    subprocess.run([str(POLESYNTH), "compile", str(path), "-o", str(module)], env=env,
+                   check=True, capture_output=True)
+    return seconds, peak, module.stat().st_size
+
+
+def main(cells, segments):
+    folder = Path(tempfile.mkdtemp(prefix="large-"))
+    rows = []
+    for n in cells:
+        path = folder / f"heat{n}.spec"
+        path.write_text(heat_block_spec(n))
+        seconds, peak, size = measured(path, folder)
+        rows.append((f"heat block {n}^3 = {n ** 3:,} cells", f"{seconds:.1f}", f"{peak:.2f}",
+                     f"{size:,}"))
+        print(rows[-1], flush=True)
+    for n in segments:
+        path = folder / f"line{n}.spec"
+        path.write_text(PIPELINE.format(n=n))
+        seconds, peak, size = measured(path, folder)
+        rows.append((f"Pipeline of {n:,} segments ({2 * n:,} states), 1 ms", f"{seconds:.1f}",
+                     f"{peak:.2f}", f"{size:,}"))
+        print(rows[-1], flush=True)
+    print()
+    print(table(rows, ("model", "run end to end s", "peak GiB", "module bytes")))
+
+
+if __name__ == "__main__":
+    main([int(a) for a in sys.argv[1:]] or [22, 46], [1_000, 10_000, 100_000])
