@@ -158,10 +158,10 @@ def reduced_system(program: Program, ctype: ComponentType, import_hosts: bool = 
 
 
 def planned_system(program: Program, ctype: ComponentType, problem: Problem,
-                   import_hosts: bool = True):
+                   import_hosts: bool = True, keep_arrays: bool = True):
     """(the system, its plan of `problem`) for the commands that show a plan: with its arrays
     kept whole where the model allows, else unrolled, the plan saying why."""
-    system = reduced_system(program, ctype, import_hosts)
+    system = reduced_system(program, ctype, import_hosts, keep_arrays)
     try:
         return system, plan_problem(system, problem)
     except NotArrayForm as why:

@@ -156,7 +156,7 @@ def test_a_model_the_array_form_cannot_plan_is_unrolled_and_says_why(cli, write)
     plan = cli("plan", path)
     assert plan.code == 0
     assert "the arrays are unrolled, one equation an element" in plan.err
-    assert "der(pipe.p[2:120])" not in plan.out
+    assert "elements)" not in plan.out  # no array step
     got, result = results(cli, path)
     assert "the arrays are unrolled" in result.err
     # the tank's pressure travels up the line from its end: not yet half way at 0.5 ms

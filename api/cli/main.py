@@ -44,6 +44,8 @@ def _parser() -> argparse.ArgumentParser:
     plan.add_argument("--format", choices=("text", "json", "dot"), default="text")
     plan.add_argument("--explain", metavar="VAR", help="the chain of steps that computes VAR")
     plan.add_argument("--why-not", metavar="VAR", help="what stops VAR from being computed")
+    plan.add_argument("--unroll", action="store_true", help="every array equation element by "
+                      "element (large regular `for` loops are otherwise kept whole)")
 
     comp = command("compile", "generate the Python module of a component")
     comp.add_argument("-o", dest="output", metavar="model.py", help="where to write it "

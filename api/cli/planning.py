@@ -40,7 +40,8 @@ def plan(args) -> int:
     program, ctype = front_end(args)
     problem = _plan_problem(program, ctype, args.goal)
     with compiling():
-        system, the_plan = planned_system(program, ctype, problem, import_hosts=False)
+        system, the_plan = planned_system(program, ctype, problem, import_hosts=False,
+                                          keep_arrays=not args.unroll)
         if args.why_not:
             print(plan_text.why_not(system, the_plan, problem.inputs, _variable(system,
                                                                                  args.why_not)))

@@ -47,8 +47,10 @@ def plan_with_arrays(system: System, record: list[str], wanted=()) -> Plan:
     except SpecError as exc:
         raise NotArrayForm(exc.diagnostics[0].message) from None
     order = _order(system, list(scalar.steps), steps, reads, writers)
-    return Plan("dynamics", tuple(system.all_states()), scalar.targets, tuple(order),
-                scalar.warnings, scalar.leftovers)
+    # what the array steps compute, as the plan prints it: `der(x[2:1000])`
+    computed = tuple(array_step_text(step)[0].partition(" := ")[0] for step in steps)
+    return Plan("dynamics", tuple(system.all_states()), computed + scalar.targets,
+                tuple(order), scalar.warnings, scalar.leftovers)
 
 
 def _refuse_events(system: System) -> None:

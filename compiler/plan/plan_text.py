@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 
 from ...runtime.model_api import native_refusal
 from ..diagnostics import SpecError, error
@@ -52,7 +53,7 @@ def text(plan: Plan, system: System) -> str:
     else:
         lines.append(f"given: {', '.join(plan.inputs) or 'nothing'}; "
                      f"{_count(len(system.params), 'parameter')}")
-    lines.append(f"wanted: {', '.join(plan.targets)}")
+    lines.append(f"wanted: {names_text(plan.targets)}")
     reduction = system.reduction
     if reduction is not None:
         lines.append(f"index reduction: {_count(len(reduction.differentiated), 'equation')} "
@@ -114,10 +115,43 @@ def _steps(steps, lines, prefix, system: System) -> None:
 
 
 def _states_text(system: System) -> str:
-    """The states, the elements of a state array as one range: `x[1:1000]`."""
+    """The states, the elements of an array as ranges: `x[1:1000]`, `p[2:99]`."""
     names = [n for n in system.states if n not in system.discrete]
-    names += [f"{a.name}[1:{a.size}]" for a in system.state_arrays]
-    return ", ".join(names)
+    return names_text(names + [f"{a.name}[1:{a.size}]" for a in system.state_arrays])
+
+
+_ELEMENT = re.compile(r"(der\()?(.+)\[(\d+)\](\))?")
+
+
+def names_text(names) -> str:
+    """Names, those of an array's elements (and of their derivatives) as ranges of them:
+    `x[1:1000]`, `der(x[2:99])`, each where its first element stands."""
+    elements: dict[tuple[str, str], list[int]] = {}
+    out: list = []
+    for name in names:
+        found = _ELEMENT.fullmatch(name)
+        if found is None or bool(found[1]) != bool(found[4]):
+            out.append(name)
+            continue
+        key = (found[1] or "", found[2])
+        if key not in elements:
+            elements[key] = []
+            out.append(key)
+        elements[key].append(int(found[3]))
+    return ", ".join(item if isinstance(item, str) else _ranges(*item, sorted(elements[item]))
+                     for item in out)
+
+
+def _ranges(der: str, name: str, indices: list[int]) -> str:
+    runs: list[list[int]] = []
+    for k in indices:
+        if runs and k == runs[-1][1] + 1:
+            runs[-1][1] = k
+        else:
+            runs.append([k, k])
+    close = ")" if der else ""
+    return ", ".join(f"{der}{name}[{a}]{close}" if a == b else f"{der}{name}[{a}:{b}]{close}"
+                     for a, b in runs)
 
 
 def _backend_line(plan: Plan, system: System) -> str:
