@@ -182,7 +182,8 @@ def checked_system(program: Program, ctype: ComponentType):
     """The flat system of a component, checked as far as `check` goes: sizes, indices and
     connections need the component unrolled, and where it simulates, its start problem the plan
     of the dynamics. Runs no host module."""
-    system = flatten(program, ctype, import_hosts=False)
+    # unrolled: the balance and the start problem count the equations and unknowns one by one
+    system = flatten(program, ctype, import_hosts=False, keep_arrays=False)
     if ctype.simulate is not None:
         reduced = reduce_index(system)
         start = start_equations(reduced)

@@ -177,3 +177,12 @@ def test_an_index_out_of_range_in_a_large_loop_is_an_error_at_its_place(cli, wri
     assert result.code == 1
     assert "bad.spec:4:35: error: index 501 is out of range: `x` has indices 1 to 500 " \
            "(at k = 500)" in result.err
+
+
+def test_check_counts_the_elements_of_an_array_kept_whole(cli, write):
+    result = cli("check", write("chain.spec", CHAIN))
+    assert result.code == 0
+    assert "Chain: 1001 equations, 1001 unknowns (1000 states, 1 algebraic, 0 discrete)" \
+        in result.out
+    assert json.loads(cli("plan", write("chain.spec", CHAIN), "--format", "json").out)[
+        "balance"] is None  # counted one by one by `check`

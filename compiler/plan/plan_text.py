@@ -237,7 +237,8 @@ def to_json(plan: Plan, system: System) -> str:
         "inputs": list(plan.inputs),
         "targets": list(plan.targets),
         "states": system.all_states(),
-        "balance": balance(system).as_json(),
+        # of the equations one by one (`check` unrolls to count them): none for arrays kept whole
+        "balance": None if system.array_equations else balance(system).as_json(),
         "connections": [{"poles": [prefix + p for p in joined.poles],
                          "place": _span_json(joined.span)}
                         for prefix, joined in system.connections],
