@@ -1,6 +1,6 @@
-/// A cube of 20^3 cells conducting heat: T fixed on x = 0, a flux q into x = L.
+/// A cube of 10^3 cells conducting heat: T fixed on x = 0, a flux q into x = L.
 component HeatBlock {
-    const N = 20;
+    const N = 10;
     param L = 0.1 [m]               "edge of the cube";
     param lambda = 200 [W/(m*K)]    "thermal conductivity (aluminium)";
     param rho_c = 2.4e6 [J/(m^3*K)] "volumetric heat capacity";
