@@ -14,7 +14,7 @@ import re
 
 import numpy as np
 
-from ..flat.arrays import array_of
+from ..flat.arrays import array_key, array_of
 from .lines import Lines, comment_of
 
 
@@ -36,11 +36,13 @@ class ArrayCode:
             if info.state:
                 self.parts[info.name] = (e.fresh("x_" + _base(info.name)), offset)
                 offset += info.size
-                self.buffers[f"der({info.name})"] = e.fresh("der_" + _base(info.name))
-            else:
-                self.buffers[info.name] = e.fresh("a_" + _base(info.name))
-        self.indices: list[tuple[str, str]] = []  # (identifier, its box)
-        self._index_of: dict[tuple, str] = {}
+            self.buffers[array_key(info.name, info.state)] = e.fresh(
+                ("der_" if info.state else "a_") + _base(info.name))
+        # the elements the other steps name, by name (variables of the flat system)
+        self.named = {v.name: found for v in system.variables
+                      if (found := array_of(v.name, system.arrays)) is not None}
+        self.boxes: list[tuple[str, str]] = []  # (identifier, its box)
+        self._box_of: dict[tuple, str] = {}
 
     def array_ident(self, key: str) -> str:
         """The identifier of an array (`line.p`) or a state array's derivatives."""
@@ -49,20 +51,17 @@ class ArrayCode:
     def element_code(self, name: str) -> str | None:
         """An element's value read from its array, or None where `name` is no such element."""
         found = array_of(name, self.system.arrays)
-        if found is None:
-            return None
-        info, k, der = found
-        return f"{self.array_ident(f'der({info.name})' if der else info.name)}[{k}]"
+        return None if found is None else f"{self.array_ident(found.key)}[{found.index}]"
 
     def box(self, access, counts) -> str:
         """The identifier of a box: (offset, counts, strides) of the elements an access
         takes, a module-level constant."""
         key = (access.offset, counts, access.strides)
-        if key not in self._index_of:
-            ident = self.e.fresh(f"BOX{len(self.indices)}")
-            self._index_of[key] = ident
-            self.indices.append((ident, repr(key)))
-        return self._index_of[key]
+        if key not in self._box_of:
+            ident = self.e.fresh(f"BOX{len(self.boxes)}")
+            self._box_of[key] = ident
+            self.boxes.append((ident, repr(key)))
+        return self._box_of[key]
 
     # ---- evaluate's code ------------------------------------------------------------------
 
@@ -74,10 +73,9 @@ class ArrayCode:
         for key, ident in self.buffers.items():
             size = self.system.arrays[key[4:-1] if key.startswith("der(") else key].size
             out.line(f"{ident} = rt.buffer({size}, x)")
-        for v in self.system.variables:
-            found = array_of(v.name, self.system.arrays)
-            if found is not None and found[0].state and not found[2]:
-                out.line(f"{self.e.ident(v.name)} = {self.element_code(v.name)}")
+        for name, found in self.named.items():
+            if found.info.state and not found.der:
+                out.line(f"{self.e.ident(name)} = {self.element_code(name)}")
         self.store(static_outputs, out)
 
     def store(self, names, out: Lines) -> None:
@@ -106,9 +104,7 @@ class ArrayCode:
         where = self.box(eq.accesses[step.target], counts)
         out.line(f"rt.put({target}, {where}, {code})", comment_of(step.span))
         key = eq.access_name(step.target)
-        named = [(v.name, found[1]) for v in self.system.variables
-                 if (found := array_of(v.name, self.system.arrays)) is not None
-                 and (f"der({found[0].name})" if found[2] else found[0].name) == key]
+        named = [(name, found.index) for name, found in self.named.items() if found.key == key]
         if named:
             written = np.isin([k for _, k in named], eq.accesses[step.target].elements(counts))
             for (name, _), mine in zip(named, written):
@@ -122,7 +118,7 @@ class ArrayCode:
     # ---- the module's frame ---------------------------------------------------------------
 
     def derivatives(self, scalar: list[str]) -> str:
-        arrays = [self.buffers[f"der({name})"] for name in self.parts]
+        arrays = [self.buffers[array_key(name, True)] for name in self.parts]
         return f"rt.joined([{', '.join(scalar)}], [{', '.join(arrays)}])"
 
     def initial_state(self, scalar: list[str]) -> str:
@@ -135,8 +131,8 @@ class ArrayCode:
             elements = {}
             for target, (expr, _) in self.system.inits.items():
                 found = array_of(target, self.system.arrays)
-                if found is not None and found[0] is info and not found[2]:
-                    elements[found[1]] = self.e.code(expr)
+                if found is not None and found.info is info and not found.der:
+                    elements[found.index] = self.e.code(expr)
             fill = self.e.code(value[0]) if value is not None else "0.0"
             given = "{" + ", ".join(f"{k}: {v}" for k, v in sorted(elements.items())) + "}"
             arrays.append(f"rt.filled({info.size}, {fill}, {given})")

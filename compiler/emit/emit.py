@@ -139,7 +139,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         init_values=init_values,
         initial_code=e.arrays.initial_state(init_values) if e.arrays is not None
         else "[" + ", ".join(init_values) + "]",
-        array_indices=e.arrays.indices if e.arrays is not None else [],
+        array_boxes=e.arrays.boxes if e.arrays is not None else [],
         record=list(zip(record, record_codes[:len(record)])),
         record_codes=record_codes,
         leftovers=[(_leftover_text(eq), place_of(eq.span)) for eq in plan.leftovers],

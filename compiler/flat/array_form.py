@@ -74,11 +74,9 @@ def array_equations(paths, stmt: ast.For, env: dict[str, int]) -> list[ArrayEqua
         names = _names_in(body.lo) | _names_in(body.hi)
         if names & {name for name, _, _ in loops}:
             return None  # a triangle, not a box
-        try:
-            lo = paths.e.integer(body.lo, paths.const, env, "a `for` bound")
-            hi = paths.e.integer(body.hi, paths.const, env, "a `for` bound")
-        except Exception:  # the unrolling reports it at its place
-            return None
+        # a bound that is no integer constant is an error at its place, as when unrolled
+        lo = paths.e.integer(body.lo, paths.const, env, "a `for` bound")
+        hi = paths.e.integer(body.hi, paths.const, env, "a `for` bound")
         if hi < lo:
             return None
         loops.append((body.index, lo, hi))

@@ -6,6 +6,7 @@ live in the array alone."""
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import sympy as sp
 
@@ -93,8 +94,7 @@ class FlatArrayEquation:
 
     def access_name(self, k: int) -> str:
         """Access k as a name: `line.p` or `der(line.p)`."""
-        a = self.accesses[k]
-        return der_name(a.array) if a.der else a.array
+        return array_key(self.accesses[k].array, self.accesses[k].der)
 
 
 def flat_array_equation(template: ArrayTemplate, prefix: str, qualify) -> FlatArrayEquation:
@@ -104,9 +104,27 @@ def flat_array_equation(template: ArrayTemplate, prefix: str, qualify) -> FlatAr
     return FlatArrayEquation(template, accesses, names)
 
 
-def array_of(name: str, arrays: dict[str, ArrayInfo]) -> tuple[ArrayInfo, int, bool] | None:
-    """(the array, the 0-based element, whether it is the derivative) of an element's name
-    (`line.p[3]`, `der(line.p[3])`) where the array is kept whole, else None."""
+class Element(NamedTuple):
+    """An element of an array kept whole, or of its derivative, as a name stands for it."""
+
+    info: ArrayInfo
+    index: int  # 0-based
+    der: bool
+
+    @property
+    def key(self) -> str:
+        """The array it belongs to: `line.p`, or `der(line.p)` for a derivative."""
+        return array_key(self.info.name, self.der)
+
+
+def array_key(name: str, der: bool) -> str:
+    """An array as the plan and the code key it: `x`, or `der(x)` for its derivatives."""
+    return der_name(name) if der else name
+
+
+def array_of(name: str, arrays: dict[str, ArrayInfo]) -> Element | None:
+    """The Element of a name (`line.p[3]`, `der(line.p[3])`) where its array is kept whole,
+    else None."""
     der = name.startswith("der(")
     base = name[4:-1] if der else name
     if not base.endswith("]"):
@@ -115,7 +133,7 @@ def array_of(name: str, arrays: dict[str, ArrayInfo]) -> tuple[ArrayInfo, int, b
     info = arrays.get(head)
     if info is None or not index.isdigit():
         return None
-    return info, int(index) - 1, der
+    return Element(info, int(index) - 1, der)
 
 
 class WholeArrays:

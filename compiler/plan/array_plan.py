@@ -15,7 +15,7 @@ import heapq
 import numpy as np
 
 from ..diagnostics import SpecError
-from ..flat.arrays import NotArrayForm, array_of
+from ..flat.arrays import NotArrayForm, array_key, array_of
 from ..flat.flatten import System
 from ..flat.spec_text import expr_text
 from ..flat.symbolic import symbol
@@ -85,7 +85,7 @@ def _writers(system: System, steps: list[ArrayStep]) -> dict[str, np.ndarray]:
     element (-1: none)."""
     writers = {}
     for info in system.arrays.values():
-        writers[f"der({info.name})" if info.state else info.name] = np.full(info.size, -1)
+        writers[array_key(info.name, info.state)] = np.full(info.size, -1)
     for number, step in enumerate(steps):
         name = step.equation.access_name(step.target)
         access = step.equation.accesses[step.target]
@@ -102,11 +102,9 @@ def _given(system: System, name: str, writers) -> bool:
     found = array_of(name, system.arrays)
     if found is None:
         return False
-    info, k, der = found
-    if info.state and not der:
+    if found.info.state and not found.der:
         return True
-    key = f"der({info.name})" if der else info.name
-    return key in writers and writers[key][k] >= 0
+    return found.key in writers and writers[found.key][found.index] >= 0
 
 
 def _reads(system: System, step: ArrayStep, writers):
@@ -127,10 +125,9 @@ def _reads(system: System, step: ArrayStep, writers):
         elements = access.elements(eq.counts)
         written = writers[key][elements]
         steps |= set(np.unique(written[written >= 0]).tolist())
-        for e in elements[written < 0][:1000]:
-            names.add(f"der({info.element(e)})" if access.der else info.element(e))
         if (written < 0).sum() > 1000:
             raise NotArrayForm(f"`{key}` is read element by element from plain equations")
+        names |= {array_key(info.element(e), access.der) for e in elements[written < 0]}
     return names, steps
 
 
@@ -145,12 +142,8 @@ def _order(system: System, scalar, arrays, reads, writers) -> list:
     for k, s in enumerate(scalar):
         for v in step_inputs(s, system):
             found = array_of(system.variables[v].name, system.arrays)
-            if found is None:
-                continue
-            info, element, der = found
-            key = f"der({info.name})" if der else info.name
-            if key in writers and writers[key][element] >= 0:
-                after[k].add(count + int(writers[key][element]))
+            if found is not None and found.key in writers and writers[found.key][found.index] >= 0:
+                after[k].add(count + int(writers[found.key][found.index]))
     for j in range(len(arrays)):
         if count + j in after[count + j]:
             raise NotArrayForm(f"the array equation at line {arrays[j].span.line} reads "
