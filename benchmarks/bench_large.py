@@ -72,4 +72,11 @@ def main(cells, segments):
 
 
 if __name__ == "__main__":
-    main([int(a) for a in sys.argv[1:]] or [22, 46], [1_000, 10_000, 100_000])
+    # bench_large.py [N ...] [--segments n,n]: the heat blocks of N^3 cells, the pipelines
+    args = sys.argv[1:]
+    lines = [1_000, 10_000]
+    if "--segments" in args:
+        at = args.index("--segments")
+        lines = [int(n) for n in args[at + 1].split(",") if n]
+        del args[at:at + 2]
+    main([int(a) for a in args] or [22, 46, 100], lines)

@@ -44,6 +44,8 @@ SIMULATION = {
     "START_ROWS": "the start equations that determine them (by index)",
     "START_EQUATIONS": "every start equation, (as written, where)",
     "HAS_JACOBIAN": "whether evaluate(..., 'jacobian') gives d der(x)/dx",
+    "KEEPS_ARRAYS": "whether evaluate() reads x a part at a time and fills arrays a box at a "
+                    "time",
     # its events
     "WHENS": "the `when`s, a row a condition of each branch: (as written, where, sample "
              "index or None, actions)",

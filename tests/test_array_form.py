@@ -186,3 +186,32 @@ def test_check_counts_the_elements_of_an_array_kept_whole(cli, write):
         in result.out
     assert json.loads(cli("plan", write("chain.spec", CHAIN), "--format", "json").out)[
         "balance"] is None  # counted one by one by `check`
+
+
+def test_an_array_model_with_scalar_states_and_an_event_traces_whole_on_the_native_backend(
+        cli, write):
+    # the scalars and the discrete state read one by one, the array a part at a time
+    path = write("switched.spec", """
+        component Switched {
+            const N = 1000;
+            param tau = 1e-3 [s];
+            var x[N], y;
+            discrete u = 0;
+            der(y) = -y/tau;
+            der(x[1]) = (u - x[1])/tau;
+            for k in 2:N { der(x[k]) = (x[k - 1] - x[k])/tau; }
+            when y < 0.2 { u := 1; }
+            init x = 0; init y = 1;
+            simulate { stop = 5e-3; method = bdf; output = 1e-3; record = (x[1], x[3], u); }
+        }
+    """)
+    kept, run = results(cli, path, "--backend", "native")
+    assert "on the Python backend" not in run.err
+    unrolled, _ = results(cli, path, "--backend", "native", "--unroll")
+    switched = math.log(5) * 1e-3  # y = exp(-t/tau) reaches 0.2
+    late = kept["time"] > switched
+    assert np.all(kept["u"][late] == 1) and np.all(kept["u"][~late] == 0)
+    for name in ("x[1]", "x[3]"):
+        assert np.allclose(kept[name], unrolled[name], atol=1e-6)
+    first = 1 - np.exp(-(kept["time"][late] - switched) / 1e-3)
+    assert np.allclose(kept["x[1]"][late], first, atol=1e-4)

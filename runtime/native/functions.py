@@ -15,7 +15,7 @@ from .. import model_api
 from ..engine.integrate import FIXED
 from ..newton import COMPILED
 from .machine_code import Compiled
-from .trace import NotNative, Trace, bound_env, load_casadi, traced_namespace
+from .trace import NotNative, StateVector, Trace, bound_env, load_casadi, traced_namespace
 
 
 # the tears solve their block where each residual is within this many times the tolerance of
@@ -60,20 +60,21 @@ class Native:
 
     def __init__(self, model, example: dict):
         ca = self.ca = load_casadi()
-        trace = Trace(ca)
+        kind = self.kind = ca.MX if model.KEEPS_ARRAYS else ca.SX
+        trace = Trace(ca, kind)
         self.states = list(model.STATES)
         self.record = list(model.RECORD)
         self.discrete = list(model.DISCRETE)
-        t, x = ca.SX.sym("t"), ca.SX.sym("x", len(self.states))
-        t_cap = ca.SX.sym("t_cap")  # the end of the segment, just before it: the left limit
+        t, x = kind.sym("t"), kind.sym("x", len(self.states))
+        t_cap = kind.sym("t_cap")  # the end of the segment, just before it: the left limit
         env, symbols, held, (derivatives, records, crossings, conditions) = self._trace(
             model, example, trace, ca.fmin(t, t_cap), x)
-        z = ca.vertcat(*trace.tears) if trace.tears else ca.SX(0, 1)
+        z = ca.vertcat(*trace.tears) if trace.tears else kind(0, 1)
         self.tear_names = trace.tear_names
         self.engine = "IDAS" if trace.tears else "CVODES"
         self.mode_keys = list(trace.modes)
         pp = ca.vertcat(*symbols, *trace.modes.values(), *held, t_cap)
-        ode = ca.vertcat(*[_sx(ca, v) for v in derivatives])
+        ode = self.column(derivatives)
         self.dae = {"x": x, "z": z, "p": pp, "t": t, "ode": ode}
         # each block's start list as bind() makes it: its place among bind()'s values
         self.blocks = [(len(tears), next((k for k, v in enumerate(env) if v is trace.starts[b]),
@@ -89,8 +90,8 @@ class Native:
         self._events(trace, crossings, conditions)
         # the DAE as SUNDIALS calls it, its common subexpressions computed once
         self.dae_function = ca.Function(
-            "dae", [t, x, z, pp, ca.SX(0, 1)],
-            [ode, self.dae.get("alg", ca.SX(0, 1)), ca.SX(0, 1), ca.SX(0, 1)],
+            "dae", [t, x, z, pp, kind(0, 1)],
+            [ode, self.dae.get("alg", kind(0, 1)), kind(0, 1), kind(0, 1)],
             ca.dyn_in(), ca.dyn_out(), {"cse": True})
 
     def _trace(self, model, example, trace, t, x):
@@ -103,7 +104,7 @@ class Native:
         env, symbols, self.positions = [], [], []
         for k, value in enumerate(bound_env(model.bind(example))):
             if isinstance(value, (int, float, np.ndarray)) and not isinstance(value, bool):
-                symbols.append(ca.SX.sym(f"e{k}"))
+                symbols.append(self.kind.sym(f"e{k}"))
                 self.positions.append(k)
                 env.append(symbols[-1])
             else:
@@ -111,10 +112,12 @@ class Native:
         # a discrete variable is a parameter of the graph, its value held since the last
         # event: as a state of the integrator it would drift by round-off, and an `==` on it
         # would take the other branch
-        held = [ca.SX.sym(f"held{k}") for k in range(len(self.discrete))]
-        seen = ca.vertsplit(x)
+        held = [self.kind.sym(f"held{k}") for k in range(len(self.discrete))]
+        seen = ca.vertsplit(x) if self.kind is ca.SX else ca.MX(x)
         for k, i in enumerate(self.discrete):
             seen[i] = held[k]
+        if self.kind is ca.MX:
+            seen = StateVector(ca, seen)
         try:
             derivatives, records = namespace["evaluate"](tuple(env), t, seen, "record")
             crossings, conditions = [], []
@@ -169,18 +172,17 @@ class Native:
         polished tears)."""
         ca, d = self.ca, self.dae
         t, x, z, pp = d["t"], d["x"], d["z"], d["p"]
-        tol = ca.SX.sym("tol", 2)  # rtol, atol
-        no_tears = (ca.SX(1), None, None)
+        tol = self.kind.sym("tol", 2)  # rtol, atol
+        no_tears = (self.kind(1), None, None)
         close, polished, solved = self._tears(trace, tol) if trace.tears else no_tears
-        self.output = ca.Function("record", [t, x, z, pp], [
-            ca.vertcat(*[_sx(ca, v) for v in records])] if records else [ca.SX(0, 1)])
+        self.output = ca.Function("record", [t, x, z, pp], [self.column(records)])
         self.checks = trace.checks  # those on the parameters alone bind() checked
         if self.checks:
             self.check_values = ca.Function("checks", [t, x, z, pp],
                                             [ca.vertcat(*[c for c, _, _ in self.checks])])
         recorded = lambda tears: [  # noqa: E731
             self.output(t, x, tears, pp),
-            self.check_values(t, x, tears, pp) if self.checks else ca.SX(0, 1)]
+            self.check_values(t, x, tears, pp) if self.checks else self.kind(0, 1)]
         self.sample = ca.Function("sample", [t, x, z, pp, tol], [close, *recorded(z)],
                                   {"cse": True})
         if trace.tears:
@@ -193,17 +195,26 @@ class Native:
         computed now too: its branch from here on)."""
         ca, d = self.ca, self.dae
         t, x, z, pp = d["t"], d["x"], d["z"], d["p"]
-        column = lambda values: ca.vertcat(*[_sx(ca, v) for v in values]) if values \
-            else ca.SX(0, 1)  # noqa: E731
+        column = self.column
         self.events = ca.Function("events", [t, x, z, pp],
                                   [column(crossings), column(conditions)])
         fresh = column(trace.mode_values)
-        held_modes = ca.vertcat(*trace.modes.values()) if trace.modes else ca.SX(0, 1)
+        held_modes = ca.vertcat(*trace.modes.values()) if trace.modes else self.kind(0, 1)
         for _ in range(len(trace.modes)):
             if not ca.depends_on(fresh, held_modes):
                 break
             fresh = ca.substitute(fresh, held_modes, fresh)
         self.relations = ca.Function("relations", [t, x, z, pp], [fresh])
+
+    def column(self, values):
+        """Traced values as one column of the graph's kind: a list of them (a number the code
+        computed on the side a constant), or a column already."""
+        if isinstance(values, (self.ca.SX, self.ca.MX)):
+            return values
+        if not len(values):
+            return self.kind(0, 1)
+        return self.ca.vertcat(*[v if isinstance(v, (self.ca.SX, self.ca.MX))
+                                 else self.kind(float(v)) for v in values])
 
     def engine_of(self, method: str) -> str:
         """What integrates a run of `method`: SUNDIALS, or the compiled steps."""
@@ -273,7 +284,7 @@ class Native:
         every = ca.vertsplit(z)  # (a slice of a 1-by-1 SX is not empty)
         for rows in self.block_rows:
             error = ca.Function("error", [t, x, z, pp], [ca.mmax(self.error[rows])])
-            e, ok = ca.SX.sym("e"), ca.SX.sym("ok")
+            e, ok = self.kind.sym("e"), self.kind.sym("ok")
             moved = ca.vertcat(*every[:rows.start],
                                z[rows] - equilibrated_solve(ca, J[rows, rows], g[rows]),
                                *every[rows.stop:])
@@ -290,11 +301,6 @@ class Native:
             tears = last[:z.shape[0]]
             solved = ca.logic_and(solved, ca.logic_and(last[-1], last[-2] <= COMPILED.round_off))
         return ca.Function("tears", [T, X, guess, P], [tears, solved])
-
-
-def _sx(ca, value):
-    """A traced value as CasADi's: a number the code computed on the side as a constant."""
-    return value if isinstance(value, ca.SX) else ca.SX(float(value))
 
 
 def members_of(f, batch: int, threaded: bool):

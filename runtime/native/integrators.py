@@ -21,13 +21,20 @@ ACCURACY = 2
 NONLINEAR = 0.01
 # the steps SUNDIALS takes toward one sample at most
 MAX_STEPS = 100_000
-# from this many states on, SUNDIALS solves its Newton iteration's linear systems by GMRES on
-# the Jacobian's products with vectors (CasADi's forward mode), not by factoring the Jacobian:
-# CasADi's sparse LU (CSparse) takes 3.6 s a factorization at 10,648 states of a 3-D heat block
-# (98 s a run) where GMRES takes 0.25 s the whole run; 1-D chains factor cheaply, but at this
-# size their products are as cheap as a factorization
+# from this many states on, SUNDIALS solves its Newton iteration's linear systems by a Krylov
+# method on the Jacobian's products with vectors (CasADi's forward mode), not by factoring the
+# Jacobian: CasADi's sparse LU (CSparse) takes 3.6 s a factorization at 10,648 states of a 3-D
+# heat block (98 s a run) where the Krylov method takes 0.25 s the whole run; 1-D chains
+# factor cheaply, but at this size their products are as cheap as a factorization. BiCGStab,
+# not GMRES: GMRES orthogonalizes each iteration against all before it, which at 1,000,000
+# states of the heat block took more time than the products themselves (114 s a run, against
+# 84 s)
 KRYLOV_STATES = 5_000
-MAX_KRYLOV = 100  # GMRES iterations at most before SUNDIALS shortens the step
+MAX_KRYLOV = 100  # Krylov iterations at most before SUNDIALS shortens the step
+# the Newton iteration's stop with a Krylov method: SUNDIALS' own (see NONLINEAR), as the
+# Krylov method's tolerance follows it (NONLINEAR's tenth of it took 1.5 times the products at
+# 1,000,000 states for a difference of 2e-7 of the temperatures)
+KRYLOV_NONLINEAR = 0.1
 # Newton steps on the tears at each stage of a fixed step, from the stage before
 NEWTON_STEPS = 3
 
@@ -71,16 +78,16 @@ def scaled(native: Native, count: int, s, start=None, steps: int = MAX_STEPS):
 
 
 def _scaled(native: Native, count: int, s, start, steps: int):
-    ca = native.ca
+    ca, kind = native.ca, native.kind
     f = native.dae_function
-    tau = ca.SX.sym("tau")
-    x = ca.SX.sym("x", f.size1_in(1))
-    z = ca.SX.sym("z", f.size1_in(2))
-    pp = ca.SX.sym("p", f.size1_in(3))
-    a, w = ca.SX.sym("a"), ca.SX.sym("w")
-    ode, alg, _, _ = f(a + w * tau, x, z, pp, ca.SX(0, 1))
-    scaled = ca.Function("scaled", [tau, x, z, ca.vertcat(pp, a, w), ca.SX(0, 1)],
-                         [w * ode, alg, ca.SX(0, 1), ca.SX(0, 1)], ca.dyn_in(), ca.dyn_out())
+    tau = kind.sym("tau")
+    x = kind.sym("x", f.size1_in(1))
+    z = kind.sym("z", f.size1_in(2))
+    pp = kind.sym("p", f.size1_in(3))
+    a, w = kind.sym("a"), kind.sym("w")
+    ode, alg, _, _ = f(a + w * tau, x, z, pp, kind(0, 1))
+    scaled = ca.Function("scaled", [tau, x, z, ca.vertcat(pp, a, w), kind(0, 1)],
+                         [w * ode, alg, kind(0, 1), kind(0, 1)], ca.dyn_in(), ca.dyn_out())
     grid = list(np.arange(1, count + 1) / count)
     return integrator(native, 0.0, grid, s, scaled, start, steps)
 
@@ -95,10 +102,11 @@ def integrator(native: Native, t0: float, grid, s, dae=None, start=None,
             "disable_internal_warnings": True}  # a failure is ours to report, once
     if s.step is not None:
         opts["max_step_size"] = s.step
-    if native.dae["x"].shape[0] >= KRYLOV_STATES:
+    krylov = native.dae["x"].shape[0] >= KRYLOV_STATES
+    if krylov:
         # (CasADi makes a linear solver all the same: CSparse's is made in 4 s at 97,336
         # states, its default QR in 57 s)
-        opts.update({"newton_scheme": "gmres", "use_preconditioner": False,
+        opts.update({"newton_scheme": "bcgstab", "use_preconditioner": False,
                      "max_krylov": MAX_KRYLOV, "linear_solver": "csparse"})
     if native.tear_names:
         # the error test on the states, as the Python backend's integrators do it (an
@@ -111,7 +119,7 @@ def integrator(native: Native, t0: float, grid, s, dae=None, start=None,
         return ca.integrator("segment", "idas", dae or native.dae_function, t0, list(grid),
                              opts)
     return ca.integrator("segment", "cvodes", dae or native.dae_function, t0, list(grid),
-                         {**opts, "nonlin_conv_coeff": NONLINEAR})
+                         {**opts, "nonlin_conv_coeff": KRYLOV_NONLINEAR if krylov else NONLINEAR})
 
 
 def stepper(native: Native, method: str):
@@ -125,11 +133,11 @@ def stepper(native: Native, method: str):
 
 
 def _stepper(native: Native, method: str):
-    ca = native.ca
+    ca, kind = native.ca, native.kind
     d = native.dae
     n, m = d["x"].shape[0], d["z"].shape[0]
-    a, dt = ca.SX.sym("a"), ca.SX.sym("dt")
-    x, z, pp = ca.SX.sym("x", n), ca.SX.sym("z", m), ca.SX.sym("p", d["p"].shape[0])
+    a, dt = kind.sym("a"), kind.sym("dt")
+    x, z, pp = kind.sym("x", n), kind.sym("z", m), kind.sym("p", d["p"].shape[0])
     ode = ca.Function("ode", [d["t"], d["x"], d["z"], d["p"]], [d["ode"]])
     off = []
 
@@ -151,7 +159,7 @@ def _stepper(native: Native, method: str):
         k3, z3 = derivative(a + dt / 2, x + dt / 2 * k2, z2)
         k4, last = derivative(a + dt, x + dt * k3, z3)
         x_new = x + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    worst = ca.mmax(ca.vertcat(*off)) if off else ca.SX(-1)
+    worst = ca.mmax(ca.vertcat(*off)) if off else kind(-1)
     return ca.Function("step", [a, dt, x, z, pp], [x_new, last, worst], {"cse": True})
 
 

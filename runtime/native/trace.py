@@ -32,9 +32,12 @@ class Trace:
     """What tracing the model records: the algebraic variables (the blocks' tears) with their
     residuals, and the assertions."""
 
-    def __init__(self, ca):
+    def __init__(self, ca, kind=None):
         self.ca = ca
-        self.tears: list = []          # SX symbols
+        # the symbols' kind: SX, an expression of scalars; MX, of whole vectors, for a model
+        # that keeps arrays (a million elements would be a million nodes of SX)
+        self.kind = kind or ca.SX
+        self.tears: list = []          # symbols
         self.tear_names: list[str] = []
         self.residuals: list = []
         self.scales: list = []         # the sum of the magnitudes of each residual's terms
@@ -54,7 +57,7 @@ class Trace:
     def solve_block(self, fn, env, start, info: BlockInfo, t, checks=None, floats=None):
         again = info.number in self.blocks  # a second pass over the code: the same tears
         if not again:
-            self.blocks[info.number] = [self.ca.SX.sym(f"tear{len(self.tears) + k}")
+            self.blocks[info.number] = [self.kind.sym(f"tear{len(self.tears) + k}")
                                         for k in range(len(info.tears))]
             self.infos[info.number] = info
             self.starts[info.number] = start
@@ -79,7 +82,7 @@ class Trace:
         if not self.holding:
             return value
         if key not in self.modes:
-            self.modes[key] = self.ca.SX.sym(f"mode{len(self.modes)}")
+            self.modes[key] = self.kind.sym(f"mode{len(self.modes)}")
             self.mode_values.append(value)
         return self.modes[key]
 
@@ -90,6 +93,19 @@ class Trace:
         raise NotNative("a host function takes part")
 
     member_by_member = call_host
+
+
+class StateVector:
+    """x as the traced code of a model that keeps arrays reads it: its scalar states one by one
+    (`u, y = x[:2]`), its arrays a part at a time (`rt.part`), one vector of MX throughout."""
+
+    def __init__(self, ca, whole):
+        self.ca, self.whole = ca, whole
+
+    def __getitem__(self, key):
+        if isinstance(key, slice):
+            return self.ca.vertsplit(self.whole[key]) if self.whole[key].shape[0] else []
+        return self.whole[key]
 
 
 def traced_runtime(trace: Trace, ca) -> types.SimpleNamespace:
@@ -150,24 +166,26 @@ def traced_runtime(trace: Trace, ca) -> types.SimpleNamespace:
         moves = -ca.solve(matrix(by_tears), matrix(by_states))
         return [[moves[k, j] for j in range(moves.shape[1])] for k in range(moves.shape[0])]
 
-    def part(x, start, n):  # the states arrive as a list of symbols
-        return ca.vertcat(*x[start:start + n])
+    kind = trace.kind
 
-    def joined(scalars, arrays):  # der(x) as the list the tracer takes
-        return list(scalars) + [e for a in arrays for e in ca.vertsplit(a)]
+    def part(x, start, n):
+        return x.whole[start:start + n]
+
+    def joined(scalars, arrays):  # der(x) as one vector
+        return ca.vertcat(*scalars, *arrays)
 
     def take(a, where):
-        return a[support.box(*where)]
+        return a[support.box(*where).tolist()]
 
     def put(a, where, value):
-        elements = support.box(*where)
-        value = ca.SX(value)  # a number for all of them, or one an element
+        elements = support.box(*where).tolist()
+        value = kind(value)  # a number for all of them, or one an element
         a[elements] = value if value.shape[0] == len(elements) else ca.repmat(value,
                                                                               len(elements))
 
     return types.SimpleNamespace(
         elements=support.elements, part=part, joined=joined, take=take, put=put,
-        buffer=lambda n, like: ca.SX.zeros(n, 1),
+        buffer=lambda n, like: kind.zeros(n, 1),
         tear_sensitivity=tear_sensitivity,
         BlockInfo=BlockInfo, ModelError=ModelError, step=step, ramp=ramp, trapezoid=trapezoid,
         pulse=pulse, sawtooth=sawtooth, sine=sine, interp=interp,
