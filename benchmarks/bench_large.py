@@ -20,17 +20,20 @@ POLESYNTH = Path(sys.executable).parent / "polesynth"
 
 PIPELINE = """import hydraulics;
 
-/// A line of {n} segments: a constant flow pumped into it from the start, for 1 ms.
+/// A line of {n} segments: a constant flow pumped into it from the start, until the pressure
+/// wave is 640 segments on (at 1281 m/s).
 component Line {{
     hydraulics.FlowSource pump(Q = 2e-5);
     hydraulics.Tank tank(p0 = 1e5);
     hydraulics.Pipeline pipe(N = {n}, L = 2, d = 0.004, p_start = 1e5);
     connect(pump.port, pipe.a);
     connect(pipe.b, tank.port);
-    simulate {{ stop = 1e-3; method = bdf; rtol = 1e-8; output = 1e-4;
+    simulate {{ stop = {stop}; method = bdf; rtol = 1e-8; output = {stop}/10;
                record = (pipe.p[1], pipe.q_b); }}
 }}
 """
+# the wave's pressure step at the inlet (Joukowsky): rho*c*Q/A, c = sqrt(B/rho)
+JOUKOWSKY = 853 * (1.4e9 / 853) ** 0.5 * 2e-5 / (3.141592653589793 * 0.004 ** 2 / 4)
 
 
 def measured(path: Path, folder: Path) -> tuple[float, float, int]:
@@ -62,10 +65,13 @@ def main(cells, segments):
         print(rows[-1], flush=True)
     for n in segments:
         path = folder / f"line{n}.spec"
-        path.write_text(PIPELINE.format(n=n))
+        stop = 1e-3 * 1000 / n
+        path.write_text(PIPELINE.format(n=n, stop=f"{stop:g}"))
         seconds, peak, size = measured(path, folder)
-        rows.append((f"Pipeline of {n:,} segments ({2 * n:,} states), 1 ms", f"{seconds:.1f}",
-                     f"{peak:.2f}", f"{size:,}"))
+        inlet = float(path.with_suffix(".csv").read_text().splitlines()[-1].split(",")[1])
+        rows.append((f"Pipeline of {n:,} segments ({2 * n:,} states), {stop * 1e3:g} ms "
+                     f"(inlet {(inlet - 1e5) / JOUKOWSKY:.4f} of Joukowsky's step)",
+                     f"{seconds:.1f}", f"{peak:.2f}", f"{size:,}"))
         print(rows[-1], flush=True)
     print()
     print(table(rows, ("model", "run end to end s", "peak GiB", "module bytes")))

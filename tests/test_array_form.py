@@ -215,3 +215,26 @@ def test_an_array_model_with_scalar_states_and_an_event_traces_whole_on_the_nati
         assert np.allclose(kept[name], unrolled[name], atol=1e-6)
     first = 1 - np.exp(-(kept["time"][late] - switched) / 1e-3)
     assert np.allclose(kept["x[1]"][late], first, atol=1e-4)
+
+
+def test_a_pipeline_kept_whole_settles_to_the_hagen_poiseuille_drop(cli, write):
+    path = write("steady_line.spec", """
+        import hydraulics;
+
+        /// A line of 100 segments: a constant flow pumped through it into a tank.
+        component Line {
+            hydraulics.FlowSource pump(Q = 2e-5);
+            hydraulics.Tank tank(p0 = 1e5);
+            hydraulics.Pipeline pipe(N = 100, L = 2, d = 0.004, p_start = 1e5);
+            connect(pump.port, pipe.a);
+            connect(pipe.b, tank.port);
+            simulate { stop = 0.6; method = bdf; rtol = 1e-5; output = 0.1;
+                       record = (pipe.p_a, pipe.q_b); }
+        }
+    """)
+    got, _ = results(cli, path, "--backend", "native")
+    # laminar flow through the whole length, 128 eta L Q/(pi d^4) with eta = rho nu; the
+    # line's ringing dies away at R/(2 I) = 16 nu/d^2 = 32/s
+    drop = 128 * 853 * 32e-6 * 2 * 2e-5 / (math.pi * 0.004 ** 4)
+    assert got["pipe.p_a"][-1] - 1e5 == pytest.approx(drop, rel=2e-5)
+    assert got["pipe.q_b"][-1] == pytest.approx(-2e-5, rel=1e-5)
