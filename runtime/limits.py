@@ -14,6 +14,9 @@ DEFAULTS = {
     "OUTPUT_POINTS": 10_000_000,  # rows of a run's results
     "STEPS": 100_000_000,         # steps of a fixed-step method
     "TABLE_BYTES": 256 << 20,     # the size of a `table` file
+    # the bytes of a dense Jacobian an implicit method of the Python backend would make, where
+    # neither the code's Jacobian nor its pattern is known
+    "DENSE_JACOBIAN_BYTES": 4 << 30,
 }
 
 # The iteration at an event's instant, the same on every backend (the Python backend's and the

@@ -297,12 +297,27 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
         values, states = native_run.simulate(native, model, evaluate, p, s, times, corners,
                                              x0, batch, progress)
         return _store_all(model, evaluate, times, values, states, s.rtol, s.atol)
+    pattern = _pattern(model, p, s, jacobian)
+    if jacobian is None and pattern is None and s.method in integrate.SCIPY_METHODS:
+        integrate.check_dense(integrate.SCIPY_METHODS[s.method], n * batch,
+                              model.SETTING_PLACES.get("method"))
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
-                                 progress, jacobian)
+                                 progress, jacobian, pattern)
     # Recording solves the loop blocks again, sample after sample from the start: bound anew,
     # their iterations start where the integration started, not where it ended (a constraint
     # block with two roots, x = +-sqrt(1 - y^2), would otherwise record the other branch).
     return _record(model, model.bind(p), times, states, batch, as_input, s.rtol, s.atol)
+
+
+def _pattern(model, p: dict, s: Settings, jacobian):
+    """Where the code gives no Jacobian and its arrays are kept whole (their elements too many
+    for a dense one), the pattern of d der(x)/dx, from the model traced as the native backend
+    traces it (None where it does not trace)."""
+    if jacobian is not None or not model.KEEPS_ARRAYS or s.method not in ("bdf", "radau") \
+            or native.static_reason(model) is not None:
+        return None
+    found = native.traced(model, _member(p, 0))
+    return None if isinstance(found, str) else found.state_pattern()
 
 
 def _steady_start(model, rhs, x0, s: Settings, jacobian):

@@ -109,21 +109,27 @@ def test_the_code_of_an_array_equation_does_not_grow_with_its_elements(cli, tmp_
     assert abs(sizes[1] - sizes[0]) < 200  # the digits of the boxes, no line an element
 
 
-def test_a_pipeline_kept_whole_holds_what_is_pumped_into_it(cli, write):
-    path = write("line.spec", """
+def line_spec(segments: int, simulate: str) -> str:
+    """The library's Pipeline of `segments` segments, a constant flow pumped into it from the
+    start, a tank at its end."""
+    return f"""
         import hydraulics;
 
-        /// A line of 120 segments: a constant flow pumped into it from the start.
-        component Line {
+        /// A line of {segments} segments: a constant flow pumped into it from the start.
+        component Line {{
             hydraulics.FlowSource pump(Q = 2e-5);
             hydraulics.Tank tank(p0 = 1e5);
-            hydraulics.Pipeline pipe(N = 120, L = 2, d = 0.004, p_start = 1e5);
+            hydraulics.Pipeline pipe(N = {segments}, L = 2, d = 0.004, p_start = 1e5);
             connect(pump.port, pipe.a);
             connect(pipe.b, tank.port);
-            simulate { stop = 1e-3; method = bdf; rtol = 1e-8; output = 1e-4;
-                       record = (pipe.p, pipe.q_b); }
-        }
-    """)
+            simulate {{ {simulate} }}
+        }}
+    """
+
+
+def test_a_pipeline_kept_whole_holds_what_is_pumped_into_it(cli, write):
+    path = write("line.spec", line_spec(120, "stop = 1e-3; method = bdf; rtol = 1e-8; "
+                                             "output = 1e-4; record = (pipe.p, pipe.q_b);"))
     plan = cli("plan", path).out
     assert "der(pipe.p[2:120]) := (pipe.q[1:119] - pipe.q[2:120])/pipe.C" in plan
     kept, _ = results(cli, path)
@@ -218,23 +224,29 @@ def test_an_array_model_with_scalar_states_and_an_event_traces_whole_on_the_nati
 
 
 def test_a_pipeline_kept_whole_settles_to_the_hagen_poiseuille_drop(cli, write):
-    path = write("steady_line.spec", """
-        import hydraulics;
-
-        /// A line of 100 segments: a constant flow pumped through it into a tank.
-        component Line {
-            hydraulics.FlowSource pump(Q = 2e-5);
-            hydraulics.Tank tank(p0 = 1e5);
-            hydraulics.Pipeline pipe(N = 100, L = 2, d = 0.004, p_start = 1e5);
-            connect(pump.port, pipe.a);
-            connect(pipe.b, tank.port);
-            simulate { stop = 0.6; method = bdf; rtol = 1e-5; output = 0.1;
-                       record = (pipe.p_a, pipe.q_b); }
-        }
-    """)
+    path = write("steady_line.spec", line_spec(100, "stop = 0.6; method = bdf; rtol = 1e-5; "
+                                                    "output = 0.1; record = (pipe.p_a, pipe.q_b);"))
     got, _ = results(cli, path, "--backend", "native")
     # laminar flow through the whole length, 128 eta L Q/(pi d^4) with eta = rho nu; the
     # line's ringing dies away at R/(2 I) = 16 nu/d^2 = 32/s
     drop = 128 * 853 * 32e-6 * 2 * 2e-5 / (math.pi * 0.004 ** 4)
     assert got["pipe.p_a"][-1] - 1e5 == pytest.approx(drop, rel=2e-5)
     assert got["pipe.q_b"][-1] == pytest.approx(-2e-5, rel=1e-5)
+
+
+def test_the_python_backend_takes_the_pattern_of_an_array_models_jacobian(cli, tmp_path,
+                                                                        monkeypatch):
+    # a dense Jacobian of the 1,000 cells (8 MB) is past this limit: BDF runs on the pattern
+    monkeypatch.setenv("POLESYNTH_MAX_DENSE_JACOBIAN_BYTES", "1000000")
+    path = tmp_path / "heat.spec"
+    path.write_text(heat_block_spec(10))
+    got, _ = results(cli, path, "--backend", "python")
+    assert got["T[1000]"][-1] == pytest.approx(heat_exact(0.1 - 0.005, 120.0), abs=0.03)
+    lsoda = tmp_path / "heat_lsoda.spec"
+    lsoda.write_text(heat_block_spec(10, method="lsoda"))
+    refused = cli("run", lsoda, "--backend", "python")
+    assert refused.code == 1
+    assert "heat_lsoda.spec:40:" in refused.err
+    assert "`method = lsoda` on the Python backend would take a dense Jacobian of 1,000" in \
+        refused.err
+    assert "POLESYNTH_MAX_DENSE_JACOBIAN_BYTES" in refused.err and "Traceback" not in refused.err

@@ -8,6 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
+from ..limits import how_many, limit
 
 FIXED = ("euler", "rk4")  # the fixed-step methods
 SCIPY_METHODS = {"rk45": "RK45", "bdf": "BDF", "radau": "Radau", "lsoda": "LSODA"}
@@ -16,12 +17,14 @@ statistics = {"evaluations": 0, "steps": 0, "jacobians": 0}
 
 
 def integrate(rhs, x0, times, corners, method, step=None, rtol=1e-6, atol=1e-9, progress=None,
-              jacobian=None):
+              jacobian=None, pattern=None):
     """x at each of `times` (the first is the start), as an array (len(times), n, batch).
 
     `rhs(t, x)` gives der(x) for x of shape (n, batch) as an array of the same shape;
     `jacobian(t, x)`, where given, d der(x)/dx as {(i, j): entry} (the entries not 0, each a
-    float or an array (batch,)), for the implicit methods (without it they take differences).
+    float or an array (batch,)), for the implicit methods (without it they take differences,
+    of the columns `pattern` says are independent where it is given: a scipy sparse matrix of
+    the entries of d der(x)/dx that may not be 0).
     """
     x0 = np.array(x0, dtype=float)
     if x0.shape[0] == 0:  # no states: only the outputs change, with the time
@@ -29,7 +32,7 @@ def integrate(rhs, x0, times, corners, method, step=None, rtol=1e-6, atol=1e-9, 
     if method in FIXED:
         return _fixed(rhs, x0, times, corners, method, step, progress)
     return _adaptive(rhs, x0, times, corners, SCIPY_METHODS[method], step, rtol, atol, progress,
-                     jacobian)
+                     jacobian, pattern)
 
 
 def corner_clusters(corners, start: float, stop: float) -> list[tuple[float, float]]:
@@ -85,7 +88,8 @@ def _fixed(rhs, x, times, corners, method, h, progress):
     return out
 
 
-def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, jacobian):
+def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, jacobian,
+              pattern):
     n, batch = x0.shape
     start, stop = times[0], times[-1]
     clusters = corner_clusters(corners, start, stop)
@@ -100,10 +104,14 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, j
     # error would be diluted by the others. Scaled so, every member meets the tolerances.
     shrink = 1.0 / np.sqrt(batch)
     options = {"rtol": rtol * shrink, "atol": atol * shrink}
-    if method in ("BDF", "Radau") and batch > 1:
+    sparse = method in ("BDF", "Radau") and pattern is not None
+    if jacobian is None and not sparse:
+        check_dense(method, n * batch)
+    if method in ("BDF", "Radau") and (batch > 1 or sparse):
         from scipy.sparse import block_diag  # deferred: only a batch's Jacobian needs scipy
 
-        options["jac_sparsity"] = block_diag([np.ones((n, n))] * batch)
+        options["jac_sparsity"] = block_diag([pattern if sparse else np.ones((n, n))] * batch,
+                                             format="csc")
     elif method == "LSODA" and batch > 1:
         options["lband"] = options["uband"] = n - 1
     if jacobian is not None and method != "RK45":
@@ -120,6 +128,20 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, j
                      max_step or np.inf, 1e-4 * min(spacing, b - a), options, progress)
         out[(times > b) & (times <= after)] = y.reshape(batch, n).T  # inside a cluster
     return out
+
+
+def check_dense(method: str, states: int, place=None) -> None:
+    """An implicit method (scipy's name) that would take a dense Jacobian of differences
+    beyond the limit of its bytes stops before it starts, saying what to do instead."""
+    bytes_ = 8.0 * states ** 2
+    if method != "RK45" and bytes_ > limit("DENSE_JACOBIAN_BYTES"):
+        raise ModelError(
+            f"`method = {method.lower()}` on the Python backend would take a dense Jacobian "
+            f"of {how_many(states)} states, {bytes_ / 2 ** 30:,.1f} GiB, where the limit is "
+            f"{how_many(limit('DENSE_JACOBIAN_BYTES'))} bytes (the environment variable "
+            "POLESYNTH_MAX_DENSE_JACOBIAN_BYTES raises it): run it on the native backend, or "
+            "with method = bdf where the model's arrays are kept whole (the Jacobian's pattern "
+            "is then known), or with an explicit method", place)
 
 
 class _Progress:

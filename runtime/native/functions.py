@@ -216,6 +216,28 @@ class Native:
         return self.ca.vertcat(*[v if isinstance(v, (self.ca.SX, self.ca.MX))
                                  else self.kind(float(v)) for v in values])
 
+    def state_pattern(self):
+        """The entries of d der(x)/dx that may not be 0, as a scipy sparse matrix (the Python
+        backend's implicit methods take differences of the columns it says are independent):
+        those of the derivatives' own reading of the states, and where a derivative reads a
+        tear, every state a residual of the loop blocks reads (the tears follow those)."""
+        from scipy.sparse import csc_matrix  # deferred: only the Python backend asks
+
+        ca, d = self.ca, self.dae
+        n = d["x"].shape[0]
+
+        def pattern(expr, of):
+            sparsity = ca.jacobian_sparsity(expr, of)
+            return csc_matrix((np.ones(sparsity.nnz(), dtype=bool), sparsity.row(),
+                               sparsity.colind()), shape=sparsity.shape)
+
+        found = pattern(d["ode"], d["x"])
+        if d["z"].shape[0]:
+            by_tears = pattern(d["ode"], d["z"]).getnnz(axis=1) > 0
+            read = pattern(d["alg"], d["x"]).getnnz(axis=0) > 0
+            found = found + csc_matrix(np.outer(by_tears, read)) if by_tears.any() else found
+        return found.astype(bool).tocsc() if n else found
+
     def engine_of(self, method: str) -> str:
         """What integrates a run of `method`: SUNDIALS, or the compiled steps."""
         return "CasADi" if method in FIXED else self.engine
