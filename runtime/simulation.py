@@ -299,7 +299,7 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
         return _store_all(model, evaluate, times, values, states, s.rtol, s.atol)
     pattern = _pattern(model, p, s, jacobian)
     if jacobian is None and pattern is None and s.method in integrate.SCIPY_METHODS:
-        integrate.check_dense(integrate.SCIPY_METHODS[s.method], n * batch,
+        integrate.check_dense(integrate.SCIPY_METHODS[s.method], n, batch,
                               model.SETTING_PLACES.get("method"))
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress, jacobian, pattern)
