@@ -291,15 +291,19 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
     if model.START_EQUATIONS:
         x0 = start_state(model, lambda t, x, want: evaluate(t, as_input(x), want), x0, s.start,
                          s.rtol, s.atol)
+    # the pattern of the Jacobian, for those that take differences of it (on the native
+    # backend only the steady start does)
+    implicit = native is None and s.method in ("bdf", "radau", "lsoda")
+    pattern = _pattern(model, p) if jacobian is None and (
+        s.init == "steady" or implicit) else None
     if s.init == "steady":
-        x0 = _steady_start(model, rhs, x0, s, jacobian)
+        x0 = _steady_start(model, rhs, x0, s, jacobian, pattern)
     if native is not None:
         values, states = native_run.simulate(native, model, evaluate, p, s, times, corners,
                                              x0, batch, progress)
         return _store_all(model, evaluate, times, values, states, s.rtol, s.atol)
-    pattern = _pattern(model, p, s, jacobian)
-    if jacobian is None and pattern is None and s.method in integrate.SCIPY_METHODS:
-        integrate.check_dense(integrate.SCIPY_METHODS[s.method], n, batch,
+    if implicit and jacobian is None and (pattern is None or s.method == "lsoda"):
+        integrate.check_dense(f"`method = {s.method}`", n, batch, integrate.IMPLICIT_WAYS,
                               model.SETTING_PLACES.get("method"))
     states = integrate.integrate(rhs, x0, times, corners, s.method, s.step, s.rtol, s.atol,
                                  progress, jacobian, pattern)
@@ -309,22 +313,21 @@ def _simulate(model, p, s: Settings, times, corners, progress, batch: int, scala
     return _record(model, model.bind(p), times, states, batch, as_input, s.rtol, s.atol)
 
 
-def _pattern(model, p: dict, s: Settings, jacobian):
-    """Where the code gives no Jacobian and its arrays are kept whole (their elements too many
-    for a dense one), the pattern of d der(x)/dx, from the model traced as the native backend
-    traces it (None where it does not trace)."""
-    if jacobian is not None or not model.KEEPS_ARRAYS or s.method not in ("bdf", "radau") \
-            or native.static_reason(model) is not None:
+def _pattern(model, p: dict):
+    """Where the model's arrays are kept whole (their elements too many for a dense Jacobian),
+    the pattern of d der(x)/dx, from the model traced as the native backend traces it (None
+    where it does not trace)."""
+    if not model.KEEPS_ARRAYS or native.static_reason(model) is not None:
         return None
     found = native.traced(model, _member(p, 0))
     return None if isinstance(found, str) else found.state_pattern()
 
 
-def _steady_start(model, rhs, x0, s: Settings, jacobian):
+def _steady_start(model, rhs, x0, s: Settings, jacobian, pattern=None):
     """`init = steady`: the states where their derivatives are 0, from the `init` values."""
     try:
         return steady_state(rhs, x0, s.start, model.STATES, s.atol, jacobian,
-                            places=model_api.derivative_places(model))
+                            places=model_api.derivative_places(model), pattern=pattern)
     except ModelError as exc:  # at the `init = steady` setting, unless it is the model's own
         place = exc.place or model.SETTING_PLACES.get("init")
         raise ModelError(exc.message, place, exc.time, exc.member) from None

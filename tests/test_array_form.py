@@ -250,3 +250,17 @@ def test_the_python_backend_takes_the_pattern_of_an_array_models_jacobian(cli, t
     assert "`method = lsoda` on the Python backend would take a dense Jacobian of 1,000" in \
         refused.err
     assert "POLESYNTH_MAX_DENSE_JACOBIAN_BYTES" in refused.err and "Traceback" not in refused.err
+
+
+@pytest.mark.parametrize("backend", ["native", "python"])
+def test_a_steady_start_of_arrays_kept_whole_is_the_linear_profile(cli, tmp_path, monkeypatch,
+                                                                   backend):
+    # Newton on the Jacobian's pattern: a dense one of the 1,000 cells is past this limit
+    monkeypatch.setenv("POLESYNTH_MAX_DENSE_JACOBIAN_BYTES", "1000000")
+    path = tmp_path / "steady.spec"
+    path.write_text(heat_block_spec(10).replace("simulate {", "simulate { init = steady;"))
+    got, _ = results(cli, path, "--backend", backend)
+    h = 0.1 / 10
+    for name, x in (("T[1]", h / 2), ("T[1000]", 0.1 - h / 2)):
+        # the finite volumes' steady state is the exact one, linear in x
+        assert np.allclose(got[name], 293.15 + 1e5 * x / 200, rtol=1e-9), name

@@ -105,8 +105,6 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, j
     shrink = 1.0 / np.sqrt(batch)
     options = {"rtol": rtol * shrink, "atol": atol * shrink}
     sparse = method in ("BDF", "Radau") and pattern is not None
-    if jacobian is None and not sparse:
-        check_dense(method, n, batch)
     if method in ("BDF", "Radau") and (batch > 1 or sparse):
         from scipy.sparse import block_diag  # deferred: only a batch's Jacobian needs scipy
 
@@ -130,20 +128,24 @@ def _adaptive(rhs, x0, times, corners, method, max_step, rtol, atol, progress, j
     return out
 
 
-def check_dense(method: str, n: int, batch: int, place=None) -> None:
-    """An implicit method (scipy's name) that would take a dense Jacobian of differences (a
-    block of n x n a member) beyond the limit of its bytes stops before it starts, saying
-    what to do instead."""
+def check_dense(what: str, n: int, batch: int, ways: str, place=None) -> None:
+    """`what` (a setting as written) that would take a dense Jacobian of differences (a block
+    of n x n a member) beyond the limit of its bytes stops before it starts, saying the `ways`
+    around it."""
     bytes_ = 8.0 * n ** 2 * batch
-    if method != "RK45" and bytes_ > limit("DENSE_JACOBIAN_BYTES"):
+    if bytes_ > limit("DENSE_JACOBIAN_BYTES"):
         raise ModelError(
-            f"`method = {method.lower()}` on the Python backend would take a dense Jacobian "
-            f"of {how_many(n)} states{f' for each of {batch} members' if batch > 1 else ''}, "
+            f"{what} on the Python backend would take a dense Jacobian of {how_many(n)} "
+            f"states{f' for each of {batch} members' if batch > 1 else ''}, "
             f"{bytes_ / 2 ** 30:,.1f} GiB, where the limit is "
             f"{how_many(limit('DENSE_JACOBIAN_BYTES'))} bytes (the environment variable "
-            "POLESYNTH_MAX_DENSE_JACOBIAN_BYTES raises it): run it on the native backend, or "
-            "with method = bdf where the model's arrays are kept whole (the Jacobian's pattern "
-            "is then known), or with an explicit method", place)
+            f"POLESYNTH_MAX_DENSE_JACOBIAN_BYTES raises it): {ways}", place)
+
+
+# what an implicit method past the dense Jacobian's limit may do instead
+IMPLICIT_WAYS = ("run it on the native backend, or with method = bdf where the model's arrays "
+                 "are kept whole (the Jacobian's pattern is then known), or with an explicit "
+                 "method")
 
 
 class _Progress:

@@ -9,6 +9,7 @@ import numpy as np
 from .. import newton
 from ..errors import ModelError
 from . import integrate
+from .sparse_steady import sparse_steady
 
 
 def free_states(rhs, x0, t, jacobian=None) -> list[int]:
@@ -40,13 +41,20 @@ def free_states(rhs, x0, t, jacobian=None) -> list[int]:
         keep -= set(held)
 
 
-def steady_state(rhs, x0, t, names, atol, jacobian=None, hold=(), places=None):
+def steady_state(rhs, x0, t, names, atol, jacobian=None, hold=(), places=None, pattern=None):
     """Solve der(x) = 0 for the states, from x0, by Newton with the model's Jacobian of the
-    derivatives (else finite differences); the states of `hold` (indices) keep their values,
+    derivatives (else finite differences: on `pattern`, the entries of the Jacobian that may
+    not be 0, where it is given); the states of `hold` (indices) keep their values,
     and their derivatives need not be 0. A state has settled when its Newton step is below a
     thousandth of the integrator's `atol`: states that are 0 at rest (velocities) give no
     relative scale of their own. `places` (state -> where its derivative is computed) lets a
     failure point at the equations that keep the states from settling."""
+    if jacobian is None and pattern is not None and not hold:
+        return sparse_steady(rhs, x0, t, names, atol, pattern)
+    if jacobian is None:
+        integrate.check_dense("`init = steady`", x0.shape[0], x0.shape[1] if x0.ndim > 1 else 1,
+                              "run it with the model's arrays kept whole (the Jacobian's "
+                              "pattern is then known)")
     if hold:
         free = [k for k in range(x0.shape[0]) if k not in set(hold)]
         full = np.array(x0, dtype=float)
