@@ -32,6 +32,11 @@ component Line {{
                record = (pipe.p[1], pipe.q_b); }}
 }}
 """
+# the same line started in its steady state (a moment's run records it)
+STEADY = PIPELINE.replace("stop = {stop}; method = bdf;", "init = steady; stop = 1e-7; "
+                          "method = bdf;").replace("output = {stop}/10", "output = 1e-7")
+# the steady drop along the line (Hagen-Poiseuille): 128 rho nu L Q/(pi d^4)
+POISEUILLE = 128 * 853 * 32e-6 * 2 * 2e-5 / (3.141592653589793 * 0.004 ** 4)
 # the wave's pressure step at the inlet (Joukowsky): rho*c*Q/A, c = sqrt(B/rho)
 JOUKOWSKY = 853 * (1.4e9 / 853) ** 0.5 * 2e-5 / (3.141592653589793 * 0.004 ** 2 / 4)
 
@@ -53,7 +58,7 @@ def measured(path: Path, folder: Path) -> tuple[float, float, int]:
     return seconds, peak, module.stat().st_size
 
 
-def main(cells, segments):
+def main(cells, segments, steady=()):
     folder = Path(tempfile.mkdtemp(prefix="large-"))
     rows = []
     for n in cells:
@@ -73,16 +78,25 @@ def main(cells, segments):
                      f"(inlet {(inlet - 1e5) / JOUKOWSKY:.4f} of Joukowsky's step)",
                      f"{seconds:.1f}", f"{peak:.2f}", f"{size:,}"))
         print(rows[-1], flush=True)
+    for n in steady:
+        path = folder / f"steady{n}.spec"
+        path.write_text(STEADY.format(n=n))
+        seconds, peak, size = measured(path, folder)
+        inlet = float(path.with_suffix(".csv").read_text().splitlines()[-1].split(",")[1])
+        rows.append((f"Pipeline of {n:,} segments, init = steady (drop {(inlet - 1e5) / POISEUILLE - 1:+.1e} "
+                     "of Hagen-Poiseuille's)", f"{seconds:.1f}", f"{peak:.2f}", f"{size:,}"))
+        print(rows[-1], flush=True)
     print()
     print(table(rows, ("model", "run end to end s", "peak GiB", "module bytes")))
 
 
 if __name__ == "__main__":
     # bench_large.py [N ...] [--segments n,n]: the heat blocks of N^3 cells, the pipelines
+    # (through their wave, and in their steady state)
     args = sys.argv[1:]
     lines = [1_000, 10_000]
     if "--segments" in args:
         at = args.index("--segments")
         lines = [int(n) for n in args[at + 1].split(",") if n]
         del args[at:at + 2]
-    main([int(a) for a in args] or [22, 46, 100], lines)
+    main([int(a) for a in args] or [22, 46, 100], lines, lines)
