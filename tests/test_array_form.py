@@ -264,3 +264,29 @@ def test_a_steady_start_of_arrays_kept_whole_is_the_linear_profile(cli, tmp_path
     for name, x in (("T[1]", h / 2), ("T[1000]", 0.1 - h / 2)):
         # the finite volumes' steady state is the exact one, linear in x
         assert np.allclose(got[name], 293.15 + 1e5 * x / 200, rtol=1e-9), name
+
+
+@pytest.mark.parametrize("method", ["bdf", "rk4; step = 1e-5"])
+def test_an_array_model_with_a_loop_block_gives_the_same_on_both_backends(cli, write, method):
+    # the loop's tear an algebraic variable of IDAS (bdf), or Newton at every stage (rk4)
+    path = write("looped.spec", f"""
+        component Looped {{
+            const N = 1000;
+            param tau = 1e-3 [s];
+            var x[N], a, b;
+            a = b + x[N];
+            b = 1 - a^3;
+            der(x[1]) = (a - x[1])/tau;
+            for k in 2:N {{ der(x[k]) = (x[k - 1] - x[k])/tau; }}
+            init x = 0;
+            simulate {{ stop = 5e-3; method = {method}; output = 1e-3;
+                       record = (x[1], x[3], a, b); }}
+        }}
+    """)
+    native, run = results(cli, path, "--backend", "native")
+    assert "on the Python backend" not in run.err
+    python, _ = results(cli, path, "--backend", "python")
+    for name in ("x[1]", "x[3]", "a", "b"):
+        assert np.allclose(native[name], python[name], atol=2e-6), name
+    a = python["a"]  # a + a^3 = 1 while x[N] is 0
+    assert np.allclose(a + a ** 3, 1, atol=1e-9)
