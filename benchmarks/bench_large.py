@@ -14,27 +14,12 @@ import time
 from pathlib import Path
 
 from common import table
-from heat_spec import heat_block_spec
+from heat_spec import heat_block_spec, pipeline_spec
 
 POLESYNTH = Path(sys.executable).parent / "polesynth"
 
-PIPELINE = """import hydraulics;
-
-/// A line of {n} segments: a constant flow pumped into it from the start, until the pressure
-/// wave is 640 segments on (at 1281 m/s).
-component Line {{
-    hydraulics.FlowSource pump(Q = 2e-5);
-    hydraulics.Tank tank(p0 = 1e5);
-    hydraulics.Pipeline pipe(N = {n}, L = 2, d = 0.004, p_start = 1e5);
-    connect(pump.port, pipe.a);
-    connect(pipe.b, tank.port);
-    simulate {{ stop = {stop}; method = bdf; rtol = 1e-8; output = {stop}/10;
-               record = (pipe.p[1], pipe.q_b); }}
-}}
-"""
-# the same line started in its steady state (a moment's run records it)
-STEADY = PIPELINE.replace("stop = {stop}; method = bdf;", "init = steady; stop = 1e-7; "
-                          "method = bdf;").replace("output = {stop}/10", "output = 1e-7")
+# what the line records, run through its wave or from its steady state
+RECORD = "record = (pipe.p[1], pipe.q_b);"
 # the steady drop along the line (Hagen-Poiseuille): 128 rho nu L Q/(pi d^4)
 POISEUILLE = 128 * 853 * 32e-6 * 2 * 2e-5 / (3.141592653589793 * 0.004 ** 4)
 # the wave's pressure step at the inlet (Joukowsky): rho*c*Q/A, c = sqrt(B/rho)
@@ -71,7 +56,9 @@ def main(cells, segments, steady=()):
     for n in segments:
         path = folder / f"line{n}.spec"
         stop = 1e-3 * 1000 / n
-        path.write_text(PIPELINE.format(n=n, stop=f"{stop:g}"))
+        # until the pressure wave is 640 segments on (at 1281 m/s)
+        path.write_text(pipeline_spec(n, f"stop = {stop:g}; method = bdf; rtol = 1e-8; "
+                                         f"output = {stop / 10:g}; {RECORD}"))
         seconds, peak, size = measured(path, folder)
         inlet = float(path.with_suffix(".csv").read_text().splitlines()[-1].split(",")[1])
         rows.append((f"Pipeline of {n:,} segments ({2 * n:,} states), {stop * 1e3:g} ms "
@@ -80,7 +67,9 @@ def main(cells, segments, steady=()):
         print(rows[-1], flush=True)
     for n in steady:
         path = folder / f"steady{n}.spec"
-        path.write_text(STEADY.format(n=n))
+        # a moment's run records the steady state
+        path.write_text(pipeline_spec(n, "init = steady; stop = 1e-7; method = bdf; "
+                                         f"rtol = 1e-8; output = 1e-7; {RECORD}"))
         seconds, peak, size = measured(path, folder)
         inlet = float(path.with_suffix(".csv").read_text().splitlines()[-1].split(",")[1])
         rows.append((f"Pipeline of {n:,} segments, init = steady (drop {(inlet - 1e5) / POISEUILLE - 1:+.1e} "

@@ -1,6 +1,7 @@
-"""Write the spec of a 3-D heat-conduction block of N x N x N cells (a benchmark input): one
-array of cell temperatures, the heat flows through the cells' faces in three arrays, a fixed
-temperature on the face x = 0, a heat flux into the face x = L, the other faces insulated."""
+"""The specs of the large models (benchmark and test inputs). A 3-D heat-conduction block of
+N x N x N cells: one array of cell temperatures, the heat flows through the cells' faces in
+three arrays, a fixed temperature on the face x = 0, a heat flux into the face x = L, the other
+faces insulated. The library's Pipeline of many segments, a constant flow pumped into it."""
 
 from __future__ import annotations
 
@@ -52,6 +53,24 @@ def heat_block_spec(n: int, stop: str = "L^2/alpha", method: str = "bdf") -> str
         "    init T = T0;",
         f"    simulate {{ stop = {stop}; method = {method}; output = ({stop})/10; "
         "record = (T[1], T[N*N*N]); }",
+        "}",
+    ]) + "\n"
+
+
+def pipeline_spec(segments: int, simulate: str) -> str:
+    """The library's Pipeline of `segments` segments (2 m, 4 mm), a constant flow of 2e-5 m^3/s
+    pumped into it from the start, a tank at its end; `simulate` the simulate block's body."""
+    return "\n".join([
+        "import hydraulics;",
+        "",
+        f"/// A line of {segments} segments: a constant flow pumped into it from the start.",
+        "component Line {",
+        "    hydraulics.FlowSource pump(Q = 2e-5);",
+        "    hydraulics.Tank tank(p0 = 1e5);",
+        f"    hydraulics.Pipeline pipe(N = {segments}, L = 2, d = 0.004, p_start = 1e5);",
+        "    connect(pump.port, pipe.a);",
+        "    connect(pipe.b, tank.port);",
+        f"    simulate {{ {simulate} }}",
         "}",
     ]) + "\n"
 

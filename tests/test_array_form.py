@@ -14,7 +14,7 @@ from conftest import ROOT, read_csv
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from heat_spec import heat_block_spec  # noqa: E402
+from heat_spec import heat_block_spec, pipeline_spec  # noqa: E402
 
 CHAIN = """
     /// A chain of first-order stages: x[k] is the chance of k events of a Poisson process.
@@ -109,26 +109,8 @@ def test_the_code_of_an_array_equation_does_not_grow_with_its_elements(cli, tmp_
     assert abs(sizes[1] - sizes[0]) < 200  # the digits of the boxes, no line an element
 
 
-def line_spec(segments: int, simulate: str) -> str:
-    """The library's Pipeline of `segments` segments, a constant flow pumped into it from the
-    start, a tank at its end."""
-    return f"""
-        import hydraulics;
-
-        /// A line of {segments} segments: a constant flow pumped into it from the start.
-        component Line {{
-            hydraulics.FlowSource pump(Q = 2e-5);
-            hydraulics.Tank tank(p0 = 1e5);
-            hydraulics.Pipeline pipe(N = {segments}, L = 2, d = 0.004, p_start = 1e5);
-            connect(pump.port, pipe.a);
-            connect(pipe.b, tank.port);
-            simulate {{ {simulate} }}
-        }}
-    """
-
-
 def test_a_pipeline_kept_whole_holds_what_is_pumped_into_it(cli, write):
-    path = write("line.spec", line_spec(120, "stop = 1e-3; method = bdf; rtol = 1e-8; "
+    path = write("line.spec", pipeline_spec(120, "stop = 1e-3; method = bdf; rtol = 1e-8; "
                                              "output = 1e-4; record = (pipe.p, pipe.q_b);"))
     plan = cli("plan", path).out
     assert "der(pipe.p[2:120]) := (pipe.q[1:119] - pipe.q[2:120])/pipe.C" in plan
@@ -224,7 +206,7 @@ def test_an_array_model_with_scalar_states_and_an_event_traces_whole_on_the_nati
 
 
 def test_a_pipeline_kept_whole_settles_to_the_hagen_poiseuille_drop(cli, write):
-    path = write("steady_line.spec", line_spec(100, "stop = 0.6; method = bdf; rtol = 1e-5; "
+    path = write("steady_line.spec", pipeline_spec(100, "stop = 0.6; method = bdf; rtol = 1e-5; "
                                                     "output = 0.1; record = (pipe.p_a, pipe.q_b);"))
     got, _ = results(cli, path, "--backend", "native")
     # laminar flow through the whole length, 128 eta L Q/(pi d^4) with eta = rho nu; the

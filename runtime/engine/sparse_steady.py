@@ -32,19 +32,20 @@ def column_groups(pattern) -> np.ndarray:
     return group
 
 
-def jacobian_of_differences(rhs, t, x, f0, pattern, group, scale):
-    """d rhs/dx at x (one member, a column (n, 1)) on `pattern`, one difference a group."""
+def jacobian_of_differences(rhs, t, x, f0, entries, group, scale):
+    """d rhs/dx at x (one member, a column (n, 1)) on the pattern's `entries` (scipy's COO
+    form), one difference a group."""
     from scipy.sparse import csc_matrix  # deferred: only a large steady state needs it
 
-    coo = pattern.tocoo()
     h = 1e-7 * np.maximum(np.abs(x[:, 0]), scale)
     moved = np.empty((x.shape[0], group.max() + 1 if group.size else 0))
     for g in range(moved.shape[1]):
+        members = group == g
         shifted = x.copy()
-        shifted[group == g, 0] += h[group == g]
+        shifted[members, 0] += h[members]
         moved[:, g] = np.ravel(rhs(t, shifted)) - f0
-    values = moved[coo.row, group[coo.col]] / h[coo.col]
-    return csc_matrix((values, (coo.row, coo.col)), shape=pattern.shape)
+    values = moved[entries.row, group[entries.col]] / h[entries.col]
+    return csc_matrix((values, (entries.row, entries.col)), shape=entries.shape)
 
 
 def sparse_steady(rhs, x0, t, names, atol, pattern):
@@ -52,7 +53,7 @@ def sparse_steady(rhs, x0, t, names, atol, pattern):
     state has settled when its step is below a thousandth of atol (as the dense Newton)."""
     from scipy.sparse.linalg import spsolve  # deferred: only a large steady state needs it
 
-    group = column_groups(pattern)
+    group, entries = column_groups(pattern), pattern.tocoo()
     out = np.array(x0, dtype=float)
     for k in range(out.shape[1]):
         x = out[:, k:k + 1].copy()
@@ -62,7 +63,7 @@ def sparse_steady(rhs, x0, t, names, atol, pattern):
             if not np.all(np.isfinite(f0)):
                 raise ModelError("init = steady: no steady state found: the derivatives are "
                                  "not finite on the way", None, t, k)
-            step = spsolve(jacobian_of_differences(rhs, t, x, f0, pattern, group, scale), f0)
+            step = spsolve(jacobian_of_differences(rhs, t, x, f0, entries, group, scale), f0)
             if not np.all(np.isfinite(step)):
                 raise ModelError("init = steady: no steady state found: the Jacobian of the "
                                  "derivatives is singular", None, t, k)

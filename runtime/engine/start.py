@@ -52,7 +52,7 @@ def steady_state(rhs, x0, t, names, atol, jacobian=None, hold=(), places=None, p
     if jacobian is None and pattern is not None and not hold:
         return sparse_steady(rhs, x0, t, names, atol, pattern)
     if jacobian is None:
-        integrate.check_dense("`init = steady`", x0.shape[0], x0.shape[1] if x0.ndim > 1 else 1,
+        integrate.check_dense("`init = steady`", x0.shape[0], x0.shape[1],
                               "run it with the model's arrays kept whole (the Jacobian's "
                               "pattern is then known)")
     if hold:

@@ -224,7 +224,6 @@ class Native:
         from scipy.sparse import csc_matrix  # deferred: only the Python backend asks
 
         ca, d = self.ca, self.dae
-        n = d["x"].shape[0]
 
         def pattern(expr, of):
             sparsity = ca.jacobian_sparsity(expr, of)
@@ -232,11 +231,11 @@ class Native:
                                sparsity.colind()), shape=sparsity.shape)
 
         found = pattern(d["ode"], d["x"])
-        if d["z"].shape[0]:
-            by_tears = pattern(d["ode"], d["z"]).getnnz(axis=1) > 0
-            read = pattern(d["alg"], d["x"]).getnnz(axis=0) > 0
-            found = found + csc_matrix(np.outer(by_tears, read)) if by_tears.any() else found
-        return found.astype(bool).tocsc() if n else found
+        if d["z"].shape[0]:  # (sparse, not np.outer: a million states would be 1e12 entries)
+            by_tears = csc_matrix(pattern(d["ode"], d["z"]).getnnz(axis=1)[:, None] > 0)
+            read = csc_matrix(pattern(d["alg"], d["x"]).getnnz(axis=0)[None, :] > 0)
+            found = found + by_tears @ read
+        return found.astype(bool).tocsc()
 
     def engine_of(self, method: str) -> str:
         """What integrates a run of `method`: SUNDIALS, or the compiled steps."""
