@@ -33,6 +33,7 @@ SIMULATION = {
     "PARAMETER_PLACES": "identifier in the code -> where the parameter is declared",
     # its variables
     "STATES": "the states, in the order of x",
+    "ARRAYS": "the arrays of numbers the spec declares: name -> size",
     "DISCRETE": "the states that are `discrete` variables (by index): only events change them",
     "RECORD": "what a run records, as written",
     "NAMES": "identifier in the code -> variable name",

@@ -68,6 +68,25 @@ component Room {
 }
 """
 
+# arrays of numbers: a parameter array, a state array of more than 9 (its elements' names do
+# not sort in their indices' order) and a computed array
+TANKS = """
+/// Tanks in a row, their levels an array.
+component Tanks {
+    const N = 12;
+    param A[N] = 2 [m^2] "the tanks' areas";
+    param k = 0.5 [m^2/s] "the pipes' conductance";
+    param Q = 0.2 [m^3/s] "the inflow";
+    var h[N] [m] "the levels", q[N + 1] [m^3/s] "the flows";
+    init h = 1;
+    q[1] = Q;
+    for i in 1:N - 1 { q[i + 1] = k*(h[i] - h[i + 1]); }
+    q[N + 1] = k*h[N];
+    for i in 1:N { A[i]*der(h[i]) = q[i] - q[i + 1]; }
+    simulate { stop = 5; output = 0.05; record = (h[1], h[N], q); }
+}
+"""
+
 
 def exported(cli, write, tmp_path, text, name, version, *extra):
     path = tmp_path / f"{name}_{version}.fmu"
@@ -331,3 +350,65 @@ def test_a_chattering_model_exports_in_bounded_time(tmp_path):
                           text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     assert validate_fmu(str(tmp_path / "c.fmu")) == []
+
+
+def test_fmi3_declares_arrays_as_arrays_and_runs_them(cli, write, tmp_path):
+    path = exported(cli, write, tmp_path, TANKS, "tanks", "3.0")
+    assert validate_fmu(str(path)) == []
+    root = ET.fromstring(zipfile.ZipFile(path).read("modelDescription.xml"))
+    found = {e.get("name"): e for e in root.find("ModelVariables")}
+    sizes = {n: int(e.find("Dimension").get("start")) for n, e in found.items()
+             if e.find("Dimension") is not None}
+    assert sizes == {"A": 12, "h": 12, "der(h)": 12, "q": 13}
+    assert not any("[" in n for n in found)  # no element declared on its own
+    assert found["der(h)"].get("derivative") == found["h"].get("valueReference")
+    assert found["A"].get("start").split() == ["2.0"] * 12
+    assert found["A"].get("description") == "the tanks' areas"
+    cli("run", write("tanks.spec", TANKS), "--out", tmp_path / "tanks.csv")
+    header, ours = read_csv(tmp_path / "tanks.csv")
+    for kind in ("ModelExchange", "CoSimulation"):
+        result = fmpy.simulate_fmu(str(path), fmi_type=kind, output=["h", "q"],
+                                   output_interval=0.05, relative_tolerance=1e-8)
+        assert result["h"].shape[1:] == (12,) and result["q"].shape[1:] == (13,)
+        for column, name in ((result["h"][:, 11], "h[12]"), (result["q"][:, 12], "q[13]")):
+            theirs = np.interp(ours[:, 0], result["time"], column)
+            assert np.max(np.abs(theirs - ours[:, header.index(name)])) < 1e-4, (kind, name)
+
+
+def test_fmi3_arrays_by_their_value_references(cli, write, tmp_path):
+    """An array's one value reference stands for its elements in their indices' order, in
+    fmi3Get/SetFloat64 and the directional derivatives; an element's own is none."""
+    path = exported(cli, write, tmp_path, TANKS, "tanks", "3.0")
+    fmu, vr, _ = instance(path, "3.0", "me")
+    start(fmu, "3.0", "me")
+    areas = [1.0 + i for i in range(12)]
+    fmu.setFloat64([vr["A"]], areas)
+    fmu.exitInitializationMode()
+    fmu.enterContinuousTimeMode()
+    states = np.linspace(2.0, 0.5, 12)
+    fmu.setContinuousStates((ctypes.c_double * 12)(*states), 12)
+    h = np.array(fmu.getFloat64([vr["h"]], 12))
+    assert sorted(h) == sorted(states)  # the states' order is the FMU's own
+
+    def flows(h):
+        return np.concatenate([[0.2], 0.5 * (h[:-1] - h[1:]), [0.5 * h[-1]]])
+
+    def derivatives(h):
+        q = flows(h)
+        return (q[:-1] - q[1:]) / np.array(areas)
+
+    assert np.allclose(fmu.getFloat64([vr["q"]], 13), flows(h), rtol=1e-12)
+    got = fmu.getFloat64([vr["k"], vr["der(h)"], vr["Q"]], 14)
+    assert got[0] == 0.5 and got[-1] == 0.2
+    assert np.allclose(got[1:-1], derivatives(h), rtol=1e-12, atol=1e-15)
+    for values in (12, 15):  # nValues other than the values the references stand for
+        with pytest.raises(FMICallException):
+            fmu.getFloat64([vr["h"], vr["k"]], values)
+    with pytest.raises(FMICallException):  # h[2]'s Real is no value reference of the FMU
+        fmu.getFloat64([int(vr["h"]) + 1])
+    for j in (0, 5, 11):
+        seed = np.eye(12)[j]
+        column = fmu.getDirectionalDerivative([vr["der(h)"]], [vr["h"]], list(seed), 12)
+        assert np.allclose(column, derivatives(h + seed) - derivatives(h), atol=1e-12), j
+    fmu.terminate()
+    fmu.freeInstance()

@@ -113,6 +113,8 @@ class System:
     arrays: dict[str, ArrayInfo] = field(default_factory=dict)
     array_equations: list[FlatArrayEquation] = field(default_factory=list)
     array_inits: dict[str, tuple[sp.Expr, Span]] = field(default_factory=dict)
+    # every array of numbers the spec declares (kept whole or not), by name: its size
+    array_sizes: dict[str, int] = field(default_factory=dict)
 
     @property
     def state_arrays(self) -> list[ArrayInfo]:
@@ -192,6 +194,7 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True,
     connections: list[tuple[str, ConnectionSet]] = []
     unconnected: list[tuple[str, Span]] = []
     whole = WholeArrays()
+    array_sizes: dict[str, int] = {}
 
     # (variant, prefix, values given from outside: param path -> (value in qualified names,
     #  span), the span of the instance declaration)
@@ -200,6 +203,8 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True,
         variant, prefix, given, instance_span = stack.pop()
         t = of(variant)
         kept = whole.add(t, prefix, qualify, rename)
+        array_sizes.update({prefix + name: size for name, size in t.variant.arrays.items()
+                            if name in t.ctype.params or name in t.ctype.vars})
         for name, p in t.params.items():
             q = prefix + name
             value = given[name][0] if name in given else (
@@ -300,7 +305,7 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True,
                     discrete_equations=discrete_equations, types=types,
                     delays=_delays(equations, discrete_equations, whens, params),
                     arrays=whole.arrays, array_equations=whole.equations,
-                    array_inits=whole.inits)
+                    array_inits=whole.inits, array_sizes=array_sizes)
     _check_relations(system, import_hosts)
     return system
 

@@ -34,6 +34,7 @@ class Variable:
     nominal: float | None
     description: str
     derivative_of: str | None = None  # a state's derivative: the state's name
+    elements: tuple = ()  # an FMI 3.0 array's elements (its start: each one's)
 
 
 def variables(model, graph: ModelGraph) -> list[Variable]:
@@ -74,6 +75,76 @@ def variables(model, graph: ModelGraph) -> list[Variable]:
     for k, (name, _) in enumerate(graph.output_columns(model)):
         add(name, np_ + nd + nu + 2 * nx + k, "output", "continuous", "calculated")
     return out
+
+
+# an element of an array of numbers: `T[3]`, `der(T[3])` (not `s[3].p`, an instance's)
+_ELEMENT = re.compile(r"^(der\()?([A-Za-z_][\w.]*)\[(\d+)\]\)?$")
+
+
+def _element(name: str) -> tuple[str, int] | None:
+    """(the array's name, the index) of an element `A[k]` or `der(A[k])`."""
+    match = _ELEMENT.match(name)
+    if not match or bool(match.group(1)) != name.endswith(")"):
+        return None
+    base = match.group(2)
+    return (f"der({base})" if match.group(1) else base), int(match.group(3))
+
+
+def arrays_3(table: list[Variable], model) -> list[Variable]:
+    """The variables as FMI 3.0 declares them: the elements A[1] ... A[n] of an array as one
+    array variable A, where the table has all n of the spec's and they are all of a kind (Real, of one variability, initial and
+    unit, each a parameter or each not: an output where one of them is), declared where the
+    first of them stands, with element 1's value reference; an array that is not, element by
+    element as in FMI 2.0."""
+    members: dict[str, dict[int, Variable]] = {}
+    for v in table:
+        if (at := _element(v.name)) is not None:
+            members.setdefault(at[0], {})[at[1]] = v
+    names = {v.name for v in table}  # an array is not declared under a name a scalar has
+    arrays = {base: [found[k] for k in range(1, len(found) + 1)]
+              for base, found in members.items()
+              if base not in names and model.ARRAYS.get(_declared(base)) == len(found)
+              and set(found) == set(range(1, len(found) + 1)) and _alike(list(found.values()))}
+    # a derivative declared as an array names its state's array: both or neither
+    arrays = {base: elements for base, elements in arrays.items()
+              if not elements[0].derivative_of
+              or _element(elements[0].derivative_of)[0] in arrays}
+    out: list[Variable] = []
+    for v in table:
+        at = _element(v.name)
+        elements = arrays.get(at[0]) if at else None
+        if elements is None:
+            out.append(v)
+        elif v is elements[0]:
+            out.append(_array(at[0], elements, model.DOCS))
+    return out
+
+
+def _declared(base: str) -> str:
+    """The array the spec declares of `base`: `T` of `der(T)`."""
+    return base[4:-1] if base.startswith("der(") else base
+
+
+def _alike(elements: list[Variable]) -> bool:
+    first = elements[0]
+    kinds = {(v.type, v.variability, v.initial, v.unit, v.causality == "parameter")
+             for v in elements}
+    return first.type == "Real" and len(kinds) == 1
+
+
+def _array(base: str, elements: list[Variable], docs: dict) -> Variable:
+    """The array variable `base` of these elements (in their order)."""
+    first, of = elements[0], elements[0].derivative_of
+    state = _element(of)[0] if of else None
+    nominals = [v.nominal for v in elements if v.nominal is not None]
+    causality = "output" if any(v.causality == "output" for v in elements) \
+        else first.causality
+    return Variable(
+        base, first.vr, first.type, causality, first.variability, first.initial,
+        tuple(v.start for v in elements) if first.start is not None else None, first.unit,
+        min(nominals) if nominals else None,
+        f"time derivative of {state}" if of else _text(docs.get(base, first.description)), state,
+        tuple(elements))
 
 
 def _text(text: str) -> str:
@@ -132,6 +203,8 @@ def _values(v: Variable, state: int | None) -> str:
 def _start(v: Variable) -> str:
     if v.start is None:
         return ""
+    if v.elements:
+        return f' start="{" ".join(repr(float(x)) for x in v.start)}"'
     if v.type == "Integer":
         return f' start="{int(v.start)}"'
     if v.type == "Boolean":
@@ -175,7 +248,8 @@ def _structure(model, table: list[Variable], key) -> list[tuple[str, list[int]]]
     """(Output, Derivative, InitialUnknown) and their variables' keys, the empty ones left out:
     the outputs, the continuous states' derivatives, and what the start computes of them."""
     by_name = {v.name: v for v in table}
-    outputs = [key(by_name[n]) for n in model.OUTPUTS if n in by_name]
+    by_name.update({e.name: v for v in table for e in v.elements})
+    outputs = list(dict.fromkeys(key(by_name[n]) for n in model.OUTPUTS if n in by_name))
     derivatives = [key(v) for v in table if v.derivative_of]
     states = [key(v) for v in table if v.variability == "continuous" and v.nominal is not None]
     initial = sorted(set(outputs + derivatives + states))
@@ -193,14 +267,17 @@ def description_3(model, graph: ModelGraph, identifier: str, kinds) -> str:
     n_int = sum(v.type == "Integer" for v in table)
     n_bool = sum(v.type == "Boolean" for v in table)
     first = {"Real": 0, "Integer": n_real, "Boolean": n_real + n_int}
+    table = arrays_3(table, model)
     vr_of = {v.name: first[v.type] + v.vr for v in table}
     time_vr = n_real + n_int + n_bool
     tag = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
     rows = [f'    <Float64 name="time" valueReference="{time_vr}" causality="independent" '
             'variability="continuous" description="the simulation time"/>']
     for v in table:
-        extra = _values(v, vr_of.get(v.derivative_of))
-        rows.append(f"    <{tag[v.type]} {_attributes(v, vr_of[v.name])}{extra}/>")
+        head = f"    <{tag[v.type]} {_attributes(v, vr_of[v.name])}" \
+               f"{_values(v, vr_of.get(v.derivative_of))}"
+        rows.append(f'{head}>\n      <Dimension start="{len(v.elements)}"/>\n'
+                    f"    </{tag[v.type]}>" if v.elements else f"{head}/>")
     indicators = []
     for k, (text, place) in enumerate(model.CROSSINGS):
         where = f" ({place[0].rsplit('/', 1)[-1]}:{place[1]})" if place else ""

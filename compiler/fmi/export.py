@@ -34,7 +34,7 @@ from ..diagnostics import error
 from ..emit.emit import comment_text
 from ..front.resolve import load_program
 from ..pipeline import reduced_system
-from .description import description_2, description_3, build_description
+from .description import arrays_3, build_description, description_2, description_3, variables
 from .graph import ModelGraph, c_list
 
 _TEMPLATES = os.path.dirname(__file__)
@@ -176,10 +176,25 @@ def write_sources(graph: ModelGraph, folder: str, identifier: str, spec: str, mo
             steady=int(graph.steady), rtol=repr(graph.settings.rtol),
             atol=repr(graph.settings.atol),
             out_index=", ".join(str(k) for _, k in outputs) or "0", nout=len(outputs),
+            **_array_tables(model, graph, fmi),
             **graph.tables(model))
     with open(os.path.join(folder, f"{interface}.c"), "w") as f:
         f.write(text)
     return interface
+
+
+def _array_tables(model, graph: ModelGraph, fmi: str) -> dict:
+    """FMI 3.0's arrays as the C finds them (fmi3.c.j2): (value reference, size, where its
+    elements are) each, sorted; their elements' Reals; the Reals of the elements past the
+    first, sorted."""
+    arrays = sorted((v for v in arrays_3(variables(model, graph), model) if v.elements),
+                    key=lambda v: v.vr) if fmi == "3.0" else []
+    rows, elements = [], []
+    for v in arrays:
+        rows.append((v.vr, len(v.elements), len(elements)))
+        elements += [e.vr for e in v.elements]
+    return {"arrays": rows, "elements": elements,
+            "inner": sorted(e.vr for v in arrays for e in v.elements[1:])}
 
 
 # ---- building and packing ----------------------------------------------------------------------
