@@ -296,3 +296,28 @@ def filled(n: int, value, elements: dict[int, object] | None = None) -> np.ndarr
 def elements(name: str, n: int) -> list[str]:
     """The names of an array's elements: `x[1]` to `x[n]`."""
     return [f"{name}[{k}]" for k in range(1, n + 1)]
+
+
+class ByArray(dict):
+    """name -> what the spec says of it (a unit, a documentation), where the elements of an
+    array kept whole (`T[5]`, `der(T[5])`) have their array's (`T`, `der(T)`): the module
+    names the array once, not a million times."""
+
+    def get(self, name, default=None):
+        return self[name] if name in self or _array_name(name) in self else default
+
+    def __missing__(self, name):
+        array = _array_name(name)
+        if array is None or not dict.__contains__(self, array):
+            raise KeyError(name)
+        return dict.__getitem__(self, array)
+
+
+def _array_name(name: str) -> str | None:
+    """`T` of `T[5]`, `der(T)` of `der(T[5])`; None where name is no element."""
+    der = name.startswith("der(") and name.endswith(")")
+    inner = name[4:-1] if der else name
+    head, bracket, index = inner.rpartition("[")
+    if not bracket or not index.endswith("]") or not index[:-1].isdigit():
+        return None
+    return f"der({head})" if der else head

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import sys
 
 import numpy as np
@@ -272,3 +273,43 @@ def test_an_array_model_with_a_loop_block_gives_the_same_on_both_backends(cli, w
         assert np.allclose(native[name], python[name], atol=2e-6), name
     a = python["a"]  # a + a^3 = 1 while x[N] is 0
     assert np.allclose(a + a ** 3, 1, atol=1e-9)
+
+
+def test_events_that_read_and_reinit_elements_of_an_array_kept_whole(cli, write):
+    # x[1] rises to 1/2 and is set back to 0, again and again: a sawtooth of period tau ln 2
+    path = write("sawtooth.spec", """
+        component Sawtooth {
+            const N = 200;
+            param tau = 1e-3 [s];
+            var x[N] [m] "the levels";
+            var y, z;
+            discrete Integer n = 0;
+            discrete Boolean on = false;
+            der(x[1]) = (1 - x[1])/tau;
+            for k in 2:N { der(x[k]) = (x[k - 1] - x[k])/tau; }
+            when x[1] > 0.5 { reinit(x[1], 0); n := pre(n) + 1; }
+            y = if x[3] > 0.1 then 1 else 0;
+            der(z) = y;
+            on = x[2] > 0.2;
+            init x = 0;
+            simulate { stop = 5e-3; method = bdf; output = 1e-4;
+                       record = (x[1], x[3], n, z, on); }
+        }
+    """)
+    plan = cli("plan", path)
+    assert "(199 elements)" in plan.out and "unrolled" not in plan.err  # kept whole
+    kept, run = results(cli, path, "--backend", "native")
+    assert "on the Python backend" not in run.err and "unrolled" not in run.err
+    assert re.search(r"x\[3\] = \S+ m\n", run.out)  # an element has its array's unit
+    period = 1e-3 * math.log(2)
+    cycles = np.floor(kept["time"] / period + 1e-9)
+    assert np.array_equal(kept["n"], cycles)
+    away = np.abs(kept["time"] - np.round(kept["time"] / period) * period) > 1e-6
+    since = kept["time"] - cycles * period
+    assert np.allclose(kept["x[1]"][away], (1 - np.exp(-since / 1e-3))[away], atol=1e-4)
+    for more in (("--backend", "native", "--unroll"), ("--backend", "python")):
+        other, _ = results(cli, path, *more)
+        assert np.array_equal(other["n"], kept["n"]), more
+        for name in ("x[3]", "z", "on"):
+            assert np.allclose(other[name], kept[name], atol=1e-5), (more, name)
+    assert kept["on"][-1] == 1 and 0 < kept["z"][-1] < 5e-3

@@ -139,7 +139,7 @@ def test_an_fmi3_fmu_validates_and_runs_as_polesynth_runs_it(cli, write, tmp_pat
     result = fmpy.simulate_fmu(str(path), fmi_type=kind, output=["T", "on", "switches"],
                                output_interval=0.05, relative_tolerance=1e-7)
     T = np.interp(ours[:, 0], result["time"], result["T"])
-    # within 0.3 % of its range (the importer's CVode, the FMU's own ROS2 in Co-Simulation)
+    # within 0.3 % of its range (the importer's CVode, the FMU's own RODASP in Co-Simulation)
     assert np.max(np.abs(T - ours[:, header.index("T")])) < 0.03
     # on from the start (the discrete equation at the start), off and on again with hysteresis
     assert result["on"][0] and result["switches"][-1] == ours[-1, header.index("switches")]

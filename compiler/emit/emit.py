@@ -106,6 +106,13 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
     units.update({p.name: p.unit for p in system.params.values() if p.unit})
     docs = {v.name: v.doc for v in system.variables if v.doc}
     docs.update({p.name: p.doc for p in system.params.values() if p.doc})
+    for a in system.arrays.values():  # kept whole: named once, for all its elements
+        if a.unit:
+            units[a.name] = a.unit
+            if a.state:
+                units[f"der({a.name})"] = f"({a.unit})/s"
+        if a.doc:
+            docs[a.name] = a.doc
     if goal_outputs is not None:  # a state the goal names is an input too, not only its init
         goal_inputs = [n for n in plan.inputs if n not in states or n in goal_inputs]
     else:

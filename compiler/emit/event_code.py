@@ -26,7 +26,7 @@ def when_code(e: Emitter, system: System, plan: Plan):
     else None): what the event loop of the runtime needs. The relations of the equations'
     `if`s are crossings too, under a `when` of their own that does nothing: an event where the
     branch changes; so are those of the discrete equations."""
-    states = list(system.states)
+    states = system.all_states()  # the order of x: a `reinit` sets an element of an array too
     crossings, conditions, values, rows, samples, owners, relations = [], [], [], [], [], [], []
     for g, span, rel in equation_crossings(plan, system):
         relations.append(g)

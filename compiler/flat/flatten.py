@@ -281,7 +281,8 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True,
         unit = f"({base.unit})/s" if base.unit else None
         variables.append(FlatVar(d, unit, f"time derivative of {state}", base.span))
     whole.name_elements([n for e in equations + initial for n in e.names]
-                        + [n for a in asserts for n in a.variables], variables, index, FlatVar)
+                        + [n for a in asserts for n in a.variables]
+                        + _event_names(whens, discrete_equations), variables, index, FlatVar)
     for e in initial:
         for n in e.names:
             if n.startswith("der(") and n not in index:
@@ -293,7 +294,10 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True,
         for e in group] for group in (equations, initial))
     for w in whens:
         for kind, target, _, span in w.actions:
-            if kind == "reinit" and target not in der_of:
+            if kind != "reinit" or target in der_of:
+                continue
+            element = whole.element(target)  # an element of a state array kept whole
+            if element is None or not element.info.state:
                 raise error(f"`reinit` changes a state, and `{target}` is none (no equation has "
                             f"`der({target.rpartition('.')[2]})`)", span)
     _one_definition(discrete_equations, whens)
@@ -328,6 +332,14 @@ def _delays(equations, discrete_equations, whens, params) -> list[tuple[sp.Expr,
                             span)
             found.setdefault(node, span)
     return list(found.items())
+
+
+def _event_names(whens, discrete_equations) -> list[str]:
+    """The names the `when`s and the discrete equations read, in order."""
+    exprs = [w.cond for w in whens if w.cond is not None]
+    exprs += [value for w in whens for _, _, value, _ in w.actions if isinstance(value, sp.Expr)]
+    exprs += [d.value for d in discrete_equations]
+    return sorted({s.name for e in exprs for s in e.free_symbols})
 
 
 def _one_definition(equations: list[DiscreteEquation], whens: list[WhenTemplate]) -> None:

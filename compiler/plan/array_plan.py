@@ -25,7 +25,7 @@ from .steps import ArrayStep, Plan, outputs_of
 
 def plan_with_arrays(system: System, record: list[str], wanted=()) -> Plan:
     """The dynamics of `system`, its array equations as array steps."""
-    _refuse_events(system)
+    _refuse_element_wise(system)
     steps = [ArrayStep(eq, _target(system, eq)) for eq in system.array_equations]
     writers = _writers(system, steps)
     known = list(system.states) + [v.name for v in system.variables
@@ -53,13 +53,14 @@ def plan_with_arrays(system: System, record: list[str], wanted=()) -> Plan:
                 tuple(order), scalar.warnings, scalar.leftovers)
 
 
-def _refuse_events(system: System) -> None:
-    """The event iteration, the start problem and delays see elements one by one."""
-    names = set(system.event_reads()) | set(system.delay_reads())
+def _refuse_element_wise(system: System) -> None:
+    """The start problem and delays see elements one by one (the event iteration reads the
+    elements it names from their arrays)."""
+    names = set(system.delay_reads())
     names |= {n for eq in system.initial for n in eq.names}
     for name in sorted(names):
         if array_of(name, system.arrays) is not None:
-            raise NotArrayForm(f"`{name}` takes part in events, delays or the start problem")
+            raise NotArrayForm(f"`{name}` takes part in a delay or the start problem")
     for name, (value, _) in system.array_inits.items():
         if any(s.name in system.index for s in value.free_symbols):
             raise NotArrayForm(f"the `init` of `{name}` reads variables")

@@ -184,7 +184,7 @@ def traced_runtime(trace: Trace, ca) -> types.SimpleNamespace:
                                                                               len(elements))
 
     return types.SimpleNamespace(
-        elements=support.elements, part=part, joined=joined, take=take, put=put,
+        elements=support.elements, ByArray=support.ByArray, part=part, joined=joined, take=take, put=put,
         buffer=lambda n, like: kind.zeros(n, 1),
         tear_sensitivity=tear_sensitivity,
         BlockInfo=BlockInfo, ModelError=ModelError, step=step, ramp=ramp, trapezoid=trapezoid,
