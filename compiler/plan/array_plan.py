@@ -73,8 +73,10 @@ def _target(system: System, eq) -> int:
     ders = [k for k in unknown if eq.accesses[k].der]
     chosen = unknown if len(unknown) == 1 else ders
     if len(chosen) != 1:
-        raise NotArrayForm(f"`{expr_text(eq.template.residual)}` (line {eq.span.line}) could "
-                           "compute more than one of its arrays")
+        arrays = ", ".join(f"`{name}`" for name in dict.fromkeys(eq.access_name(k)
+                                                                   for k in unknown))
+        raise NotArrayForm(f"the equation at line {eq.span.line}, `{_equation_text(eq)} = 0`, "
+                           f"could compute more than one of its arrays ({arrays})")
     if eq.solution(chosen[0]) is None:
         raise NotArrayForm(f"the equation at line {eq.span.line} cannot be solved for "
                            f"`{eq.access_name(chosen[0])}`")
@@ -180,6 +182,13 @@ def array_step_text(step: ArrayStep) -> tuple[str, str]:
     ranged = len(loops) == 1 and all(a.strides[0] == 1 for a in eq.accesses)
     return body, "" if ranged else ", for " + ", ".join(
         f"{name} in {lo}:{hi}" for name, lo, hi in loops)
+
+
+def _equation_text(eq) -> str:
+    """An array equation's residual in the plan's terms: `q[2:300] - k*(h[1:299] - h[2:300])`."""
+    loops = eq.template.loops
+    texts = {symbol(f"@{k}"): symbol(_access_text(eq, k, loops)) for k in range(len(eq.accesses))}
+    return expr_text(eq.qualified(eq.template.residual).xreplace(texts))
 
 
 def _access_text(eq, k: int, loops) -> str:
