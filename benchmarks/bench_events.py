@@ -1,7 +1,8 @@
 """Events: a bouncing ball with 1,000 bounces, an Integer counter of 1,000 events (language v3:
-`discrete Integer`, a discrete equation, `pre` and `edge`), and the MSL Rectifier (six ideal
-diodes) over 0.1 s; `polesynth run` end to end (fresh process, empty cache), events per
-second, on both backends."""
+`discrete Integer`, a discrete equation, `pre` and `edge`), the MSL Rectifier (six ideal
+diodes) over 0.1 s, and a 3-D heat block of 1,000 cells kept whole whose hottest cell is set
+back whenever it passes 300 K (an event reading and setting an element of an array); `polesynth
+run` end to end (fresh process, empty cache), events per second, on both backends."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ import tempfile
 from pathlib import Path
 
 from common import ROOT, table, timed_cli
+from heat_spec import heat_block_spec
 
 BALL = """
 /// A ball bouncing 1,000 times.
@@ -50,10 +52,14 @@ def main():
     ball, counter = folder / "ball.spec", folder / "counter.spec"
     ball.write_text(BALL)
     counter.write_text(COUNTER)
+    heat = folder / "heat.spec"
+    heat.write_text(heat_block_spec(10, stop="20").replace(
+        "    init T = T0;", "    init T = T0;\n    when T[N*N*N] > 300 { reinit(T[N*N*N], 250); }"))
     rows = []
     for name, path in (("bouncing ball, 1,000 bounces", ball),
                        ("Integer counter, 1,000 events (v3)", counter),
-                       ("MSL Rectifier, 0.1 s", ROOT / "specs" / "msl" / "Rectifier.spec")):
+                       ("MSL Rectifier, 0.1 s", ROOT / "specs" / "msl" / "Rectifier.spec"),
+                       ("heat block of 10^3 cells, reinit of a cell", heat)):
         for backend in ("native", "python"):
             seconds, out = timed_cli("run", path, "--backend", backend)
             events = int(re.search(r", (\d+) events?,", out).group(1))

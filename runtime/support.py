@@ -298,6 +298,13 @@ def elements(name: str, n: int) -> list[str]:
     return [f"{name}[{k}]" for k in range(1, n + 1)]
 
 
+def gathered(p: dict, name: str, n: int):
+    """A parameter array's values as one array (of a batch: an element a row), from the
+    parameters' values p."""
+    return np.array(np.broadcast_arrays(*[np.asarray(p[element], dtype=float)
+                                          for element in elements(name, n)]))
+
+
 class ByArray(dict):
     """name -> what the spec says of it (a unit, a documentation), where the elements of an
     array kept whole (`T[5]`, `der(T[5])`) have their array's (`T`, `der(T)`): the module

@@ -20,6 +20,28 @@ SPECS = ROOT / "specs"
 LIBRARY = ROOT / "api" / "library"  # the standard library, installed as polesynth/library
 
 
+def tanks_spec(n: int, simulate: str) -> str:
+    """Tanks in a row: an array parameter of their areas `A[N]`, their levels `h[N]` (states)
+    and the flows `q[N + 1]` between them, a constant inflow into the first; `simulate` the
+    simulate block's body."""
+    return f"""
+/// Tanks in a row, their levels an array.
+component Tanks {{
+    const N = {n};
+    param A[N] = 2 [m^2] "the tanks' areas";
+    param k = 0.5 [m^2/s] "the pipes' conductance";
+    param Q = 0.2 [m^3/s] "the inflow";
+    var h[N] [m] "the levels", q[N + 1] [m^3/s] "the flows";
+    init h = 1;
+    q[1] = Q;
+    for i in 1:N - 1 {{ q[i + 1] = k*(h[i] - h[i + 1]); }}
+    q[N + 1] = k*h[N];
+    for i in 1:N {{ A[i]*der(h[i]) = q[i] - q[i + 1]; }}
+    simulate {{ {simulate} }}
+}}
+"""
+
+
 @contextlib.contextmanager
 def limited(seconds: int = 20, memory: int = 3 << 30):
     """Run the body with an alarm after `seconds` and at most `memory` bytes more address space

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import ROOT, read_csv
+from conftest import ROOT, read_csv, tanks_spec
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
@@ -313,3 +313,20 @@ def test_events_that_read_and_reinit_elements_of_an_array_kept_whole(cli, write)
         for name in ("x[3]", "z", "on"):
             assert np.allclose(other[name], kept[name], atol=1e-5), (more, name)
     assert kept["on"][-1] == 1 and 0 < kept["z"][-1] < 5e-3
+
+
+def test_a_parameter_array_in_an_array_equation_stays_whole(cli, write):
+    path = write("tanks.spec", tanks_spec(150, "sweep A[3] = [1, 8]; stop = 5; method = bdf; "
+                                          "output = 0.05; record = (h[3], h[4], q[N + 1]);"))
+    plan = cli("plan", path)
+    assert "der(h[1:150]) := (q[1:150] - q[2:151])/A[1:150]" in plan.out
+    assert "unrolled" not in plan.err
+    kept, run = results(cli, path, "--backend", "native")
+    assert "on the Python backend" not in run.err and "unrolled" not in run.err
+    small, large = (kept[f"h[3][A[3]={a}]"] for a in (1, 8))
+    # the larger tank rises more slowly from the level the tanks start at
+    assert np.all(small[1:] > large[1:]) and np.all(large[1:] > 1)
+    for more in (("--backend", "native", "--unroll"), ("--backend", "python")):
+        other, _ = results(cli, path, *more)
+        for name in kept:
+            assert np.allclose(other[name], kept[name], rtol=0, atol=2e-5), (more, name)

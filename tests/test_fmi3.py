@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conftest import fmpy_simulate_logged, read_csv
+from conftest import fmpy_simulate_logged, read_csv, tanks_spec
 
 fmpy = pytest.importorskip("fmpy")
 from fmpy.fmi1 import FMICallException  # noqa: E402
@@ -70,22 +70,7 @@ component Room {
 
 # arrays of numbers: a parameter array, a state array of more than 9 (its elements' names do
 # not sort in their indices' order) and a computed array
-TANKS = """
-/// Tanks in a row, their levels an array.
-component Tanks {
-    const N = 12;
-    param A[N] = 2 [m^2] "the tanks' areas";
-    param k = 0.5 [m^2/s] "the pipes' conductance";
-    param Q = 0.2 [m^3/s] "the inflow";
-    var h[N] [m] "the levels", q[N + 1] [m^3/s] "the flows";
-    init h = 1;
-    q[1] = Q;
-    for i in 1:N - 1 { q[i + 1] = k*(h[i] - h[i + 1]); }
-    q[N + 1] = k*h[N];
-    for i in 1:N { A[i]*der(h[i]) = q[i] - q[i + 1]; }
-    simulate { stop = 5; output = 0.05; record = (h[1], h[N], q); }
-}
-"""
+TANKS = tanks_spec(12, "stop = 5; output = 0.05; record = (h[1], h[N], q);")
 
 
 def exported(cli, write, tmp_path, text, name, version, *extra):

@@ -32,7 +32,12 @@ class ArrayCode:
         offset = len(system.states)
         self.parts: dict[str, tuple[str, int]] = {}  # state array -> (identifier, offset in x)
         self.buffers: dict[str, str] = {}  # der(x) of a state array, or an array -> identifier
+        # a parameter array -> its identifier: its elements' values, gathered once by bind()
+        self.params: dict[str, str] = {}
         for info in system.arrays.values():
+            if info.param:
+                self.params[info.name] = e.fresh("p_" + _base(info.name))
+                continue
             if info.state:
                 self.parts[info.name] = (e.fresh("x_" + _base(info.name)), offset)
                 offset += info.size
@@ -46,12 +51,16 @@ class ArrayCode:
 
     def array_ident(self, key: str) -> str:
         """The identifier of an array (`line.p`) or a state array's derivatives."""
+        if key in self.params:
+            return self.params[key]
         return self.parts[key][0] if key in self.parts else self.buffers[key]
 
     def element_code(self, name: str) -> str | None:
         """An element's value read from its array, or None where `name` is no such element."""
         found = array_of(name, self.system.arrays)
-        return None if found is None else f"{self.array_ident(found.key)}[{found.index}]"
+        if found is None or found.info.param:  # a parameter's element is a parameter
+            return None
+        return f"{self.array_ident(found.key)}[{found.index}]"
 
     def box(self, access, counts) -> str:
         """The identifier of a box: (offset, counts, strides) of the elements an access
@@ -116,6 +125,10 @@ class ArrayCode:
         return {s.name for s in step.expr.free_symbols if not s.name.startswith("@")}
 
     # ---- the module's frame ---------------------------------------------------------------
+
+    def gathered(self) -> list[tuple[str, str, int]]:
+        """bind()'s vectors of the parameter arrays: (identifier, array, size) each."""
+        return [(ident, name, self.system.arrays[name].size) for name, ident in self.params.items()]
 
     def derivatives(self, scalar: list[str]) -> str:
         arrays = [self.buffers[array_key(name, True)] for name in self.parts]

@@ -147,6 +147,7 @@ def emit_module(system: System, plan: Plan, record: list[str] | None = None,
         initial_code=e.arrays.initial_state(init_values) if e.arrays is not None
         else "[" + ", ".join(init_values) + "]",
         array_boxes=e.arrays.boxes if e.arrays is not None else [],
+        gathered=e.arrays.gathered() if e.arrays is not None else [],
         record=list(zip(record, record_codes[:len(record)])),
         record_codes=record_codes,
         leftovers=[(_leftover_text(eq), place_of(eq.span)) for eq in plan.leftovers],
@@ -236,7 +237,8 @@ def _evaluate_env(e: Emitter, dynamic_steps, record: list[str], start_equations,
     # a name read that bind computed is one of those, or an alias of one
     read = {e.ident(n) for n in reads if n in computed_once or n in e.aliases}
     starts = {f"START_{b.number}" for b in _all_blocks(dynamic_steps)}
-    return sorted((read & once) | starts) + (["delays"] if system.delays else [])
+    gathered = [ident for ident, _, _ in e.arrays.gathered()] if e.arrays is not None else []
+    return sorted((read & once) | starts) + gathered + (["delays"] if system.delays else [])
 
 
 def parameter_lines(e: Emitter) -> list[tuple[str, str]]:

@@ -126,9 +126,10 @@ class _Converter:
     def access(self, path: ast.Path, der: bool) -> Access:
         v = self.paths.v
         name = path.parts[0]
-        if len(path.parts) != 1 or name not in v.arrays or name not in v.ctype.vars \
-                or v.ctype.vars[name].discrete:
-            raise _Irregular  # an instance's member, a parameter's element: unrolled
+        variable = name in v.ctype.vars and not v.ctype.vars[name].discrete
+        if len(path.parts) != 1 or name not in v.arrays \
+                or not (variable or name in v.ctype.params and not der):
+            raise _Irregular  # an instance's member, a discrete variable's element: unrolled
         offset, coefficients = self.affine(path.index(0))
         size = v.arrays[name]
         low = high = offset

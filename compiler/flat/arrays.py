@@ -48,6 +48,7 @@ class ArrayInfo:
     doc: str
     span: Span
     state: bool = False
+    param: bool = False  # a parameter array: its elements are the parameters A[1] ... A[n]
 
     def element(self, k: int) -> str:
         """The name of the 0-based element k."""
@@ -150,10 +151,11 @@ class WholeArrays:
         kept = {a.array for eq in t.arrays for a in eq.accesses}
         states = {a.array for eq in t.arrays for a in eq.accesses if a.der}
         for local in sorted(kept):
-            decl = t.ctype.vars[local]
+            param = local in t.ctype.params
+            decl = t.ctype.params[local] if param else t.ctype.vars[local]
             self.arrays[prefix + local] = ArrayInfo(
                 prefix + local, t.variant.arrays[local], decl.unit.text if decl.unit else None,
-                decl.doc, decl.span, local in states)
+                decl.doc, decl.span, local in states, param)
         self.equations.extend(flat_array_equation(eq, prefix, qualify) for eq in t.arrays)
         for name, value, span in t.array_inits:
             if name in kept:  # an enclosing component's `init` wins
@@ -176,7 +178,7 @@ class WholeArrays:
             if name in index:
                 continue
             found = self.element(name)
-            if found is None:
+            if found is None or found.info.param:  # a parameter's element is a parameter
                 continue
             info, _, der = found
             unit = (f"({info.unit})/s" if info.unit else None) if der else info.unit

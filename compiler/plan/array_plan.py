@@ -69,7 +69,8 @@ def _refuse_element_wise(system: System) -> None:
 def _target(system: System, eq) -> int:
     """The access an array equation computes: the one unknown access (der(x) of a state
     array, or an array that is no state), or of several, the derivative."""
-    unknown = [k for k, a in enumerate(eq.accesses) if a.der or not system.arrays[a.array].state]
+    unknown = [k for k, a in enumerate(eq.accesses)
+               if a.der or not (system.arrays[a.array].state or system.arrays[a.array].param)]
     ders = [k for k in unknown if eq.accesses[k].der]
     chosen = unknown if len(unknown) == 1 else ders
     if len(chosen) != 1:
@@ -88,7 +89,8 @@ def _writers(system: System, steps: list[ArrayStep]) -> dict[str, np.ndarray]:
     element (-1: none)."""
     writers = {}
     for info in system.arrays.values():
-        writers[array_key(info.name, info.state)] = np.full(info.size, -1)
+        if not info.param:  # a parameter array is given
+            writers[array_key(info.name, info.state)] = np.full(info.size, -1)
     for number, step in enumerate(steps):
         name = step.equation.access_name(step.target)
         access = step.equation.accesses[step.target]
@@ -120,7 +122,7 @@ def _reads(system: System, step: ArrayStep, writers):
         if k == step.target:
             continue
         info = system.arrays[access.array]
-        if info.state and not access.der:
+        if (info.state or info.param) and not access.der:
             continue
         key = eq.access_name(k)
         if key not in writers:

@@ -48,7 +48,7 @@ def simulate_events(native: Native, model, p: dict, s, times, corners, x0, progr
     loop.located = None  # the native loop's own: the event it located last (_Located)
     loop.failed = None  # and where a stretch failed last, since the last event
     env = bound_env(python)
-    E = [float(np.ravel(env[k])[0]) for k in native.positions]
+    E = native.parameter_rows(env, 1)[:, 0].tolist()
     identifiers = {name: ident for ident, name in model.NAMES.items()}
     tears = [identifiers[name] for name in native.tear_names]
     n, m = len(native.states), len(tears)

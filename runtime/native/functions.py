@@ -104,8 +104,10 @@ class Native:
         env, symbols, self.positions = [], [], []
         for k, value in enumerate(bound_env(model.bind(example))):
             if isinstance(value, (int, float, np.ndarray)) and not isinstance(value, bool):
-                symbols.append(self.kind.sym(f"e{k}"))
-                self.positions.append(k)
+                size = int(np.size(value))  # > 1: a parameter array, gathered once by bind()
+                symbols.append(self.kind.sym(f"e{k}", size) if size > 1
+                               else self.kind.sym(f"e{k}"))
+                self.positions.append((k, size))
                 env.append(symbols[-1])
             else:
                 env.append(value)
@@ -130,6 +132,14 @@ class Native:
             raise NotNative(f"the generated code does not trace ({type(exc).__name__}: "
                             f"{exc})") from None
         return env, symbols, held, (derivatives, records, crossings, conditions)
+
+    def parameter_rows(self, env, batch: int) -> np.ndarray:
+        """bind()'s values `env` that are the graph's parameters, as the rows of a (len, batch)
+        array: a number (or an array over the members) a row, a parameter array of n elements
+        (n, or n by the members) n rows."""
+        rows = [np.broadcast_to(np.asarray(env[k], dtype=float).reshape(size, -1), (size, batch))
+                for k, size in self.positions]
+        return np.vstack(rows) if rows else np.empty((0, batch))
 
     def _tears(self, trace, tol):
         """The functions of the loop blocks' tears: how consistent they are at a segment's

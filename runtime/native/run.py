@@ -34,7 +34,7 @@ def simulate(native: Native, model, python, p: dict, s, times, corners, x0, batc
     env = bound_env(python)
     n = len(native.states)
     x = np.array(x0, dtype=float).reshape(n, batch)
-    P = np.vstack([_columns([env[k] for k in native.positions], batch), x[native.discrete]])
+    P = np.vstack([native.parameter_rows(env, batch), x[native.discrete]])
     identifiers = {name: ident for ident, name in model.NAMES.items()}
     tears = [identifiers[name] for name in native.tear_names]
     as_input = (lambda x: x[:, 0].tolist()) if batch == 1 else (lambda x: x)
@@ -108,14 +108,6 @@ def tears_solved(native, ts, xs, zs, pp, method):
         raise IntegratorFailed(f"the native `{method}` run leaves the loop blocks unsolved at "
                                f"t = {t_bad:g} s", None, t_bad)
     return solved_tears
-
-
-def _columns(values, batch: int):
-    """Values each a number or an array over the members, as rows of a (len, batch) array."""
-    out = np.empty((len(values), batch))
-    for i, v in enumerate(values):
-        out[i] = v
-    return out
 
 
 def _start_tears(native, env, batch: int):

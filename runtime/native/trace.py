@@ -184,7 +184,8 @@ def traced_runtime(trace: Trace, ca) -> types.SimpleNamespace:
                                                                               len(elements))
 
     return types.SimpleNamespace(
-        elements=support.elements, ByArray=support.ByArray, part=part, joined=joined, take=take, put=put,
+        elements=support.elements, ByArray=support.ByArray, part=part,
+        gathered=lambda p, name, n: ca.vertcat(*[kind(p[e]) for e in support.elements(name, n)]), joined=joined, take=take, put=put,
         buffer=lambda n, like: kind.zeros(n, 1),
         tear_sensitivity=tear_sensitivity,
         BlockInfo=BlockInfo, ModelError=ModelError, step=step, ramp=ramp, trapezoid=trapezoid,
