@@ -19,19 +19,7 @@ from .integrators import MAX_STEPS
 from .run import IntegratorFailed, check_assertions, quiet, repair, sundials_reason, tears_solved
 from .trace import bound_env
 
-LOCATE_POINTS = 32  # the grid of a round of locating an event on fixed steps, and at least
-# SUNDIALS' grid: a round is one integration, whose points cost little beside it (CVODES
-# interpolates them), so it takes up to MAX_LOCATE_POINTS as far as these values of the states
-# hold (an event of a 3-D block of 1,000 cells: 5 rounds of 256 points where 32 took 8, 0.45 s
-# where it took 0.68 s; 1,024 points took 4 rounds of 122 ms)
-LOCATE_VALUES = 1 << 20
-MAX_LOCATE_POINTS = 256
-
-
-def locate_points(states: int) -> int:
-    """The points of a round of locating an event by SUNDIALS: a power of two."""
-    fits = max(1, LOCATE_VALUES // max(1, states))
-    return max(LOCATE_POINTS, min(MAX_LOCATE_POINTS, 1 << (fits.bit_length() - 1)))
+LOCATE_POINTS = 32  # the grid of a round of locating an event
 MAX_STALLS = 20  # events in a row without the time moving on
 RETRY_STEPS = 2_000  # the steps to a sample of a stretch toward where one failed
 
@@ -381,22 +369,21 @@ def _locate_fixed(native, loop, method, start, x0, z0, P, pp, a, b, g_a, changed
         zs = tears_solved(native, ts, xs, zs, pp, method)
         return xs, zs, evaluate(native.events_over(len(ts)), ts[None, :], xs, zs, pp)[0]
 
-    return _bracketed(a, b, (x0, z0), points, g_a, changed, loop.tolerance, crossed,
-                      LOCATE_POINTS)
+    return _bracketed(a, b, (x0, z0), points, g_a, changed, loop.tolerance, crossed)
 
 
-def _bracketed(a, b, at, points, g_a, changed, tolerance, crossed, count):
+def _bracketed(a, b, at, points, g_a, changed, tolerance, crossed):
     """The earliest crossing of `changed` in (a, b] (at: the states and tears at a): rounds over
-    `count` points of the bracket, `points(a, ts, at)` giving the states, tears and
+    LOCATE_POINTS points of the bracket, `points(a, ts, at)` giving the states, tears and
     crossing functions there, each round narrowing the bracket to the first point where one
     crosses, until it is no longer than `tolerance`. (its time, the states and tears there,
     which crossing)."""
     crossed_at_b = None  # the states and tears at b where a round saw the crossing there
     while True:
-        ts = a + (b - a) * np.arange(1, count + 1) / count
+        ts = a + (b - a) * np.arange(1, LOCATE_POINTS + 1) / LOCATE_POINTS
         ts[-1] = b
         xs, zs, g_all = points(a, ts, at)
-        hit = next(((j, now[0]) for j in range(count)
+        hit = next(((j, now[0]) for j in range(LOCATE_POINTS)
                     if (now := [i for i in changed if crossed(g_a[i], g_all[i, j])])), None)
         if hit is None:
             # no crossing before b on the finer points: the event is at b. Where this round,
@@ -477,16 +464,15 @@ def _xdot(native, t, x, z, pp):
 def _locate(native, a, b, xa, za, pp, g_a, changed, tolerance, crossed, s):
     """The earliest crossing of `changed` in (a, b], on rounds of the time-scaled integration
     from the last point before it. (its time, the states and tears there, which crossing)."""
-    count = locate_points(len(native.states))
-    locate = integrators.scaled(native, count, s)
+    locate = integrators.scaled(native, LOCATE_POINTS, s)
 
     def points(a, ts, at):
         width = ts[-1] - a
         xs, zs = _integrate(native, lambda retry: integrators.scaled(
-            native, count, s, width * _xdot(native, a, *at, pp)) if retry else locate,
+            native, LOCATE_POINTS, s, width * _xdot(native, a, *at, pp)) if retry else locate,
             a, *at, np.concatenate([pp, [a, width]]),
             f"locating an event between t = {a:g} and {ts[-1]:g} s")
         zs = _tears_at(native, ts, xs, zs, pp)  # as in _until_event
-        return xs, zs, evaluate(native.events_over(count), ts[None, :], xs, zs, pp)[0]
+        return xs, zs, evaluate(native.events_over(LOCATE_POINTS), ts[None, :], xs, zs, pp)[0]
 
-    return _bracketed(a, b, (xa, za), points, g_a, changed, tolerance, crossed, count)
+    return _bracketed(a, b, (xa, za), points, g_a, changed, tolerance, crossed)
