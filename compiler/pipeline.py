@@ -11,7 +11,7 @@ from dataclasses import replace
 
 from .diagnostics import Diagnostic, SpecError, did_you_mean, error
 from .emit.emit import emit_module
-from .flat.arrays import NotArrayForm
+from .flat.arrays import NotArrayForm, array_of
 from .flat.elaborate import root_variant
 from .flat.flatten import System, flatten
 from .flat.spec_text import expr_text
@@ -118,8 +118,13 @@ def recorded_names(system, names: list[str]) -> list[str]:
     their elements); an unknown one is an error that suggests the nearest."""
     out = []
     for name in names:
-        if name in system.index:
+        found = array_of(name, system.arrays)  # an element of an array kept whole
+        if name in system.index or found is not None and not found.info.param:
             out.append(name)
+            continue
+        whole = system.arrays.get(name)
+        if whole is not None and not whole.param:
+            out.extend(whole.element(k) for k in range(whole.size))
             continue
         elements = [v.name for v in system.variables if v.name.startswith(name + "[")
                     and v.name[len(name):].count("[") == 1 and v.name.endswith("]")]

@@ -330,3 +330,18 @@ def test_a_parameter_array_in_an_array_equation_stays_whole(cli, write):
         other, _ = results(cli, path, *more)
         for name in kept:
             assert np.allclose(other[name], kept[name], rtol=0, atol=2e-5), (more, name)
+
+
+def test_record_flag_takes_elements_of_arrays_kept_whole(cli, write):
+    path = write("chain.spec", CHAIN)
+    kept, run = results(cli, path, "--record", "der(x[5]),x[7],x")
+    assert "unrolled" not in run.err
+    unrolled, _ = results(cli, path, "--record", "der(x[5]),x[7],x", "--unroll")
+    assert set(kept) == {"time", "der(x[5])"} | {f"x[{k}]" for k in range(1, 1001)}
+    for name in ("der(x[5])", "x[7]", "x[1000]"):
+        assert np.allclose(kept[name], unrolled[name], rtol=1e-6, atol=1e-9), name
+    t = kept["time"][1:] / 1e-3  # x[k]: the chance of k or more events by t/tau
+    assert np.allclose(kept["x[7]"][1:], poisson_tail(7, t), atol=1e-6)
+    bad = cli("run", path, "--record", "x[1001]")
+    assert bad.code != 0 and "no variable named `x[1001]`" in bad.err
+    assert "internal error" not in bad.err

@@ -132,7 +132,7 @@ def array_of(name: str, arrays: dict[str, ArrayInfo]) -> Element | None:
         return None
     head, _, index = base[:-1].rpartition("[")
     info = arrays.get(head)
-    if info is None or not index.isdigit():
+    if info is None or not index.isdigit() or not 1 <= int(index) <= info.size:
         return None
     return Element(info, int(index) - 1, der)
 
