@@ -39,6 +39,9 @@ def check_sets(module, values: dict, goal_inputs=()):
         if name in module.CONSTANTS:
             raise error(f"--set {name}: `{name}` is a constant, fixed when compiling; only "
                         "parameters can be set (declare it as a `param`)")
+        if name not in settable and f"{name}[1]" in settable:
+            raise error(f"--set {name}: `{name}` is an array of {module.ARRAYS[name]} "
+                        f"parameters; set its elements one by one (`--set {name}[1]=...`)")
         if name not in settable:
             raise error(f"--set {name}: no parameter{' or goal input' if goal_inputs else ''} "
                         f"named `{name}` in `{module.COMPONENT}`"

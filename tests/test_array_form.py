@@ -323,6 +323,8 @@ def test_a_parameter_array_in_an_array_equation_stays_whole(cli, write):
     assert "unrolled" not in plan.err
     kept, run = results(cli, path, "--backend", "native")
     assert "on the Python backend" not in run.err and "unrolled" not in run.err
+    whole = cli("run", path, "--set", "A=3")
+    assert whole.code != 0 and "`A` is an array of 150 parameters" in whole.err
     small, large = (kept[f"h[3][A[3]={a}]"] for a in (1, 8))
     # the larger tank rises more slowly from the level the tanks start at
     assert np.all(small[1:] > large[1:]) and np.all(large[1:] > 1)
