@@ -92,10 +92,10 @@ def _element(name: str) -> tuple[str, int] | None:
 
 def arrays_3(table: list[Variable], model) -> list[Variable]:
     """The variables as FMI 3.0 declares them: the elements A[1] ... A[n] of an array as one
-    array variable A, where the table has all n of the spec's and they are all of a kind (Real, of one variability, initial and
-    unit, each a parameter or each not: an output where one of them is), declared where the
-    first of them stands, with element 1's value reference; an array that is not, element by
-    element as in FMI 2.0."""
+    array variable A, where the table has all n of the spec's and they are of a kind (Real, of
+    one variability, initial and unit, each a parameter or each not: an output where one of
+    them is), declared where the first of them stands, with element 1's value reference; an
+    array that is not, element by element as in FMI 2.0."""
     members: dict[str, dict[int, Variable]] = {}
     for v in table:
         if (at := _element(v.name)) is not None:
@@ -143,8 +143,8 @@ def _array(base: str, elements: list[Variable], docs: dict) -> Variable:
         base, first.vr, first.type, causality, first.variability, first.initial,
         tuple(v.start for v in elements) if first.start is not None else None, first.unit,
         min(nominals) if nominals else None,
-        f"time derivative of {state}" if of else _text(docs.get(base, first.description)), state,
-        tuple(elements))
+        f"time derivative of {state}" if of else _text(docs.get(base, first.description)),
+        state, tuple(elements))
 
 
 def _text(text: str) -> str:

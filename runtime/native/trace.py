@@ -174,6 +174,9 @@ def traced_runtime(trace: Trace, ca) -> types.SimpleNamespace:
     def joined(scalars, arrays):  # der(x) as one vector
         return ca.vertcat(*scalars, *arrays)
 
+    def gathered(p, name, n):  # a parameter array, its elements' symbols as one vector
+        return ca.vertcat(*[kind(p[element]) for element in support.elements(name, n)])
+
     def take(a, where):
         return a[support.box(*where).tolist()]
 
@@ -184,8 +187,8 @@ def traced_runtime(trace: Trace, ca) -> types.SimpleNamespace:
                                                                               len(elements))
 
     return types.SimpleNamespace(
-        elements=support.elements, ByArray=support.ByArray, part=part,
-        gathered=lambda p, name, n: ca.vertcat(*[kind(p[e]) for e in support.elements(name, n)]), joined=joined, take=take, put=put,
+        elements=support.elements, ByArray=support.ByArray, part=part, gathered=gathered,
+        joined=joined, take=take, put=put,
         buffer=lambda n, like: kind.zeros(n, 1),
         tear_sensitivity=tear_sensitivity,
         BlockInfo=BlockInfo, ModelError=ModelError, step=step, ramp=ramp, trapezoid=trapezoid,
