@@ -117,6 +117,8 @@ def check_settings(module, settings: dict, flag) -> dict:
     try:
         read_settings(module, p, settings, {n: flag(n) for n in settings})
     except ModelError as exc:
+        if exc.place is not None:  # about a setting of the `simulate` block: told there
+            raise
         raise error(exc.message) from None
     return settings
 

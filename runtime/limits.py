@@ -12,6 +12,9 @@ DEFAULTS = {
     "INLINING": 1_000_000,        # the nodes of an expression after inlining its `fn` calls
     "SAMPLES": 10_000_000,        # instants of a `sample(t0, dt)` within a run
     "OUTPUT_POINTS": 10_000_000,  # rows of a run's results
+    # the states and recorded values a run keeps at every output point of every member (a
+    # value takes about 50 bytes at the peak of a native run: CasADi's copies and numpy's)
+    "OUTPUT_VALUES": 100_000_000,
     "STEPS": 100_000_000,         # steps of a fixed-step method
     "TABLE_BYTES": 256 << 20,     # the size of a `table` file
     # the bytes of a dense Jacobian an implicit method of the Python backend would make, where

@@ -85,6 +85,15 @@ def read_settings(model, p, overrides: dict | None = None, named: dict | None = 
     if points > limit("OUTPUT_POINTS"):
         fail(f"`output` = {output:g} gives {how_many(points)} output points from {start:g} to "
              f"{stop:g} s; {beyond('OUTPUT_POINTS')}", "output")
+    # a run keeps every state and recorded value at every output point of every member
+    batch = max((np.size(v) for v in p.values()), default=1)
+    values = (points + 1) * batch * (len(model.STATES) + len(model.RECORD))
+    if values > limit("OUTPUT_VALUES"):
+        members = f" for each of {batch} members" if batch > 1 else ""
+        fail(f"`output` = {output:g} gives {how_many(points + 1)} output points of "
+             f"{how_many(len(model.STATES))} states and {how_many(len(model.RECORD))} recorded "
+             f"values{members}: {how_many(values)} values to keep, where "
+             f"{beyond('OUTPUT_VALUES')}; a larger `output` keeps fewer", "output")
     if step is not None and (stop - start) / step > limit("STEPS"):
         fail(f"`step` = {step:g} takes {how_many((stop - start) / step)} steps from {start:g} to "
              f"{stop:g} s; {beyond('STEPS')}", "step")

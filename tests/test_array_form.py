@@ -347,3 +347,18 @@ def test_record_flag_takes_elements_of_arrays_kept_whole(cli, write):
     bad = cli("run", path, "--record", "x[1001]")
     assert bad.code != 0 and "no variable named `x[1001]`" in bad.err
     assert "internal error" not in bad.err
+
+
+def test_the_values_a_run_keeps_have_a_limit_that_the_message_names(cli, write, monkeypatch):
+    # every state is kept at every output point: 1,000 states at 5,001 points are 5 million
+    path = write("chain.spec", CHAIN.replace("output = 1e-3;", "output = 1e-6;"))
+    monkeypatch.setenv("POLESYNTH_MAX_OUTPUT_VALUES", "1000000")
+    refused = cli("run", path)
+    assert refused.code != 0 and "internal error" not in refused.err
+    assert "chain.spec:10:70: error: `output` = 1e-06 gives 5,001 output points of 1,000 states" \
+        in refused.err
+    assert "POLESYNTH_MAX_OUTPUT_VALUES" in refused.err
+    flagged = cli("run", write("plain.spec", CHAIN), "--output", "1e-6")
+    assert flagged.code != 0 and "--output 1e-06: " in flagged.err
+    monkeypatch.setenv("POLESYNTH_MAX_OUTPUT_VALUES", "10000000")
+    assert cli("run", path, "--out", path.with_suffix(".csv")).code == 0
