@@ -320,11 +320,20 @@ class ByArray(dict):
         return dict.__getitem__(self, array)
 
 
-def _array_name(name: str) -> str | None:
-    """`T` of `T[5]`, `der(T)` of `der(T[5])`; None where name is no element."""
+def element_of(name: str) -> tuple[str, int, bool] | None:
+    """(the array, the 1-based index, whether a derivative) of an element's name: (`T`, 5,
+    False) of `T[5]`, (`T`, 5, True) of `der(T[5])`; None where name is no element."""
     der = name.startswith("der(") and name.endswith(")")
     inner = name[4:-1] if der else name
     head, bracket, index = inner.rpartition("[")
     if not bracket or not index.endswith("]") or not index[:-1].isdigit():
         return None
-    return f"der({head})" if der else head
+    return head, int(index[:-1]), der
+
+
+def _array_name(name: str) -> str | None:
+    """`T` of `T[5]`, `der(T)` of `der(T[5])`; None where name is no element."""
+    at = element_of(name)
+    if at is None:
+        return None
+    return f"der({at[0]})" if at[2] else at[0]

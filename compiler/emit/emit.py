@@ -17,7 +17,7 @@ import sympy as sp
 
 from .. import __version__
 from ..flat.arrays import NotArrayForm
-from ..flat.flatten import FlatEquation, System, parameter_order
+from ..flat.flatten import FlatEquation, System, event_exprs, parameter_order
 from ..flat.spec_text import expr_text
 from ..flat.symbolic import ToSympy
 from ..front import syntax as ast
@@ -220,12 +220,8 @@ def _evaluate_env(e: Emitter, dynamic_steps, record: list[str], start_equations,
         reads |= equation_names(eq)
     for eq in start_equations:
         reads |= {s.name for s in eq.residual.free_symbols}
-    for w in system.whens:
-        exprs = [v for kind, _, v, _ in w.actions if kind != "terminate"]
-        for expr in exprs + ([w.cond] if w.sample is None else []):
-            reads |= {s.name for s in expr.free_symbols}
-    for d in system.discrete_equations:
-        reads |= {s.name for s in d.value.free_symbols}
+    for expr in event_exprs(system.whens, system.discrete_equations):
+        reads |= {s.name for s in expr.free_symbols}
     for node, _ in system.delays:  # the history evaluates them
         reads |= {s.name for s in node.free_symbols}
     if e.arrays is not None:  # elements computed once, stored into their arrays

@@ -11,6 +11,7 @@ from typing import NamedTuple
 import sympy as sp
 
 from ..diagnostics import Span
+from ...runtime.support import element_of
 from ..front import syntax as ast
 from .array_form import Access, ArrayEquation
 from .symbolic import der_name, solve_for, symbol
@@ -126,15 +127,11 @@ def array_key(name: str, der: bool) -> str:
 def array_of(name: str, arrays: dict[str, ArrayInfo]) -> Element | None:
     """The Element of a name (`line.p[3]`, `der(line.p[3])`) where its array is kept whole,
     else None."""
-    der = name.startswith("der(")
-    base = name[4:-1] if der else name
-    if not base.endswith("]"):
+    at = element_of(name)
+    info = arrays.get(at[0]) if at is not None else None
+    if info is None or not 1 <= at[1] <= info.size:
         return None
-    head, _, index = base[:-1].rpartition("[")
-    info = arrays.get(head)
-    if info is None or not index.isdigit() or not 1 <= int(index) <= info.size:
-        return None
-    return Element(info, int(index) - 1, der)
+    return Element(info, at[1] - 1, at[2])
 
 
 class WholeArrays:

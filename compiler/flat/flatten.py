@@ -138,11 +138,8 @@ class System:
     def event_reads(self) -> set[str]:
         """The variables the event iteration reads (`when` conditions and bodies, discrete
         equations), which every evaluation must compute."""
-        exprs = [d.value for d in self.discrete_equations]
-        for w in self.whens:
-            exprs += [w.cond] + [v for kind, _, v, _ in w.actions if kind != "terminate"]
-        return {s.name for expr in exprs if expr is not None for s in expr.free_symbols
-                if s.name in self.index}
+        return {s.name for expr in event_exprs(self.whens, self.discrete_equations)
+                for s in expr.free_symbols if s.name in self.index}
 
     def delay_reads(self) -> set[str]:
         """The variables the delayed expressions read, which every evaluation computes: the
@@ -282,7 +279,8 @@ def flatten(program: Program, root: ComponentType, import_hosts: bool = True,
         variables.append(FlatVar(d, unit, f"time derivative of {state}", base.span))
     whole.name_elements([n for e in equations + initial for n in e.names]
                         + [n for a in asserts for n in a.variables]
-                        + _event_names(whens, discrete_equations), variables, index, FlatVar)
+                        + sorted({s.name for e in event_exprs(whens, discrete_equations)
+                                  for s in e.free_symbols}), variables, index, FlatVar)
     for e in initial:
         for n in e.names:
             if n.startswith("der(") and n not in index:
@@ -334,12 +332,12 @@ def _delays(equations, discrete_equations, whens, params) -> list[tuple[sp.Expr,
     return list(found.items())
 
 
-def _event_names(whens, discrete_equations) -> list[str]:
-    """The names the `when`s and the discrete equations read, in order."""
+def event_exprs(whens, discrete_equations) -> list[sp.Expr]:
+    """What the event iteration evaluates: the `when` conditions (not `sample`'s), the values
+    their bodies assign, the discrete equations' values."""
     exprs = [w.cond for w in whens if w.cond is not None]
-    exprs += [value for w in whens for _, _, value, _ in w.actions if isinstance(value, sp.Expr)]
-    exprs += [d.value for d in discrete_equations]
-    return sorted({s.name for e in exprs for s in e.free_symbols})
+    exprs += [value for w in whens for kind, _, value, _ in w.actions if kind != "terminate"]
+    return exprs + [d.value for d in discrete_equations]
 
 
 def _one_definition(equations: list[DiscreteEquation], whens: list[WhenTemplate]) -> None:

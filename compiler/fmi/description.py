@@ -17,6 +17,7 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 
 from .. import __version__
+from ...runtime.support import element_of
 from ..front.units import DISPLAY_UNITS
 from .graph import ModelGraph, defaults_stop
 
@@ -77,17 +78,13 @@ def variables(model, graph: ModelGraph) -> list[Variable]:
     return out
 
 
-# an element of an array of numbers: `T[3]`, `der(T[3])` (not `s[3].p`, an instance's)
-_ELEMENT = re.compile(r"^(der\()?([A-Za-z_][\w.]*)\[(\d+)\]\)?$")
-
-
 def _element(name: str) -> tuple[str, int] | None:
-    """(the array's name, the index) of an element `A[k]` or `der(A[k])`."""
-    match = _ELEMENT.match(name)
-    if not match or bool(match.group(1)) != name.endswith(")"):
+    """(the array's name, the index) of an element `A[k]` or `der(A[k])` of an array of
+    numbers outside arrays of instances (not `s[3].p`, nor `s[1].p[2]`)."""
+    at = element_of(name)
+    if at is None or "[" in at[0]:
         return None
-    base = match.group(2)
-    return (f"der({base})" if match.group(1) else base), int(match.group(3))
+    return (f"der({at[0]})" if at[2] else at[0]), at[1]
 
 
 def arrays_3(table: list[Variable], model) -> list[Variable]:

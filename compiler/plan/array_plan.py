@@ -178,7 +178,7 @@ def array_step_text(step: ArrayStep) -> tuple[str, str]:
     range of one index: `, for i in 2:99, j in 2:99`)."""
     eq = step.equation
     loops = eq.template.loops
-    texts = {symbol(f"@{k}"): symbol(_access_text(eq, k, loops)) for k in range(len(eq.accesses))}
+    texts = _access_texts(eq)
     target = texts[symbol(f"@{step.target}")].name
     body = f"{target} := {expr_text(step.expr.xreplace(texts))}"
     ranged = len(loops) == 1 and all(a.strides[0] == 1 for a in eq.accesses)
@@ -188,9 +188,13 @@ def array_step_text(step: ArrayStep) -> tuple[str, str]:
 
 def _equation_text(eq) -> str:
     """An array equation's residual in the plan's terms: `q[2:300] - k*(h[1:299] - h[2:300])`."""
+    return expr_text(eq.qualified(eq.template.residual).xreplace(_access_texts(eq)))
+
+
+def _access_texts(eq) -> dict:
+    """Each access's placeholder `@k` -> its text as a symbol (`x[1:999]`)."""
     loops = eq.template.loops
-    texts = {symbol(f"@{k}"): symbol(_access_text(eq, k, loops)) for k in range(len(eq.accesses))}
-    return expr_text(eq.qualified(eq.template.residual).xreplace(texts))
+    return {symbol(f"@{k}"): symbol(_access_text(eq, k, loops)) for k in range(len(eq.accesses))}
 
 
 def _access_text(eq, k: int, loops) -> str:
